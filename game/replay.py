@@ -1,0 +1,169 @@
+"""Replay files: the per-tick inputs of a match plus what is needed to start it again.
+
+Format (JSON, UTF-8), version 1:
+
+    {
+      "format": "chibi-shock-replay",
+      "version": 1,
+      "seed": 7,                                  # the match's RNG seed
+      "fighters": ["bonbon", "tetsu"],            # p1, p2 fighter ids
+      "fighter_digests": ["...", "..."],          # their data files' digests
+      "config": {"round_seconds": 30, "rounds_to_win": 2, "ring_half_size_m": 2.6},
+      "players": ["cpu:normal", "human"],         # who played (information only)
+      "ticks": 3000,                              # number of recorded ticks
+      "inputs": "0a10...",                        # 4 hex digits a tick: p1 byte, p2 byte
+      "checksum": "81c7ce3eaac857c0"              # state checksum after the last tick
+    }
+
+Inputs are relative bitmasks (`game.sim.inputs.Buttons`), so replaying needs neither the
+CPU nor any device. No pickle: a replay is data, safe to open from anywhere. Writing goes
+to a temporary file renamed into place, so a crash never leaves half a replay.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from game.sim.fighters import FighterDef
+from game.sim.inputs import TickInput
+from game.sim.state import MatchConfig
+
+FORMAT = "chibi-shock-replay"
+VERSION = 1
+
+
+class ReplayError(ValueError):
+    """A replay file that cannot be played, with the file and what is wrong."""
+
+
+@dataclass(frozen=True)
+class Replay:
+    seed: int
+    fighters: tuple[str, str]
+    fighter_digests: tuple[str, str]
+    config: MatchConfig
+    players: tuple[str, str]
+    inputs: tuple[TickInput, ...]
+    checksum: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "seed": self.seed,
+            "fighters": list(self.fighters),
+            "fighter_digests": list(self.fighter_digests),
+            "config": {
+                "round_seconds": self.config.round_seconds,
+                "rounds_to_win": self.config.rounds_to_win,
+                "ring_half_size_m": self.config.ring_half_size_m,
+            },
+            "players": list(self.players),
+            "ticks": len(self.inputs),
+            "inputs": "".join(f"{a:02x}{b:02x}" for a, b in self.inputs),
+            "checksum": self.checksum,
+        }
+
+
+def save_replay(path: Path, replay: Replay) -> None:
+    """Write atomically: the old file (if any) stays whole until the new one is."""
+    text = json.dumps(replay.to_json(), indent=1) + "\n"
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
+    except OSError as exc:
+        raise ReplayError(f"{path}: cannot write: {exc.strerror}") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise ReplayError(f"{path}: cannot write: {exc.strerror}") from None
+
+
+def load_replay(path: Path) -> Replay:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ReplayError(f"{path}: file not found") from None
+    except UnicodeDecodeError:
+        raise ReplayError(f"{path}: not a replay (not UTF-8 text)") from None
+    except OSError as exc:
+        raise ReplayError(f"{path}: cannot read: {exc.strerror}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ReplayError(
+            f"{path}: truncated or corrupt (bad JSON at line {exc.lineno}, column {exc.colno})"
+        ) from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise ReplayError(f'{path}: not a Chibi Shock replay (no "format": "{FORMAT}")')
+    version = data.get("version")
+    if version != VERSION:
+        raise ReplayError(
+            f"{path}: replay version {version!r} is not supported (this game reads {VERSION})"
+        )
+
+    def field(name: str, kind: type | tuple[type, ...]) -> Any:
+        if name not in data:
+            raise ReplayError(f"{path}: {name}: missing")
+        value = data[name]
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise ReplayError(f"{path}: {name}: wrong type ({type(value).__name__})")
+        return value
+
+    seed = field("seed", int)
+    fighters = field("fighters", list)
+    digests = field("fighter_digests", list)
+    players = field("players", list)
+    for name, value in (("fighters", fighters), ("fighter_digests", digests), ("players", players)):
+        if len(value) != 2 or not all(isinstance(v, str) for v in value):
+            raise ReplayError(f"{path}: {name}: expected two strings")
+    cfg = field("config", dict)
+    try:
+        config = MatchConfig(
+            round_seconds=int(cfg["round_seconds"]),
+            rounds_to_win=int(cfg["rounds_to_win"]),
+            ring_half_size_m=float(cfg["ring_half_size_m"]),
+        )
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ReplayError(f"{path}: config: missing or bad value ({exc})") from None
+    ticks = field("ticks", int)
+    hex_inputs = field("inputs", str)
+    if len(hex_inputs) != ticks * 4:
+        raise ReplayError(
+            f"{path}: inputs: {ticks} ticks recorded but {len(hex_inputs) // 4} present "
+            "(truncated or corrupt)"
+        )
+    try:
+        raw = bytes.fromhex(hex_inputs)
+    except ValueError:
+        raise ReplayError(f"{path}: inputs: not hexadecimal (corrupt)") from None
+    inputs = tuple((raw[i], raw[i + 1]) for i in range(0, len(raw), 2))
+    checksum = field("checksum", str)
+    return Replay(
+        seed=seed,
+        fighters=(fighters[0], fighters[1]),
+        fighter_digests=(digests[0], digests[1]),
+        config=config,
+        players=(players[0], players[1]),
+        inputs=inputs,
+        checksum=checksum,
+    )
+
+
+def check_fighters(path: Path, replay: Replay, roster: dict[str, FighterDef]) -> None:
+    """The replay's fighters must exist and have the data it was recorded with."""
+    for fid, digest in zip(replay.fighters, replay.fighter_digests, strict=True):
+        if fid not in roster:
+            raise ReplayError(f"{path}: fighters: no fighter {fid!r} in this game")
+        if roster[fid].digest != digest:
+            raise ReplayError(
+                f"{path}: fighter_digests: {fid!r} has changed since this replay was recorded"
+            )

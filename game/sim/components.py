@@ -1,0 +1,125 @@
+"""Components: the plain data a fighter entity is made of.
+
+Each is a slotted dataclass holding only immutable values, so `World.snapshot` can read
+them shallowly (see `ecs.py`). Vectors are tuples; units are in the field names where
+they are not obvious. Distances are metres, velocities metres per tick, time in ticks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(slots=True)
+class Fighter:
+    """Who this entity is: player slot (0 or 1) and the fighter definition's key."""
+
+    player: int
+    fighter_id: str
+
+
+@dataclass(slots=True)
+class Transform:
+    """Position of the fighter's feet centre and its facing, a unit vector in the floor plane.
+
+    World axes: x along the ring, y up, z across the ring.
+    """
+
+    x: float
+    y: float
+    z: float
+    facing_x: float
+    facing_z: float
+
+
+@dataclass(slots=True)
+class Motion:
+    """Velocity in metres per tick and whether the feet are on the floor."""
+
+    vx: float = 0.0
+    vy: float = 0.0
+    vz: float = 0.0
+    grounded: bool = True
+
+
+@dataclass(slots=True)
+class Controls:
+    """This tick's held buttons, last tick's, and the press buffer.
+
+    `buffered` holds attack buttons pressed in the last `buffer_ticks` ticks, so a press
+    made a few frames before a move ends still comes out (a standard input buffer).
+    """
+
+    held: int = 0
+    previous: int = 0
+    buffered: int = 0
+    buffer_ticks: int = 0
+
+
+@dataclass(slots=True)
+class Action:
+    """What the fighter is doing: a move from its data, or a built-in state.
+
+    `frame` is 1 on the action's first tick. `duration` 0 means open-ended (held moves,
+    airborne states). `connected` is set once an attack has hit or been blocked, so one
+    move touches the opponent at most once.
+    """
+
+    name: str = "idle"
+    # The move's kind (attack, walk, ...) or, for built-in states, the state's name.
+    kind: str = "idle"
+    frame: int = 1
+    duration: int = 0
+    connected: bool = False
+    # Built-in states remember the move that put the fighter in them (hitstun, down).
+    cause: str = ""
+
+
+@dataclass(slots=True)
+class Health:
+    hp: int
+    max_hp: int
+
+
+@dataclass(slots=True)
+class Freeze:
+    """Hitstop and invulnerability, as the last tick each lasts (inclusive; -1 = none).
+
+    Hitstop: a fighter neither moves nor advances its action. Ticks, not countdowns, so
+    every system of a tick agrees on whether the fighter is frozen.
+    """
+
+    hitstop_until: int = -1
+    invulnerable_until: int = -1
+
+
+@dataclass(slots=True)
+class Shock:
+    """The head's shock oscillator, patent formula (1), per axis (x, y, z).
+
+    `s` is the scale deviation S, `u` the rotating partner of the exact step (u = V0 at
+    the shock). `pending_v0` / `pending_s0` are a shock received this tick, applied by
+    the shock-scale system after it advances the oscillator (step 213).
+    """
+
+    s: Vec3 = (0.0, 0.0, 0.0)
+    u: Vec3 = (0.0, 0.0, 0.0)
+    pending_v0: Vec3 | None = None
+    pending_s0: Vec3 | None = None
+    # Frames since the last shock; the presentation shows the freshest blow.
+    ticks_since: int = 0
+
+
+@dataclass(slots=True)
+class Shield:
+    """Embodiment 2's mesh shield and the light head shake a blocked blow causes.
+
+    `shake_ticks` counts down through `swings * swing_ticks` ticks of back-and-forth
+    head shake; the renderer turns the count into an angle.
+    """
+
+    up: bool = False
+    crouching: bool = False
+    shake_ticks: int = 0

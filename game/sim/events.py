@@ -1,0 +1,98 @@
+"""What a tick tells the presentation: hits, blocks, shocks, falls, round and match ends.
+
+`step` returns these; it never plays a sound or spawns a spark itself, so re-simulating
+a tick (rollback) cannot show an effect twice. Players are 0 and 1.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from game.sim.components import Vec3
+
+
+@dataclass(frozen=True, slots=True)
+class Hit:
+    tick: int
+    attacker: int
+    defender: int
+    move: str
+    part: str  # "head", "torso" or "legs"
+    point: Vec3  # world-space contact point
+    head_direction: Vec3  # the blow's direction in the struck head's axes (X, Y, Z)
+    damage: int
+    knockdown: bool
+
+
+@dataclass(frozen=True, slots=True)
+class Block:
+    tick: int
+    attacker: int
+    defender: int
+    move: str
+    point: Vec3
+
+
+@dataclass(frozen=True, slots=True)
+class ShockEvent:
+    """The head's oscillator was (re)started: step 213."""
+
+    tick: int
+    player: int
+    cause: str  # "blow", "ground" (a fall) or "landing" (a jump)
+    s0: Vec3
+    v0: Vec3
+
+
+@dataclass(frozen=True, slots=True)
+class Knockdown:
+    """A knocked-down fighter hit the floor (a ground-contact shock)."""
+
+    tick: int
+    player: int
+    point: Vec3
+
+
+@dataclass(frozen=True, slots=True)
+class RingOut:
+    tick: int
+    player: int
+
+
+@dataclass(frozen=True, slots=True)
+class KO:
+    tick: int
+    player: int
+
+
+@dataclass(frozen=True, slots=True)
+class RoundStart:
+    tick: int
+    round: int
+
+
+@dataclass(frozen=True, slots=True)
+class Fight:
+    """The intro is over: FIGHT!"""
+
+    tick: int
+    round: int
+
+
+@dataclass(frozen=True, slots=True)
+class RoundEnd:
+    tick: int
+    round: int
+    winner: str  # "p1", "p2" or "draw"
+    reason: str  # "ko", "double_ko", "ring_out", "time"
+
+
+@dataclass(frozen=True, slots=True)
+class MatchEnd:
+    tick: int
+    winner: str
+
+
+Event = (
+    Hit | Block | ShockEvent | Knockdown | RingOut | KO | RoundStart | Fight | RoundEnd | MatchEnd
+)

@@ -1,0 +1,470 @@
+"""Fighter and move definitions: loaded from TOML in `assets/`, checked, then frozen.
+
+A fighter file names a move set (`assets/movesets/NAME.toml`) and may override any field
+of any move; it also gives its body (health, hurt volumes per stance, shield shape) and
+its material (hardness in Hz, viscosity as a half-life in ms), which become the patent's
+omega and k. Frame counts are integers at 60 Hz; speeds are given in metres per second
+and turned into metres per tick here, once.
+
+Local axes of a fighter (and of its head): x = the fighter's left, y = up, z = forward
+(glTF's convention, right-handed). Positions in files are in those axes, in metres,
+relative to the point between the feet.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from game.paths import FIGHTERS_DIR, MOVESETS_DIR
+from game.sim import inputs
+from game.sim.components import Vec3
+from game.sim.constants import GROUND_FRICTION_PER_TICK, TICK_HZ
+from game.sim.shock import ShockLaw, strength_from_peak
+from game.sim.tables import AssetError, Table, load_toml
+
+MOVE_KINDS = ("attack", "walk", "crouch", "guard", "jump", "getup")
+STANCES = ("stand", "crouch", "air")
+BODY_PARTS = ("head", "torso", "legs")
+# Moves every fighter must have, so the game can always walk, guard, jump and get up.
+REQUIRED_MOVES = {
+    "walk_forward": "walk",
+    "walk_back": "walk",
+    "crouch": "crouch",
+    "jump": "jump",
+    "guard": "guard",
+    "crouch_guard": "guard",
+    "getup": "getup",
+}
+AXIS_NAMES = {"x": 0, "y": 1, "z": 2}
+
+# Direction keys of a command, most specific first.
+DIRECTION_KEYS = {"": 0, "F": inputs.FORWARD, "B": inputs.BACK, "D": inputs.DOWN, "U": inputs.UP}
+BUTTON_KEYS = {"P": inputs.PUNCH, "K": inputs.KICK, "G": inputs.GUARD}
+
+
+@dataclass(frozen=True, slots=True)
+class Volume:
+    """A capsule from a to b with a radius (a == b: a sphere), in fighter-local metres."""
+
+    part: str
+    a: Vec3
+    b: Vec3
+    radius: float
+
+
+@dataclass(frozen=True, slots=True)
+class Hitbox:
+    """An attack sphere, live from `first_frame` to `last_frame` of its move."""
+
+    center: Vec3
+    radius: float
+    first_frame: int
+    last_frame: int
+
+
+@dataclass(frozen=True, slots=True)
+class ShieldShape:
+    """The mesh shield's disc: centre height and distance in front, radius, half-thickness.
+
+    The drawn shield is curved (convex to the opponent); the hit test uses the flat disc
+    thickened by `half_thickness_m`, which covers the curve's bulge.
+    """
+
+    center_height_m: float
+    forward_m: float
+    radius_m: float
+    half_thickness_m: float
+
+
+@dataclass(frozen=True, slots=True)
+class Command:
+    """When a move comes out: held direction, pressed buttons, on the ground or in the air."""
+
+    direction: str  # "", "F", "B", "D" or "U"
+    buttons: int
+    air: bool
+
+    @property
+    def text(self) -> str:
+        parts = (["AIR"] if self.air else []) + ([self.direction] if self.direction else [])
+        parts += [k for k, bit in BUTTON_KEYS.items() if self.buttons & bit]
+        return "+".join(parts)
+
+
+@dataclass(frozen=True, slots=True)
+class Move:
+    """One move's data. Fields that do not apply to its kind keep their zero values."""
+
+    name: str
+    kind: str
+    command: Command | None
+    stance: str
+    startup_frames: int = 0
+    active_frames: int = 0
+    recovery_frames: int = 0
+    damage: int = 0
+    hitstun_frames: int = 0
+    blockstun_frames: int = 0
+    hitstop_frames: int = 0
+    block_hitstop_frames: int = 0
+    # The blow's direction in the attacker's axes (unit), and the patent's |V| (1/s).
+    blow: Vec3 = (0.0, 0.0, 1.0)
+    shock_strength: float = 0.0
+    knockdown: bool = False
+    pushback_per_tick: float = 0.0
+    lunge_per_tick: float = 0.0
+    hitboxes: tuple[Hitbox, ...] = ()
+    # [0044]: an optional pancake state instead of Fig. 6 (flat axis, c).
+    pancake: tuple[int, float] | None = None
+    # walk: signed speed (forward > 0); jump: rise and travel speeds.
+    speed_per_tick: float = 0.0
+    rise_per_tick: float = 0.0
+    travel_per_tick: float = 0.0
+    invulnerable_frames: int = 0
+    # How far in front of the attacker's feet the move reaches (lunge included).
+    reach_m: float = 0.0
+    # Lowest point the move's hitboxes reach: low attacks come in under 0.3 m.
+    low_m: float = 0.0
+
+    @property
+    def duration(self) -> int:
+        return self.startup_frames + self.active_frames + self.recovery_frames
+
+    @property
+    def first_active(self) -> int:
+        return self.startup_frames + 1
+
+    @property
+    def last_active(self) -> int:
+        return self.startup_frames + self.active_frames
+
+    @property
+    def is_punch(self) -> bool:
+        return "punch" in self.name
+
+    @property
+    def is_kick(self) -> bool:
+        return "kick" in self.name
+
+
+@dataclass(frozen=True, slots=True)
+class Material:
+    name: str
+    hardness_hz: float
+    half_life_ms: float
+    volume_keeping: bool
+
+
+@dataclass(frozen=True, slots=True)
+class FighterDef:
+    """Everything the simulation needs to know about one fighter, read-only."""
+
+    id: str
+    name: str
+    source: Path
+    material: Material
+    law: ShockLaw
+    health: int
+    push_radius_m: float
+    hurt: dict[str, tuple[Volume, ...]]
+    shields: dict[str, ShieldShape]
+    moves: dict[str, Move]
+    # (air, direction key, buttons) -> move name
+    commands: dict[tuple[bool, str, int], str]
+    # A knocked-down fighter landing on the floor: |V| of that ground contact.
+    fall_shock_strength: float
+    # A jump landing: the pancake c of [0044], flattened along Y.
+    landing_pancake_c: float
+    down_frames: int
+    launch_rise_per_tick: float
+    launch_travel_per_tick: float
+    head_shake_swings: int
+    head_shake_swing_frames: int
+    # A digest of the fighter's files: a replay recorded with other data cannot replay.
+    digest: str
+
+    def move(self, name: str) -> Move:
+        return self.moves[name]
+
+    @property
+    def attacks(self) -> list[Move]:
+        return [m for m in self.moves.values() if m.kind == "attack"]
+
+
+def _per_tick(mps: float) -> float:
+    return mps / TICK_HZ
+
+
+def parse_command(table: Table, key: str, kind: str) -> Command:
+    text = table.string(key)
+    tokens = text.upper().split("+")
+    air = "AIR" in tokens
+    tokens = [t for t in tokens if t != "AIR"]
+    directions = [t for t in tokens if t in DIRECTION_KEYS and t]
+    buttons = [t for t in tokens if t in BUTTON_KEYS]
+    unknown = [t for t in tokens if t not in DIRECTION_KEYS and t not in BUTTON_KEYS]
+    if unknown or len(directions) > 1 or len(set(buttons)) != len(buttons):
+        raise table.error(key, f'cannot read command "{text}" (use e.g. "P", "F+K", "AIR+K")')
+    mask = 0
+    for b in buttons:
+        mask |= BUTTON_KEYS[b]
+    if kind == "attack" and not mask & inputs.ATTACKS:
+        raise table.error(key, f'an attack needs P or K in its command, got "{text}"')
+    return Command(direction=directions[0] if directions else "", buttons=mask, air=air)
+
+
+def _unit(table: Table, key: str) -> Vec3:
+    x, y, z = table.vec3(key)
+    length = math.sqrt(x * x + y * y + z * z)
+    if length == 0.0:
+        raise table.error(key, "the blow direction must not be [0, 0, 0]")
+    return (x / length, y / length, z / length)
+
+
+def parse_move(table: Table, name: str) -> Move:
+    kind = table.string("kind", choices=MOVE_KINDS)
+    stance = table.string("stance", choices=STANCES, default="stand")
+    command = parse_command(table, "command", kind) if kind != "getup" else None
+    if kind == "attack":
+        move = _parse_attack(table, name, command, stance)
+    elif kind == "walk":
+        move = Move(
+            name,
+            kind,
+            command,
+            stance,
+            speed_per_tick=_per_tick(table.number("speed_mps")),
+        )
+    elif kind == "jump":
+        move = Move(
+            name,
+            kind,
+            command,
+            "air",
+            startup_frames=table.integer("startup_frames", minimum=1),
+            recovery_frames=table.integer("landing_frames", minimum=0),
+            rise_per_tick=_per_tick(table.number("rise_mps", positive=True)),
+            travel_per_tick=_per_tick(table.number("travel_mps", minimum=0.0)),
+        )
+    elif kind == "getup":
+        move = Move(
+            name,
+            kind,
+            None,
+            "crouch",
+            startup_frames=table.integer("frames", minimum=1),
+            invulnerable_frames=table.integer("invulnerable_frames", minimum=0),
+        )
+    else:  # crouch, guard: held for as long as the buttons are
+        move = Move(name, kind, command, stance)
+    table.finish()
+    return move
+
+
+def _parse_attack(table: Table, name: str, command: Command | None, stance: str) -> Move:
+    startup = table.integer("startup_frames", minimum=1)
+    active = table.integer("active_frames", minimum=1)
+    recovery = table.integer("recovery_frames", minimum=0)
+    hitboxes: list[Hitbox] = []
+    for box in table.table_list("hitboxes"):
+        first, last = (
+            box.int_pair("frames") if box.has("frames") else (startup + 1, startup + active)
+        )
+        if not startup < first <= last <= startup + active:
+            raise box.error(
+                "frames",
+                f"[{first}, {last}] must lie in the active frames "
+                f"[{startup + 1}, {startup + active}]",
+            )
+        hitboxes.append(
+            Hitbox(box.vec3("center"), box.number("radius_m", positive=True), first, last)
+        )
+        box.finish()
+    pancake = None
+    if table.has("pancake"):
+        p = table.table("pancake")
+        pancake = (
+            AXIS_NAMES[p.string("flat_axis", choices=tuple(AXIS_NAMES))],
+            p.number("c", positive=True, maximum=0.5),
+        )
+        p.finish()
+    hitstop = table.integer("hitstop_frames", minimum=0)
+    lunge = table.number("lunge_m", minimum=0.0, default=0.0)
+    return Move(
+        name,
+        "attack",
+        command,
+        stance,
+        startup_frames=startup,
+        active_frames=active,
+        recovery_frames=recovery,
+        damage=table.integer("damage", minimum=0),
+        hitstun_frames=table.integer("hitstun_frames", minimum=1),
+        blockstun_frames=table.integer("blockstun_frames", minimum=1),
+        hitstop_frames=hitstop,
+        block_hitstop_frames=table.integer("block_hitstop_frames", default=max(1, hitstop // 2)),
+        blow=_unit(table, "blow"),
+        shock_strength=strength_from_peak(
+            table.number("shock_peak_pct", positive=True, maximum=50.0) / 100.0
+        ),
+        knockdown=table.boolean("knockdown", default=False),
+        pushback_per_tick=table.number("pushback_m", minimum=0.0)
+        * (1.0 - GROUND_FRICTION_PER_TICK),
+        lunge_per_tick=lunge / (startup + active),
+        hitboxes=tuple(hitboxes),
+        pancake=pancake,
+        reach_m=lunge + max(h.center[2] + h.radius for h in hitboxes),
+        low_m=min(h.center[1] - h.radius for h in hitboxes),
+    )
+
+
+def _parse_volume(table: Table, part: str) -> Volume:
+    radius = table.number("radius_m", positive=True)
+    if table.has("center"):
+        center = table.vec3("center")
+        volume = Volume(part, center, center, radius)
+    else:
+        volume = Volume(part, table.vec3("a"), table.vec3("b"), radius)
+    table.finish()
+    return volume
+
+
+def _merge_move(base: dict[str, Any], override: dict[str, Any]) -> dict[str, Any]:
+    merged = copy.deepcopy(base)
+    merged.update(copy.deepcopy(override))
+    return merged
+
+
+def load_moveset(name: str, *, moveset_dir: Path = MOVESETS_DIR) -> tuple[Path, dict[str, Any]]:
+    path = moveset_dir / f"{name}.toml"
+    raw = load_toml(path)
+    top = Table(path, "", raw)
+    moves = top.table("moves")
+    # Check the move set on its own, so its errors name its own file.
+    for move_name, move_table in moves.subtables():
+        parse_move(move_table, move_name)
+    top.finish()
+    return path, raw["moves"]
+
+
+def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
+    """Read and check one fighter file (and its move set); raise AssetError if unusable."""
+    top = Table(path, "", load_toml(path))
+    name = top.string("name")
+    moveset_name = top.string("moveset")
+    moveset_path, base_moves = load_moveset(moveset_name, moveset_dir=moveset_dir)
+
+    mat = top.table("material")
+    material = Material(
+        name=mat.string("name"),
+        hardness_hz=mat.number("hardness_hz", positive=True, maximum=15.0),
+        half_life_ms=mat.number("half_life_ms", positive=True),
+        volume_keeping=mat.boolean("volume_keeping", default=False),
+    )
+    mat.finish()
+
+    body = top.table("body")
+    health = body.integer("health", minimum=1)
+    push_radius = body.number("push_radius_m", positive=True)
+    fall_peak = body.number("fall_shock_peak_pct", positive=True, maximum=50.0) / 100.0
+    landing_c = body.number("landing_pancake_c", minimum=0.0, maximum=0.5)
+    down_frames = body.integer("down_frames", minimum=1)
+    launch_rise = _per_tick(body.number("knockdown_rise_mps", positive=True))
+    launch_travel = _per_tick(body.number("knockdown_travel_mps", minimum=0.0))
+    swings = body.integer("head_shake_swings", minimum=1)
+    swing_frames = body.integer("head_shake_swing_frames", minimum=2)
+    body.finish()
+
+    hurt_table = top.table("hurt")
+    hurt: dict[str, tuple[Volume, ...]] = {}
+    for stance in STANCES:
+        stance_table = hurt_table.table(stance)
+        hurt[stance] = tuple(_parse_volume(stance_table.table(part), part) for part in BODY_PARTS)
+        stance_table.finish()
+    hurt_table.finish()
+
+    shield_table = top.table("shield")
+    shields: dict[str, ShieldShape] = {}
+    for stance in ("stand", "crouch"):
+        s = shield_table.table(stance)
+        shields[stance] = ShieldShape(
+            s.number("center_height_m", positive=True),
+            s.number("forward_m", minimum=0.0),
+            s.number("radius_m", positive=True),
+            s.number("half_thickness_m", positive=True),
+        )
+        s.finish()
+    shield_table.finish()
+
+    overrides = top.table("moves", required=False)
+    moves: dict[str, Move] = {}
+    for move_name, base in base_moves.items():
+        if overrides.has(move_name):
+            override = overrides.table(move_name)
+            merged = Table(path, override.where, _merge_move(base, override.data))
+            moves[move_name] = parse_move(merged, move_name)
+        else:
+            moves[move_name] = parse_move(
+                Table(moveset_path, f"moves.{move_name}", base), move_name
+            )
+    for move_name in overrides.data:
+        if move_name not in base_moves:
+            extra = overrides.table(move_name)
+            moves[move_name] = parse_move(extra, move_name)
+    top.finish()
+
+    for required, kind in REQUIRED_MOVES.items():
+        if required not in moves:
+            raise AssetError(f"{path}: moves.{required}: missing (every fighter needs it)")
+        if moves[required].kind != kind:
+            raise AssetError(f"{path}: moves.{required}.kind: expected {kind}")
+
+    commands: dict[tuple[bool, str, int], str] = {}
+    for move in moves.values():
+        if move.command is None:
+            continue
+        key = (move.command.air, move.command.direction, move.command.buttons)
+        if key in commands:
+            raise AssetError(
+                f"{path}: moves.{move.name}.command: {move.command.text} is already "
+                f"used by moves.{commands[key]}"
+            )
+        commands[key] = move.name
+
+    law = ShockLaw.from_material(material.hardness_hz, material.half_life_ms)
+    return FighterDef(
+        id=path.stem,
+        name=name,
+        source=path,
+        material=material,
+        law=law,
+        health=health,
+        push_radius_m=push_radius,
+        hurt=hurt,
+        shields=shields,
+        moves=moves,
+        commands=commands,
+        fall_shock_strength=strength_from_peak(fall_peak),
+        landing_pancake_c=landing_c,
+        down_frames=down_frames,
+        launch_rise_per_tick=launch_rise,
+        launch_travel_per_tick=launch_travel,
+        head_shake_swings=swings,
+        head_shake_swing_frames=swing_frames,
+        digest=hashlib.blake2b(
+            path.read_bytes() + moveset_path.read_bytes(), digest_size=8
+        ).hexdigest(),
+    )
+
+
+def load_roster(fighters_dir: Path = FIGHTERS_DIR) -> dict[str, FighterDef]:
+    """Every fighter in `assets/fighters/`, by id (file stem), in name order."""
+    paths = sorted(fighters_dir.glob("*.toml"))
+    if not paths:
+        raise AssetError(f"{fighters_dir}: no fighter files (*.toml)")
+    return {p.stem: load_fighter(p) for p in paths}

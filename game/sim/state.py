@@ -1,0 +1,179 @@
+"""The one object that holds everything that must roll back, and its save / load / checksum.
+
+GGPO's contract: all game state in one place, `save`, `load`, advance without drawing, and
+a checksum. Here that is the ECS world (fighters), the match (phase, round, timer, round
+wins), the integer tick and the RNG. Fighter definitions and the match config are
+read-only data the state points at; they are not saved because they never change.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from game.sim.components import (
+    Action,
+    Controls,
+    Fighter,
+    Freeze,
+    Health,
+    Motion,
+    Shield,
+    Shock,
+    Transform,
+)
+from game.sim.constants import (
+    RING_HALF_SIZE_M,
+    ROUND_SECONDS,
+    ROUNDS_TO_WIN,
+    START_DISTANCE_M,
+    TICK_HZ,
+)
+from game.sim.ecs import Entity, World, WorldSnapshot
+from game.sim.fighters import FighterDef
+from game.sim.rng import seed_state
+
+PHASES = ("intro", "fight", "round_over", "match_over")
+# Round and match results name players as the CLI and replays do.
+PLAYER_NAMES = ("p1", "p2")
+DRAW = "draw"
+
+
+@dataclass(frozen=True, slots=True)
+class MatchConfig:
+    """The rules a match is played under; recorded in replays."""
+
+    round_seconds: int = ROUND_SECONDS
+    rounds_to_win: int = ROUNDS_TO_WIN
+    ring_half_size_m: float = RING_HALF_SIZE_M
+
+    @property
+    def round_ticks(self) -> int:
+        return self.round_seconds * TICK_HZ
+
+
+@dataclass(frozen=True, slots=True)
+class RoundResult:
+    round: int
+    winner: str  # "p1", "p2" or "draw"
+    reason: str  # "ko", "ring_out", "time", "double_ko"
+    ticks: int  # ticks the round was fought
+
+
+@dataclass(slots=True)
+class MatchState:
+    phase: str = "intro"
+    round: int = 1
+    phase_ticks: int = 0
+    timer_ticks: int = 0
+    wins: tuple[int, int] = (0, 0)
+    results: tuple[RoundResult, ...] = ()
+    winner: str | None = None
+
+
+@dataclass(slots=True)
+class GameState:
+    world: World
+    roster: Mapping[str, FighterDef]
+    config: MatchConfig
+    fighters: tuple[Entity, Entity]
+    match: MatchState = field(default_factory=MatchState)
+    tick: int = 0
+    rng: int = 0
+
+    def fighter_def(self, entity: Entity) -> FighterDef:
+        return self.roster[self.world.component(entity, Fighter).fighter_id]
+
+
+# (tick, rng, match fields, world)
+Snapshot = tuple[int, int, tuple[Any, ...], WorldSnapshot]
+
+
+def new_game(
+    roster: Mapping[str, FighterDef],
+    fighter_ids: tuple[str, str],
+    *,
+    seed: int = 0,
+    config: MatchConfig | None = None,
+) -> GameState:
+    """A match at its first tick: round 1's intro, both fighters at their marks."""
+    for fid in fighter_ids:
+        if fid not in roster:
+            known = ", ".join(roster)
+            raise KeyError(f"unknown fighter {fid!r} (known: {known})")
+    cfg = config or MatchConfig()
+    world = World()
+    entities = []
+    for player, fid in enumerate(fighter_ids):
+        entities.append(
+            world.create_entity(
+                Fighter(player, fid),
+                Transform(0.0, 0.0, 0.0, 1.0, 0.0),
+                Motion(),
+                Controls(),
+                Action(),
+                Health(roster[fid].health, roster[fid].health),
+                Freeze(),
+                Shock(),
+                Shield(),
+            )
+        )
+    state = GameState(world, roster, cfg, (entities[0], entities[1]), rng=seed_state(seed))
+    start_round(state)
+    return state
+
+
+def start_round(state: GameState) -> None:
+    """Put both fighters back at their marks with full health and still heads."""
+    world = state.world
+    half = START_DISTANCE_M / 2.0
+    for entity in state.fighters:
+        player = world.component(entity, Fighter).player
+        side = -1.0 if player == 0 else 1.0
+        world.add_component(entity, Transform(side * half, 0.0, 0.0, -side, 0.0))
+        world.add_component(entity, Motion())
+        world.add_component(entity, Action())
+        hp = state.fighter_def(entity).health
+        world.add_component(entity, Health(hp, hp))
+        world.add_component(entity, Freeze())
+        world.add_component(entity, Shock())
+        world.add_component(entity, Shield())
+    state.match.phase = "intro"
+    state.match.phase_ticks = 0
+    state.match.timer_ticks = state.config.round_ticks
+
+
+def save(state: GameState) -> Snapshot:
+    """Everything that rolls back, as immutable nested tuples (cheap: a shallow read)."""
+    m = state.match
+    match_values = (m.phase, m.round, m.phase_ticks, m.timer_ticks, m.wins, m.results, m.winner)
+    return (state.tick, state.rng, match_values, state.world.snapshot())
+
+
+def load(state: GameState, snapshot: Snapshot) -> None:
+    """Make `state` exactly the state `save` read."""
+    tick, rng, match_values, world_snapshot = snapshot
+    state.tick = tick
+    state.rng = rng
+    state.match = MatchState(*match_values)
+    state.world.restore(world_snapshot)
+
+
+def checksum(state: GameState) -> str:
+    """A 64-bit hex digest of the saved state: equal states, equal checksums, any process."""
+    return checksum_of(save(state))
+
+
+def checksum_of(snapshot: Snapshot) -> str:
+    # repr of ints, floats (shortest round-trip), strings and tuples is exact and does not
+    # depend on the per-process hash seed; component types print as their qualified names.
+    return hashlib.blake2b(repr(snapshot).encode(), digest_size=8).hexdigest()
+
+
+def result_rows(state: GameState) -> list[dict[str, object]]:
+    return [
+        {"round": r.round, "winner": r.winner, "reason": r.reason, "ticks": r.ticks}
+        for r in state.match.results
+    ]

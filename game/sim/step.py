@@ -1,0 +1,53 @@
+"""The one entry that advances the game: `step(state, inputs)`, one 60 Hz tick.
+
+The systems run in this order and no other, the patent's per-frame flow (Fig. 2 with
+Fig. 4 and Fig. 11 inside it):
+
+1. read_input        (201) both players' stick and buttons
+2. select_moves      (202) each fighter's motion: moves, walking, guarding, jumping
+3. move_fighters     movement, landing, ring edge, fighters pushing apart
+4. detect_hits       (211) 3D hit test of attack volumes on hurt volumes and shields
+5. update_shock      (212-215) each head's damped oscillation, S' = 1 + S
+6. update_shields    (221-228) the mesh shield up or down, the blocked-hit head shake
+7. apply_match_rules round intro, timer, KO, ring-out, time-over, rounds, match end
+
+Drawing (203-204) is not here: the renderer reads the state after the step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from game.sim.events import Event
+from game.sim.inputs import TickInput
+from game.sim.state import GameState
+from game.sim.systems import (
+    apply_match_rules,
+    detect_hits,
+    move_fighters,
+    read_input,
+    select_moves,
+    update_shields,
+    update_shock,
+)
+
+System = Callable[[GameState, TickInput, list[Event]], None]
+
+SYSTEMS: tuple[System, ...] = (
+    read_input,
+    select_moves,
+    move_fighters,
+    detect_hits,
+    update_shock,
+    update_shields,
+    apply_match_rules,
+)
+
+
+def step(state: GameState, tick_input: TickInput) -> list[Event]:
+    """Advance `state` by one tick; return what happened, for the presentation."""
+    events: list[Event] = []
+    for system in SYSTEMS:
+        system(state, tick_input, events)
+    state.tick += 1
+    return events
