@@ -108,6 +108,7 @@ class Shock:
     u: Vec3 = (0.0, 0.0, 0.0)
     pending_v0: Vec3 | None = None
     pending_s0: Vec3 | None = None
+    pending_cause: str = ""
     # Frames since the last shock; the presentation shows the freshest blow.
     ticks_since: int = 0
 

@@ -59,8 +59,10 @@ def closest_on_segment(a: Vec3, b: Vec3, p: Vec3) -> Vec3:
     return (a[0] + abx * t, a[1] + aby * t, a[2] + abz * t)
 
 
-def sphere_hits_volume(center: Vec3, radius: float, t: Transform, volume: Volume) -> Vec3 | None:
-    """Contact point if the sphere overlaps the (fighter-local) capsule placed by `t`."""
+def sphere_hits_volume(
+    center: Vec3, radius: float, t: Transform, volume: Volume
+) -> tuple[float, Vec3] | None:
+    """(depth, contact point) if the sphere overlaps the fighter-local capsule placed by `t`."""
     a = to_world(t, volume.a)
     b = a if volume.a == volume.b else to_world(t, volume.b)
     q = closest_on_segment(a, b, center)
@@ -72,9 +74,9 @@ def sphere_hits_volume(center: Vec3, radius: float, t: Transform, volume: Volume
     # Report the point on the capsule's surface facing the attack.
     d = sqrt(d2)
     if d == 0.0:
-        return q
+        return reach, q
     f = volume.radius / d
-    return (q[0] + dx * f, q[1] + dy * f, q[2] + dz * f)
+    return reach - d, (q[0] + dx * f, q[1] + dy * f, q[2] + dz * f)
 
 
 def shield_center(t: Transform, shape: ShieldShape) -> Vec3:

@@ -31,6 +31,7 @@ from game.sim.components import (
     Shield,
     Shock,
     Transform,
+    Vec3,
 )
 from game.sim.constants import (
     GRAVITY_MPS2,
@@ -287,6 +288,7 @@ def _land(
         shock.pending_v0 = initial_velocity(
             direction, fighter.fall_shock_strength, fighter.material.volume_keeping
         )
+        shock.pending_cause = "ground"
         events.append(Knockdown(state.tick, player, (t.x, t.y, t.z)))
     elif action.kind in ("jump", AIRBORNE, "attack"):
         jump = fighter.moves["jump"]
@@ -295,6 +297,7 @@ def _land(
             # [0044]'s pancake, flattened along Y: the head lands and squashes.
             shock.pending_s0 = pancake_s0(1, fighter.landing_pancake_c)
             shock.pending_v0 = (0.0, 0.0, 0.0)
+            shock.pending_cause = "landing"
 
 
 def _player(state: GameState, entity: int) -> int:
@@ -384,7 +387,7 @@ def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) ->
             _apply_hit(state, attacker, defender, move, part, point, events)
 
 
-Contact = tuple[int, int, Move, str, tuple[float, float, float]]
+Contact = tuple[int, int, Move, str, Vec3]
 
 
 def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
@@ -417,11 +420,15 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
             point = geometry.sphere_hits_shield(center, box.radius, td, shape)
             if point is not None:
                 return attacker, defender, move, "shield", point
+        # The part struck is the one the sphere goes deepest into.
+        best: tuple[float, str, Vec3] | None = None
         for volume in volumes:
-            point = geometry.sphere_hits_volume(center, box.radius, td, volume)
-            if point is not None:
-                # With the shield up a blow never shocks: a body touch is a block too.
-                return attacker, defender, move, "shield" if shield.up else volume.part, point
+            touch = geometry.sphere_hits_volume(center, box.radius, td, volume)
+            if touch is not None and (best is None or touch[0] > best[0]):
+                best = (touch[0], volume.part, touch[1])
+        if best is not None:
+            # With the shield up a blow never shocks: a body touch is a block too.
+            return attacker, defender, move, "shield" if shield.up else best[1], best[2]
     return None
 
 
@@ -468,9 +475,11 @@ def _apply_hit(
         shock.pending_s0 = pancake_s0(*move.pancake)
         shock.pending_v0 = (0.0, 0.0, 0.0)
     else:
+        shock.pending_s0 = None
         shock.pending_v0 = initial_velocity(
             head_dir, move.shock_strength, d_fighter.material.volume_keeping
         )
+    shock.pending_cause = "blow"
     p_att, p_def = _player(state, attacker), _player(state, defender)
     events.append(
         Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, move.damage, knockdown)
@@ -535,12 +544,10 @@ def update_shock(state: GameState, tick_input: TickInput, events: list[Event]) -
             shock.s = s0  # [0044]: the pancake state sets S0 itself
         # [0030], [0042]: S0 is the current S, so a re-hit carries on without a jump.
         shock.u = v0
+        events.append(ShockEvent(state.tick, player, shock.pending_cause, shock.s, v0))
         shock.pending_v0 = shock.pending_s0 = None
+        shock.pending_cause = ""
         shock.ticks_since = 0
-        cause = "landing" if s0 is not None and v0 == (0.0, 0.0, 0.0) else "blow"
-        if world.component(entity, Action).kind == DOWN:
-            cause = "ground"
-        events.append(ShockEvent(state.tick, player, cause, shock.s, v0))
 
 
 # -- 221-228: the guard shield -------------------------------------------------------------
