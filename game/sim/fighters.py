@@ -346,10 +346,25 @@ def load_moveset(name: str, *, moveset_dir: Path = MOVESETS_DIR) -> tuple[Path, 
     top = Table(path, "", raw)
     moves = top.table("moves")
     # Check the move set on its own, so its errors name its own file.
-    for move_name, move_table in moves.subtables():
-        parse_move(move_table, move_name)
+    _index_commands(path, [parse_move(table, name) for name, table in moves.subtables()])
     top.finish()
     return path, raw["moves"]
+
+
+def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int], str]:
+    """(air, direction, buttons) -> move name; two moves on one command is an error."""
+    commands: dict[tuple[bool, str, int], str] = {}
+    for move in moves:
+        if move.command is None:
+            continue
+        key = (move.command.air, move.command.direction, move.command.buttons)
+        if key in commands:
+            raise AssetError(
+                f"{path}: moves.{move.name}.command: {move.command.text} is already "
+                f"used by moves.{commands[key]}"
+            )
+        commands[key] = move.name
+    return commands
 
 
 def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
@@ -424,17 +439,8 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
         if moves[required].kind != kind:
             raise AssetError(f"{path}: moves.{required}.kind: expected {kind}")
 
-    commands: dict[tuple[bool, str, int], str] = {}
-    for move in moves.values():
-        if move.command is None:
-            continue
-        key = (move.command.air, move.command.direction, move.command.buttons)
-        if key in commands:
-            raise AssetError(
-                f"{path}: moves.{move.name}.command: {move.command.text} is already "
-                f"used by moves.{commands[key]}"
-            )
-        commands[key] = move.name
+    # The move set alone was checked; a clash now comes from this file's moves.
+    commands = _index_commands(path, list(moves.values()))
 
     law = ShockLaw.from_material(material.hardness_hz, material.half_life_ms)
     return FighterDef(

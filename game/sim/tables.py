@@ -25,6 +25,8 @@ def load_toml(path: Path) -> dict[str, Any]:
         raise AssetError(f"{path}: file not found") from None
     except tomllib.TOMLDecodeError as exc:
         raise AssetError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise AssetError(f"{path}: not valid TOML (not UTF-8 text)") from None
     except OSError as exc:
         raise AssetError(f"{path}: cannot read: {exc.strerror}") from None
 

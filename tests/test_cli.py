@@ -1,0 +1,320 @@
+"""The command line: `python -m game COMMAND`, its JSON outputs and its error lines.
+
+Commands run in-process through `game.cli.main` (fast, and capsys sees their output);
+only `--help` runs in a subprocess, to check the `python -m game` entry itself.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from game.cli import main
+from game.paths import ROOT
+from game.sim.fighters import FighterDef
+
+JAB_TRACE = ["shock-trace", "--fighter", "kiko", "--move", "jab_punch"]
+SIM_KEYS = {
+    "ticks",
+    "checksum",
+    "winner",
+    "rounds",
+    "hits",
+    "blocks",
+    "shocks",
+    "ring_outs",
+    "sim_us_per_tick",
+}
+
+
+def _run(capsys: pytest.CaptureFixture[str], argv: list[str]) -> tuple[int, str, str]:
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> Any:
+    code, out, err = _run(capsys, argv)
+    assert code == 0, err
+    assert err == ""
+    lines = out.strip().splitlines()
+    assert len(lines) == 1, f"expected one JSON line, got {out!r}"
+    return json.loads(lines[0])
+
+
+def _is_number(value: object) -> bool:
+    return (
+        isinstance(value, int | float)
+        and not isinstance(value, bool)
+        and math.isfinite(float(value))
+    )
+
+
+def _is_int_pair(value: object) -> bool:
+    return (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+    )
+
+
+# -- the entry point ---------------------------------------------------------------------------
+
+
+def test_python_m_game_help() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "game", "--help"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=30,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    assert "usage:" in proc.stdout
+    for command in ("sim", "replay", "shock-trace", "bench"):
+        assert command in proc.stdout
+
+
+def test_no_command_prints_help(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _err = _run(capsys, [])
+    assert code == 0
+    assert "usage:" in out
+
+
+def test_root_is_the_repository() -> None:
+    assert (ROOT / "game" / "__main__.py").is_file()
+    assert Path(__file__).resolve().parent.parent == ROOT
+
+
+# -- sim ---------------------------------------------------------------------------------------
+
+
+def _check_sim_result(result: dict[str, Any]) -> None:
+    assert set(result) == SIM_KEYS
+    assert isinstance(result["ticks"], int) and not isinstance(result["ticks"], bool)
+    assert isinstance(result["checksum"], str)
+    assert re.fullmatch(r"[0-9a-f]{16}", result["checksum"]), result["checksum"]
+    assert result["winner"] in ("p1", "p2", "draw", None)
+    assert isinstance(result["rounds"], list)
+    for row in result["rounds"]:
+        assert isinstance(row, dict)
+        assert set(row) == {"round", "winner", "reason", "ticks"}
+        assert isinstance(row["round"], int)
+        assert isinstance(row["ticks"], int)
+        assert isinstance(row["reason"], str)
+    for key in ("hits", "blocks", "shocks", "ring_outs"):
+        assert _is_int_pair(result[key]), (key, result[key])
+        assert all(v >= 0 for v in result[key])
+    assert _is_number(result["sim_us_per_tick"])
+
+
+def test_sim_output_shape(capsys: pytest.CaptureFixture[str]) -> None:
+    result = _json(capsys, ["sim", "--ticks", "1500", "--seed", "3"])
+    _check_sim_result(result)
+    assert result["ticks"] == 1500
+
+
+def test_sim_whole_match(capsys: pytest.CaptureFixture[str]) -> None:
+    result = _json(capsys, ["sim", "--seed", "1"])
+    _check_sim_result(result)
+    assert result["winner"] in ("p1", "p2", "draw")
+    rounds = result["rounds"]
+    assert rounds
+    assert [row["round"] for row in rounds] == list(range(1, len(rounds) + 1))
+    for row in rounds:
+        assert row["winner"] in ("p1", "p2", "draw")
+        assert row["ticks"] > 0
+    assert result["ticks"] >= sum(row["ticks"] for row in rounds)
+    if result["winner"] != "draw":
+        wins = sum(1 for row in rounds if row["winner"] == result["winner"])
+        assert wins == 2  # the default rounds to win
+
+
+def test_sim_same_seed_same_checksum(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["sim", "--ticks", "1500", "--seed", "7", "--p2", "cpu:hard"]
+    first = _json(capsys, args)
+    second = _json(capsys, args)
+    first.pop("sim_us_per_tick")
+    second.pop("sim_us_per_tick")
+    assert first == second
+
+
+def test_sim_different_seeds_different_checksums(capsys: pytest.CaptureFixture[str]) -> None:
+    checksums = {
+        _json(capsys, ["sim", "--ticks", "1500", "--seed", str(seed)])["checksum"]
+        for seed in (1, 2, 3)
+    }
+    assert len(checksums) == 3
+
+
+def test_sim_short_run_has_no_winner(capsys: pytest.CaptureFixture[str]) -> None:
+    result = _json(capsys, ["sim", "--ticks", "100"])
+    _check_sim_result(result)
+    assert result["ticks"] == 100
+    assert result["winner"] is None
+    assert result["rounds"] == []
+
+
+def test_sim_fighters_choice_matters(capsys: pytest.CaptureFixture[str]) -> None:
+    a = _json(capsys, ["sim", "--ticks", "600", "--fighters", "kiko,tetsu"])
+    b = _json(capsys, ["sim", "--ticks", "600", "--fighters", "tetsu,kiko"])
+    assert a["checksum"] != b["checksum"]
+
+
+# -- shock-trace -------------------------------------------------------------------------------
+
+
+def test_shock_trace_list(
+    capsys: pytest.CaptureFixture[str], roster: dict[str, FighterDef]
+) -> None:
+    result = _json(capsys, ["shock-trace", "--list", "--json"])
+    assert set(result) == {"fighters"}
+    fighters = result["fighters"]
+    assert set(fighters) == set(roster)
+    for fid, moves in fighters.items():
+        assert isinstance(moves, list)
+        assert all(isinstance(m, str) for m in moves)
+        assert any("punch" in m for m in moves), fid
+        assert any("kick" in m for m in moves), fid
+        assert moves == [m.name for m in roster[fid].attacks]
+
+
+def test_shock_trace_one_blow(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["shock-trace", "--fighter", "kiko", "--move", "jab_punch", "--from", "y"]
+    result = _json(capsys, [*argv, "--ticks", "30", "--json"])
+    params = result["params"]
+    for key in ("k", "omega", "dt"):
+        assert _is_number(params[key]), key
+    assert params["dt"] == pytest.approx(1 / 60)
+    assert params["omega"] > 0
+    assert params["k"] > 0
+    v0 = params["v0"]
+    assert isinstance(v0, list) and len(v0) == 3
+    assert all(_is_number(v) for v in v0)
+    assert any(v != 0 for v in v0)
+    scale = result["scale"]
+    assert isinstance(scale, list) and len(scale) == 30
+    for row in scale:
+        assert isinstance(row, list) and len(row) == 3
+        assert all(_is_number(v) for v in row)
+    assert scale[0] == [1, 1, 1]
+    # The blow shows on the following ticks: the head wobbles.
+    assert any(row != [1, 1, 1] for row in scale[1:])
+
+
+def test_shock_trace_from_top_squashes_y(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["shock-trace", "--fighter", "kiko", "--move", "jab_punch", "--from", "y"]
+    scale = _json(capsys, [*argv, "--ticks", "10", "--json"])["scale"]
+    assert scale[2][1] < 1.0  # squashed along the blow
+    assert scale[2][0] > 1.0  # and bulged across it
+
+
+def test_shock_trace_material_matters(capsys: pytest.CaptureFixture[str]) -> None:
+    traces = {}
+    for fid in ("bonbon", "kiko", "tetsu"):
+        argv = ["shock-trace", "--fighter", fid, "--move", "jab_punch", "--ticks", "20"]
+        traces[fid] = _json(capsys, [*argv, "--json"])
+    omegas = {fid: t["params"]["omega"] for fid, t in traces.items()}
+    assert len(set(omegas.values())) == 3
+    assert len({json.dumps(t["scale"]) for t in traces.values()}) == 3
+
+
+def test_shock_trace_rehit(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["shock-trace", "--fighter", "tetsu", "--move", "front_kick", "--ticks", "40"]
+    once = _json(capsys, [*argv, "--json"])
+    twice = _json(capsys, [*argv, "--rehit", "20", "--json"])
+    assert twice["params"]["rehit"] == 20
+    assert once["scale"][:20] == twice["scale"][:20]
+    assert once["scale"][21:] != twice["scale"][21:]
+
+
+# -- bad arguments -------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["shock-trace", "--fighter", "nobody", "--move", "jab_punch", "--json"],
+        ["shock-trace", "--fighter", "kiko", "--move", "no_such_move", "--json"],
+        ["shock-trace", "--fighter", "kiko", "--move", "guard", "--json"],
+        ["shock-trace", "--fighter", "kiko", "--json"],
+        [*JAB_TRACE, "--ticks", "30", "--rehit", "0"],
+        [*JAB_TRACE, "--ticks", "30", "--rehit", "30"],
+        [*JAB_TRACE, "--ticks", "30", "--rehit", "-1"],
+        [*JAB_TRACE, "--ticks", "0"],
+        ["sim", "--fighters", "kiko"],
+        ["sim", "--fighters", "kiko,tetsu,bonbon"],
+        ["sim", "--fighters", "kiko,nobody"],
+        ["sim", "--p1", "bogus"],
+        ["sim", "--p2", "cpu:impossible"],
+        ["sim", "--ticks", "0"],
+        ["sim", "--ticks", "-5"],
+        ["sim", "--rounds-to-win", "0"],
+        ["sim", "--round-seconds", "0"],
+        ["bench", "--json"],
+    ],
+)
+def test_bad_arguments_give_one_error_line(
+    capsys: pytest.CaptureFixture[str], argv: list[str]
+) -> None:
+    code, out, err = _run(capsys, argv)
+    assert code == 2, (code, out, err)
+    assert out == ""
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, f"expected one line on stderr, got {err!r}"
+    assert lines[0].startswith("chibi-shock: error:"), lines[0]
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["shock-trace", "--fighter", "nobody", "--move", "jab_punch"], ["--fighter", "nobody"]),
+        (["shock-trace", "--fighter", "kiko", "--move", "nope"], ["--move", "nope"]),
+        (["shock-trace", "--fighter", "kiko", "--move", "jab_punch", "--rehit", "99"], ["--rehit"]),
+        (["sim", "--fighters", "kiko"], ["--fighters"]),
+        (["sim", "--p1", "bogus"], ["--p1", "bogus"]),
+    ],
+)
+def test_error_lines_name_the_bad_argument(
+    capsys: pytest.CaptureFixture[str], argv: list[str], words: list[str]
+) -> None:
+    code, _out, err = _run(capsys, argv)
+    assert code == 2
+    for word in words:
+        assert word in err
+
+
+def test_bad_arguments_in_a_subprocess_show_no_traceback() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "game", "sim", "--p1", "bogus"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=30,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert proc.stderr.startswith("chibi-shock: error:")
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+# -- bench ---------------------------------------------------------------------------------------
+
+
+def test_bench_sim_json(capsys: pytest.CaptureFixture[str]) -> None:
+    result = _json(capsys, ["bench", "--sim", "--json", "--ticks", "300"])
+    assert set(result) >= {"sim_us_per_tick", "rollback_ms"}
+    for key in ("sim_us_per_tick", "rollback_ms"):
+        assert _is_number(result[key]), key
+        assert result[key] > 0, key
