@@ -33,8 +33,8 @@ class World:
 
     def __init__(self) -> None:
         self._next_entity: Entity = 0
-        # Component type -> {entity -> component}. Dicts keep insertion order, so every
-        # query walks entities in creation order: deterministic, whatever the hash seed.
+        # Component type -> {entity -> component}. Dicts keep insertion order, so
+        # snapshots are deterministic whatever the hash seed; queries sort by entity id.
         self._stores: dict[type[Any], dict[Entity, Any]] = {}
         self._getters: dict[type[Any], Callable[[Any], ComponentValues]] = {}
 
@@ -73,14 +73,14 @@ class World:
         return store is not None and entity in store
 
     def entities(self, kind: type[Any]) -> list[Entity]:
-        return list(self._stores.get(kind, ()))
+        return sorted(self._stores.get(kind, ()))
 
     def query(self, kind: type[C]) -> Iterator[tuple[Entity, C]]:
-        yield from self._stores.get(kind, {}).items()
+        yield from sorted(self._stores.get(kind, {}).items(), key=_by_entity)
 
     def query2(self, first: type[C], second: type[C2]) -> Iterator[tuple[Entity, C, C2]]:
         seconds = self._stores.get(second, {})
-        for entity, a in self._stores.get(first, {}).items():
+        for entity, a in sorted(self._stores.get(first, {}).items(), key=_by_entity):
             b = seconds.get(entity)
             if b is not None:
                 yield entity, a, b
@@ -112,7 +112,13 @@ class World:
         self._stores[kind] = {}
         if len(names) > 1:
             self._getters[kind] = attrgetter(*names)
+        elif not names:
+            self._getters[kind] = lambda c: ()  # a tag component
         else:
             # attrgetter of one name returns the bare value; snapshots want a tuple.
             name = names[0]
             self._getters[kind] = lambda c: (getattr(c, name),)
+
+
+def _by_entity(item: tuple[Entity, Any]) -> Entity:
+    return item[0]

@@ -71,10 +71,15 @@ UP: tuple[float, float, float] = (0.0, 1.0, 0.0)
 
 def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
     world = state.world
+    fighting = state.match.phase == "fight"
     for player, entity in enumerate(state.fighters):
         c = world.component(entity, Controls)
         c.previous = c.held
         c.held = tick_input[player] & inputs.ALL_BUTTONS
+        if not fighting:
+            # Presses made before FIGHT! (or after the round is decided) do not carry over.
+            c.buffered = c.buffer_ticks = 0
+            continue
         pressed = c.held & ~c.previous & inputs.ATTACKS
         if pressed:
             c.buffered |= pressed
@@ -116,7 +121,8 @@ def _end_action(state: GameState, entity: int, action: Action, fighter: FighterD
         actions.start_move(action, fighter, "getup")
         getup = fighter.moves["getup"]
         freeze = state.world.component(entity, Freeze)
-        freeze.invulnerable_until = state.tick + getup.duration + getup.invulnerable_frames
+        # Untouchable while getting up, then for invulnerable_frames ticks once standing.
+        freeze.invulnerable_until = state.tick + getup.duration + getup.invulnerable_frames - 1
     elif kind == "attack" and not state.world.component(entity, Motion).grounded:
         actions.start(action, AIRBORNE, AIRBORNE, 0)
     else:

@@ -1,0 +1,193 @@
+"""The CPU fighter: full matches end properly, both sides fight, it is deterministic and pure."""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import pytest
+
+from game.runner import MatchRun, cpu_controller, run_match
+from game.sim import events as ev
+from game.sim.cpu import LEVELS, cpu_input
+from game.sim.fighters import FighterDef
+from game.sim.inputs import ALL_BUTTONS
+from game.sim.state import GameState, checksum, new_game, save
+from game.sim.step import step
+
+Roster = Mapping[str, FighterDef]
+FIGHTERS = ("bonbon", "kiko", "tetsu")
+MATCHUPS = [(a, b) for a in FIGHTERS for b in FIGHTERS]  # all 9, mirrors included
+REASONS = {"ko", "double_ko", "ring_out", "time"}
+MAX_TICKS = 20_000
+N_MATCHES = 20
+
+
+@dataclass
+class Played:
+    run: MatchRun
+    fighters: tuple[str, str]
+    seed: int
+    hit_moves: Counter[str] = field(default_factory=Counter)
+
+
+def play(roster: Roster, fighters: tuple[str, str], seed: int, levels: tuple[str, str]) -> Played:
+    state = new_game(roster, fighters, seed=seed)
+    moves: Counter[str] = Counter()
+
+    def count(s: GameState, events: list[ev.Event]) -> None:
+        for e in events:
+            if isinstance(e, ev.Hit):
+                moves[e.move] += 1
+
+    controllers = (cpu_controller(levels[0]), cpu_controller(levels[1]))
+    result = run_match(state, controllers, max_ticks=MAX_TICKS, on_tick=count)
+    return Played(result, fighters, seed, moves)
+
+
+@pytest.fixture(scope="module")
+def matches(roster: Roster) -> list[Played]:
+    """20 normal-vs-normal matches, seeds 100..119, rotating through the matchups."""
+    return [
+        play(roster, MATCHUPS[i % len(MATCHUPS)], 100 + i, ("normal", "normal"))
+        for i in range(N_MATCHES)
+    ]
+
+
+def test_every_match_ends(matches: list[Played]) -> None:
+    for m in matches:
+        state = m.run.state
+        assert state.match.phase == "match_over", f"seed {m.seed} {m.fighters}: not over"
+        assert state.tick < MAX_TICKS
+        assert state.match.winner in ("p1", "p2", "draw")
+        need = state.config.rounds_to_win
+        assert max(state.match.wins) >= need
+        if state.match.winner != "draw":
+            winner = 0 if state.match.winner == "p1" else 1
+            assert state.match.wins[winner] >= need > state.match.wins[1 - winner]
+
+
+def test_every_round_ends_by_a_rule(matches: list[Played]) -> None:
+    reasons: Counter[str] = Counter()
+    for m in matches:
+        results = m.run.state.match.results
+        need = m.run.state.config.rounds_to_win
+        # Every round gives someone a win (a draw gives both), so a match is short.
+        assert need <= len(results) <= 2 * need - 1
+        assert [r.round for r in results] == list(range(1, len(results) + 1))
+        for r in results:
+            assert r.reason in REASONS, f"seed {m.seed}: round {r.round} ended by {r.reason!r}"
+            assert r.winner in ("p1", "p2", "draw")
+            assert 0 < r.ticks <= m.run.state.config.round_ticks
+            if r.reason == "double_ko":
+                assert r.winner == "draw"
+            if r.reason == "ko":
+                assert r.winner != "draw"
+        reasons.update(r.reason for r in results)
+    # The CPUs fight to a finish: most rounds end by a knockout, not by the clock.
+    assert reasons["ko"] + reasons["ring_out"] + reasons["double_ko"] > reasons["time"]
+
+
+def test_both_sides_land_hits(matches: list[Played]) -> None:
+    both = [m for m in matches if min(m.run.stats.hits) > 0]
+    assert len(both) >= 15, [(m.seed, m.run.stats.hits) for m in matches]
+
+
+def test_blocks_happen(matches: list[Played]) -> None:
+    totals = [sum(m.run.stats.blocks) for m in matches]
+    assert sum(totals) > 0
+    assert sum(1 for t in totals if t > 0) > len(matches) // 2, totals
+
+
+def test_many_different_moves_land(matches: list[Played], roster: Roster) -> None:
+    landed: Counter[str] = Counter()
+    for m in matches:
+        landed.update(m.hit_moves)
+    attacks = {mv.name for f in roster.values() for mv in f.attacks}
+    assert set(landed) <= attacks
+    assert len(landed) >= 6, landed
+
+
+def test_match_records_add_up(matches: list[Played]) -> None:
+    for m in matches:
+        assert sum(m.hit_moves.values()) == sum(m.run.stats.hits)
+        assert len(m.run.inputs) == m.run.state.tick
+        for buttons in m.run.inputs:
+            assert all(0 <= b <= ALL_BUTTONS for b in buttons)
+
+
+def test_same_seed_gives_identical_match(roster: Roster) -> None:
+    for fighters, seed in ((("kiko", "tetsu"), 7), (("bonbon", "bonbon"), 8)):
+        a = play(roster, fighters, seed, ("normal", "hard"))
+        b = play(roster, fighters, seed, ("normal", "hard"))
+        assert a.run.inputs == b.run.inputs
+        assert checksum(a.run.state) == checksum(b.run.state)
+        assert a.run.state.match.results == b.run.state.match.results
+        assert a.run.stats == b.run.stats
+
+
+def test_different_seeds_give_different_matches(roster: Roster) -> None:
+    runs = [play(roster, ("kiko", "tetsu"), seed, ("normal", "normal")) for seed in range(5)]
+    checksums = {checksum(r.run.state) for r in runs}
+    assert len(checksums) == len(runs)
+    inputs = {tuple(r.run.inputs) for r in runs}
+    assert len(inputs) == len(runs)
+    assert len({r.run.state.tick for r in runs}) > 1
+
+
+def test_hard_beats_easy(roster: Roster) -> None:
+    hard_wins = 0
+    outcomes = []
+    for i in range(10):
+        fighters = MATCHUPS[(3 * i + 1) % len(MATCHUPS)]
+        hard_side = i % 2  # hard plays p1 in even matches, p2 in odd ones
+        levels = ("easy", "hard") if hard_side else ("hard", "easy")
+        m = play(roster, fighters, 500 + i, levels)
+        winner = m.run.state.match.winner
+        outcomes.append((fighters, levels, winner))
+        hard_wins += winner == ("p1", "p2")[hard_side]
+    assert hard_wins >= 7, outcomes
+
+
+def test_levels_are_ordered() -> None:
+    easy, normal, hard = LEVELS["easy"], LEVELS["normal"], LEVELS["hard"]
+    assert easy.reaction_frames > normal.reaction_frames > hard.reaction_frames
+    assert easy.guard_chance < normal.guard_chance < hard.guard_chance
+    assert easy.punish_chance < normal.punish_chance < hard.punish_chance
+    with pytest.raises(ValueError, match="unknown CPU level"):
+        cpu_controller("impossible")
+
+
+@pytest.mark.parametrize("level", sorted(LEVELS))
+def test_cpu_input_is_pure(roster: Roster, level: str) -> None:
+    state = new_game(roster, ("tetsu", "bonbon"), seed=31)
+    cpu = LEVELS[level]
+    nonzero = 0
+    for _ in range(2500):
+        if state.match.phase == "match_over":
+            break
+        before = save(state)
+        digest = checksum(state)
+        picks = []
+        for player in (0, 1):
+            first = cpu_input(state, player, cpu)
+            assert save(state) == before, f"tick {state.tick}: cpu_input changed the state"
+            second = cpu_input(state, player, cpu)
+            assert first == second, f"tick {state.tick}: p{player + 1} changed its mind"
+            assert checksum(state) == digest
+            picks.append(first)
+        first = (picks[0], picks[1])
+        assert all(0 <= b <= ALL_BUTTONS for b in first)
+        nonzero += any(first)
+        step(state, first)
+    assert nonzero > 100  # it really did play
+
+
+def test_cpu_is_idle_outside_the_fight(roster: Roster) -> None:
+    state = new_game(roster, ("kiko", "kiko"), seed=4)
+    for _ in range(60):
+        assert state.match.phase == "intro"
+        assert cpu_input(state, 0, LEVELS["hard"]) == 0
+        assert cpu_input(state, 1, LEVELS["hard"]) == 0
+        step(state, (0, 0))
