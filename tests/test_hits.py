@@ -125,3 +125,18 @@ def test_oscillation_runs_through_hitstop(roster: dict[str, FighterDef]) -> None
         values.append(state.world.component(state.fighters[1], Shock).s)
         assert (t.x, t.y) == frozen_at
     assert len(set(values)) == 3
+
+
+def test_punch_and_kick_a_tick_apart_count_as_pressed_together(
+    roster: dict[str, FighterDef],
+) -> None:
+    for first, second in ((PUNCH, KICK), (KICK, PUNCH)):
+        state = fight_state(roster, distance=2.0)
+        hold(state, first, 0, 1)
+        hold(state, first | second, 0, 1)
+        assert state.world.component(state.fighters[0], Action).name == "double_palm_punch"
+    # Three ticks apart is two moves: the first one stays.
+    state = fight_state(roster, distance=2.0)
+    hold(state, PUNCH, 0, 3)
+    hold(state, PUNCH | KICK, 0, 1)
+    assert state.world.component(state.fighters[0], Action).name == "jab_punch"

@@ -141,17 +141,15 @@ def _choose(controls: Controls, action: Action, motion: Motion, fighter: Fighter
             actions.start_move(action, fighter, name)
             controls.buffered = controls.buffer_ticks = 0
         return
-    if (
-        buffered
-        and kind == "attack"
-        and action.frame <= 2
-        and buffered & inputs.ATTACKS == inputs.ATTACKS
-    ):
-        # P and K a tick apart still count as pressed together.
-        combo = _lookup(commands, False, _direction_key(held), inputs.ATTACKS, exact=True)
-        if combo is not None and combo != action.name:
-            actions.start_move(action, fighter, combo)
-            controls.buffered = controls.buffer_ticks = 0
+    if buffered and kind == "attack" and action.frame <= 2:
+        # P and K a tick apart still count as pressed together: the single-button move
+        # that came out first turns into the P+K move.
+        begun = fighter.moves[action.name].command
+        if begun is not None and not begun.air and begun.buttons | buffered == inputs.ATTACKS:
+            combo = _lookup(commands, False, _direction_key(held), inputs.ATTACKS, exact=True)
+            if combo is not None and combo != action.name:
+                actions.start_move(action, fighter, combo)
+                controls.buffered = controls.buffer_ticks = 0
         return
     if kind not in FREE_KINDS:
         return
