@@ -8,4 +8,5 @@ ROOT = Path(__file__).resolve().parent.parent
 ASSETS_DIR = ROOT / "assets"
 FIGHTERS_DIR = ASSETS_DIR / "fighters"
 MOVESETS_DIR = ASSETS_DIR / "movesets"
+POSES_DIR = ASSETS_DIR / "poses"
 SHADERS_DIR = ROOT / "shaders"

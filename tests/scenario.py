@@ -16,7 +16,7 @@ from game.sim.step import step
 def fight_state(
     roster: Mapping[str, FighterDef],
     fighters: tuple[str, str] = ("kiko", "tetsu"),
-    distance: float = 0.85,
+    distance: float = 0.62,
     config: MatchConfig | None = None,
 ) -> GameState:
     """A state in the fight phase with the fighters `distance` apart, facing each other."""

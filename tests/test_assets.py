@@ -103,8 +103,8 @@ def test_missing_fighter_file(assets: Assets) -> None:
 
 def test_truncated_fighter_file_is_not_valid_toml(assets: Assets) -> None:
     text = assets.fighter.read_text(encoding="utf-8")
-    # Cut in the middle of an inline table, as a half-written file would be.
-    cut = text.index("head = { center = [0.0, 0.90") + len("head = { center = [0.0, 0.90")
+    # Cut in the middle of a value, as a half-written file would be.
+    cut = text.index("hip_height_m = 0.") + len("hip_height_m = 0.")
     assets.fighter.write_text(text[:cut], encoding="utf-8")
     msg = assets.error()
     assert str(assets.fighter) in msg
@@ -195,11 +195,8 @@ def test_wrong_type_string_instead_of_number(assets: Assets) -> None:
         ("half_life_ms = 87", "half_life_ms = [87]", "material.half_life_ms"),
         ('name = "wood"', "name = 3", "material.name"),
         ("push_radius_m = 0.28", "push_radius_m = 0", "body.push_radius_m"),
-        (
-            "head = { center = [0.0, 0.90, 0.0], radius_m = 0.28 }\ntorso = { a = [0.0, 0.38, 0.0]",
-            "head = { center = [0.0, 0.90], radius_m = 0.28 }\ntorso = { a = [0.0, 0.38, 0.0]",
-            "hurt.stand.head.center",
-        ),
+        ("head_radius_m = 0.27", 'head_radius_m = "big"', "skeleton.head_radius_m"),
+        ("thigh_m = 0.18", "thigh_m = 0.5", "skeleton.thigh_m"),
     ],
 )
 def test_bad_values_in_fighter_file(assets: Assets, old: str, new: str, field: str) -> None:
@@ -286,25 +283,25 @@ def test_bad_value_in_moveset_names_the_move(assets: Assets) -> None:
 
 def test_hitbox_frames_outside_active_window(assets: Assets) -> None:
     # hook_punch: startup 9, active 3, so its hitboxes may live on frames 10..12 only.
-    assets.edit_moveset("frames = [12, 12]", "frames = [12, 13]")
+    assets.edit_moveset("frames = [11, 12]", "frames = [12, 13]")
     msg = assets.error()
     assert str(assets.moveset) in msg
-    assert "moves.hook_punch.hitboxes[2].frames" in msg
+    assert "moves.hook_punch.hitboxes[0].frames" in msg
     assert "[12, 13]" in msg
 
 
 def test_hitbox_frames_before_active_window(assets: Assets) -> None:
-    assets.edit_moveset("frames = [10, 10]", "frames = [9, 10]")
+    assets.edit_moveset("frames = [11, 12]", "frames = [9, 10]")
     msg = assets.error()
     assert str(assets.moveset) in msg
     assert "moves.hook_punch.hitboxes[0].frames" in msg
 
 
 def test_hitbox_frames_reversed(assets: Assets) -> None:
-    assets.edit_moveset("frames = [11, 11]", "frames = [12, 11]")
+    assets.edit_moveset("frames = [11, 12]", "frames = [12, 11]")
     msg = assets.error()
     assert str(assets.moveset) in msg
-    assert "moves.hook_punch.hitboxes[1].frames" in msg
+    assert "moves.hook_punch.hitboxes[0].frames" in msg
 
 
 def test_duplicate_command_inside_moveset_names_the_moveset(assets: Assets) -> None:
@@ -343,7 +340,7 @@ def test_added_move_with_a_new_command_loads(assets: Assets) -> None:
     text = assets.fighter.read_text(encoding="utf-8")
     extra = _section(assets.moveset.read_text(encoding="utf-8"), "moves.low_kick")
     extra = extra.replace("[moves.low_kick]", "[moves.sweep_kick]")
-    extra = extra.replace('command = "D+K"', 'command = "D+P+K"')
+    extra = extra.replace('command = "D+K"', 'command = "D+P+K"\npose = "low_kick"')
     assets.fighter.write_text(text + "\n" + extra, encoding="utf-8")
     fighter = assets.load()
     assert fighter.commands[(False, "D", 0b110000)] == "sweep_kick"
@@ -377,7 +374,7 @@ def test_required_move_of_the_wrong_kind(assets: Assets) -> None:
         ("damage = -3", "moves.roundhouse_kick.damage"),
         ('damage = "15"', "moves.roundhouse_kick.damage"),
         ("damag = 15", "moves.roundhouse_kick.damag"),
-        # Pushes the move set's hitbox frames [13, 13] out of the active window.
+        # Pushes the move set's hitbox frames [14, 15] out of the active window.
         ("startup_frames = 20", "moves.roundhouse_kick.hitboxes[0].frames"),
         ('stance = "sitting"', "moves.roundhouse_kick.stance"),
     ],

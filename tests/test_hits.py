@@ -19,7 +19,7 @@ def sign_row(v0: tuple[float, float, float]) -> tuple[float, float, float]:
 
 
 def land(
-    roster: dict[str, FighterDef], command: int, distance: float = 0.8, p2: int = 0
+    roster: dict[str, FighterDef], command: int, distance: float = 0.62, p2: int = 0
 ) -> list[ev.Event]:
     state = fight_state(roster, distance=distance)
     hold(state, 0, p2, 2)
@@ -47,12 +47,13 @@ def test_crouch_ducks_a_high_blow_but_not_a_low_one(roster: dict[str, FighterDef
     assert [h.part for h in of_type(standing, ev.Hit)] == ["head"]
     ducked = land(roster, PUNCH, p2=DOWN)
     assert not of_type(ducked, ev.Hit)
-    low = land(roster, DOWN | KICK, p2=DOWN)
+    low = land(roster, DOWN | KICK)
     assert [h.part for h in of_type(low, ev.Hit)] == ["legs"]
+    assert [h.move for h in of_type(land(roster, DOWN | KICK, p2=DOWN), ev.Hit)] == ["low_kick"]
 
 
 def test_overhead_hits_a_crouching_fighter(roster: dict[str, FighterDef]) -> None:
-    hits = of_type(land(roster, BACK | KICK, distance=0.9, p2=DOWN), ev.Hit)
+    hits = of_type(land(roster, BACK | KICK, p2=DOWN), ev.Hit)
     assert [h.move for h in hits] == ["axe_kick"]
 
 
@@ -66,7 +67,7 @@ def test_blow_direction_in_the_head_axes_picks_the_fig6_row(
         FORWARD | KICK: ("roundhouse_kick", 0),
     }
     for command, (name, axis) in cases.items():
-        events = land(roster, command, distance=0.9)
+        events = land(roster, command)
         hits = of_type(events, ev.Hit)
         assert [h.move for h in hits] == [name]
         assert dominant_axis(hits[0].head_direction) == axis, name
@@ -77,17 +78,17 @@ def test_blow_direction_in_the_head_axes_picks_the_fig6_row(
 
 
 def test_hit_reports_the_contact_point_near_the_defender(roster: dict[str, FighterDef]) -> None:
-    state = fight_state(roster, distance=0.8)
+    state = fight_state(roster)
     events = hold(state, PUNCH, 0, 1) + hold(state, 0, 0, 10)
     hit = of_type(events, ev.Hit)[0]
     t2 = state.world.component(state.fighters[1], Transform)
     assert hit.attacker == 0 and hit.defender == 1 and hit.damage > 0
-    assert abs(hit.point[1] - 0.9) < 0.3  # head height
+    assert abs(hit.point[1] - 0.95) < 0.3  # head height
     assert abs(hit.point[0] - t2.x) < 0.35
 
 
 def test_knockdown_lands_with_a_ground_contact_shock(roster: dict[str, FighterDef]) -> None:
-    state = fight_state(roster, distance=0.75)
+    state = fight_state(roster)
     events = hold(state, PUNCH | KICK, 0, 1) + hold(state, 0, 0, 80)
     hits = of_type(events, ev.Hit)
     assert [h.move for h in hits] == ["double_palm_punch"] and hits[0].knockdown
@@ -114,7 +115,7 @@ def test_jump_landing_is_a_pancake_along_y(roster: dict[str, FighterDef]) -> Non
 
 
 def test_oscillation_runs_through_hitstop(roster: dict[str, FighterDef]) -> None:
-    state = fight_state(roster, distance=0.8)
+    state = fight_state(roster)
     events = hold(state, PUNCH, 0, 1) + hold(state, 0, 0, 4)
     assert of_type(events, ev.Hit)
     t = state.world.component(state.fighters[1], Transform)

@@ -89,7 +89,7 @@ def body(state: GameState, player: int) -> tuple[object, ...]:
     )
 
 
-def jabber(reach: float = 0.85) -> Policy:
+def jabber(reach: float = 0.66) -> Policy:
     """Walk in; once close, press punch every other tick (the buffer keeps jabs coming)."""
 
     def policy(state: GameState, player: int) -> int:
@@ -223,7 +223,7 @@ def test_time_over_goes_to_the_larger_share_of_health(
 
 def test_time_over_after_a_real_hit_goes_to_the_hitter(roster: Roster) -> None:
     state = fight_state(roster, ("bonbon", "bonbon"), config=MatchConfig(round_seconds=3))
-    place(state, -0.42, 0.42)
+    place(state, -0.31, 0.31)
     events = run(state, (PUNCH, 0), 1) + run(state, NEUTRAL, 3 * 60 - 1)
     hits = of_type(events, ev.Hit)
     assert len(hits) == 1 and hits[0].attacker == 0
@@ -271,7 +271,7 @@ def test_ko_by_repeated_jabs(roster: Roster) -> None:
 
 def test_overkill_blow_clamps_health_at_zero(roster: Roster) -> None:
     state = fight_state(roster, ("kiko", "tetsu"))
-    place(state, -0.42, 0.42)
+    place(state, -0.31, 0.31)
     health(state, 1).hp = 1  # a jab does 5: 1 - 5 must not go negative
     events = run(state, (PUNCH, 0), 1) + run(state, NEUTRAL, 20)
     assert len(of_type(events, ev.Hit)) == 1
@@ -282,7 +282,7 @@ def test_overkill_blow_clamps_health_at_zero(roster: Roster) -> None:
 
 def test_double_ko_is_a_draw(roster: Roster) -> None:
     state = fight_state(roster, ("kiko", "kiko"))
-    place(state, -0.42, 0.42)
+    place(state, -0.31, 0.31)
     health(state, 0).hp = health(state, 1).hp = 1
     # Identical jabs on the same tick trade: both land.
     events = run(state, (PUNCH, PUNCH), 1) + run(state, NEUTRAL, 20)
@@ -298,7 +298,7 @@ def test_double_ko_is_a_draw(roster: Roster) -> None:
 def test_ring_out_by_the_knockdown_blow(roster: Roster) -> None:
     state = fight_state(roster, ("kiko", "tetsu"))
     half = state.config.ring_half_size_m
-    place(state, half - 0.3 - 0.7, half - 0.3)
+    place(state, half - 0.3 - 0.62, half - 0.3)
     assert roster["kiko"].commands[(False, "", PUNCH | KICK)] == "double_palm_punch"
     events = play(
         state,
@@ -522,7 +522,7 @@ def test_presses_in_the_intro_do_not_come_out_when_the_fight_starts(roster: Rost
 @pytest.mark.parametrize("move", ["jab_punch", "front_kick", "straight_punch"])
 def test_hitstop_freezes_both_fighters_while_the_head_wobbles(roster: Roster, move: str) -> None:
     state = fight_state(roster, ("kiko", "tetsu"))
-    place(state, -0.45, 0.45)
+    place(state, -0.31, 0.31)
     kiko = roster["kiko"]
     command = kiko.moves[move].command
     assert command is not None
@@ -575,7 +575,7 @@ def test_hitstop_freezes_both_fighters_while_the_head_wobbles(roster: Roster, mo
 
 def test_knockdown_fall_and_get_up(roster: Roster) -> None:
     state = fight_state(roster, ("kiko", "tetsu"))
-    place(state, -0.4, 0.4)
+    place(state, -0.31, 0.31)
     tetsu = roster["tetsu"]
     getup = tetsu.moves["getup"]
     kinds: list[tuple[int, str]] = []
@@ -613,7 +613,7 @@ def test_knockdown_fall_and_get_up(roster: Roster) -> None:
 def _knock_down_and_wait_for_getup(roster: Roster) -> tuple[GameState, int]:
     """Knock tetsu down; return the state on the tick the get-up starts, and that tick."""
     state = fight_state(roster, ("kiko", "tetsu"))
-    place(state, -0.4, 0.4)
+    place(state, -0.31, 0.31)
     step(state, (PUNCH | KICK, 0))
     for _ in range(300):
         step(state, NEUTRAL)
@@ -638,7 +638,7 @@ def test_invulnerable_for_exactly_invulnerable_frames_after_standing(
     live = range(first_live, first_live + jab.active_frames)
     expected = next((t for t in live if t >= vulnerable_from), None)
 
-    place(state, transform(state, 1).x - 0.7, transform(state, 1).x)
+    place(state, transform(state, 1).x - 0.62, transform(state, 1).x)
     assert action(state, 0).kind == "idle"
     hits: list[ev.Hit] = []
     while state.tick < first_live + jab.active_frames + 5:
@@ -659,7 +659,7 @@ def test_blows_pass_through_a_fighter_getting_up(roster: Roster) -> None:
     getup = roster["tetsu"].moves["getup"]
     stand_tick = getup_tick + getup.duration
     # Bring the attacker close, then jab without pause through the get-up and after it.
-    place(state, transform(state, 1).x - 0.7, transform(state, 1).x)
+    place(state, transform(state, 1).x - 0.62, transform(state, 1).x)
     hits: list[ev.Hit] = []
     blows_while_invulnerable = 0
     for _ in range(getup.duration + getup.invulnerable_frames + 60):

@@ -53,7 +53,7 @@ def test_shield_up_never_shocks_or_knocks_down_whatever_the_blow(
     roster: dict[str, FighterDef],
 ) -> None:
     for command in (KICK, PUNCH | KICK, DOWN | KICK):
-        state = fight_state(roster, distance=0.8)
+        state = fight_state(roster, distance=0.7)
         hold(state, 0, GUARD, 3)
         events = hold(state, command, GUARD, 1) + hold(state, 0, GUARD, 60)
         assert of_type(events, ev.Block), command
@@ -94,7 +94,7 @@ def test_crouching_guard_raises_a_low_shield(roster: dict[str, FighterDef]) -> N
 
 def test_the_hit_test_includes_the_shield_volume(roster: dict[str, FighterDef]) -> None:
     """A jab that falls short of the body still meets the shield standing in front of it."""
-    distance = 1.15
+    distance = 0.85
     open_state = fight_state(roster, distance=distance)
     events = hold(open_state, PUNCH, 0, 1) + hold(open_state, 0, 0, 20)
     assert not of_type(events, ev.Hit) and not of_type(events, ev.Block)

@@ -41,9 +41,9 @@ class CpuLevel:
 
 
 LEVELS: dict[str, CpuLevel] = {
-    "easy": CpuLevel("easy", 14, 0.20, 0.15, 0.30, 0.10, 1.0),
-    "normal": CpuLevel("normal", 9, 0.45, 0.45, 0.45, 0.12, 0.95),
-    "hard": CpuLevel("hard", 5, 0.75, 0.85, 0.55, 0.10, 0.9),
+    "easy": CpuLevel("easy", 14, 0.20, 0.15, 0.30, 0.10, 0.50),
+    "normal": CpuLevel("normal", 9, 0.45, 0.45, 0.45, 0.12, 0.45),
+    "hard": CpuLevel("hard", 5, 0.75, 0.85, 0.55, 0.10, 0.42),
 }
 
 

@@ -14,17 +14,20 @@ relative to the point between the feet.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from game.paths import FIGHTERS_DIR, MOVESETS_DIR
+from game.paths import FIGHTERS_DIR, MOVESETS_DIR, POSES_DIR
 from game.sim import inputs
 from game.sim.components import Vec3
 from game.sim.constants import GROUND_FRICTION_PER_TICK, TICK_HZ
+from game.sim.poses import PhaseFrames, Pose, check_pose_names, load_pose_library, sample
 from game.sim.shock import ShockLaw, strength_from_peak
+from game.sim.skeleton import JOINTS, Skeleton, Transform3, build_skeleton, forward_kinematics
 from game.sim.tables import AssetError, Table, load_toml
 
 MOVE_KINDS = ("attack", "walk", "crouch", "guard", "jump", "getup")
@@ -59,12 +62,16 @@ class Volume:
 
 @dataclass(frozen=True, slots=True)
 class Hitbox:
-    """An attack sphere, live from `first_frame` to `last_frame` of its move."""
+    """An attack sphere on a joint of the striking limb, live from `first_frame` to
+    `last_frame`. `centers` holds its fighter-local centre at each of those frames, placed
+    by forward kinematics on the move's pose when the fighter loads."""
 
-    center: Vec3
+    joint: str
+    offset: Vec3  # from the joint's origin, in the joint's axes
     radius: float
     first_frame: int
     last_frame: int
+    centers: tuple[Vec3, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -126,10 +133,16 @@ class Move:
     rise_per_tick: float = 0.0
     travel_per_tick: float = 0.0
     invulnerable_frames: int = 0
+    # The pose that animates it (and places its hitboxes): its own name unless given.
+    pose: str = ""
     # How far in front of the attacker's feet the move reaches (lunge included).
     reach_m: float = 0.0
     # Lowest point the move's hitboxes reach: low attacks come in under 0.3 m.
     low_m: float = 0.0
+
+    @property
+    def pose_name(self) -> str:
+        return self.pose or self.name
 
     @property
     def duration(self) -> int:
@@ -185,8 +198,18 @@ class FighterDef:
     launch_travel_per_tick: float
     head_shake_swings: int
     head_shake_swing_frames: int
+    skeleton: Skeleton
+    poses: dict[str, Pose]
+    # The glTF model the renderer draws on the skeleton.
+    model_file: Path
     # A digest of the fighter's files: a replay recorded with other data cannot replay.
     digest: str
+
+    def joints(self, action: str, frame: float) -> dict[str, Transform3]:
+        """The skeleton posed for an action (move or built-in state) at a frame."""
+        move = self.moves.get(action)
+        pose = self.poses[move.pose_name if move is not None else action]
+        return pose_joints(self.skeleton, pose, frame, move)
 
     def move(self, name: str) -> Move:
         return self.moves[name]
@@ -262,6 +285,8 @@ def parse_move(table: Table, name: str) -> Move:
         )
     else:  # crouch, guard: held for as long as the buttons are
         move = Move(name, kind, command, stance)
+    if table.has("pose"):
+        move = dataclasses.replace(move, pose=table.string("pose"))
     table.finish()
     return move
 
@@ -281,9 +306,9 @@ def _parse_attack(table: Table, name: str, command: Command | None, stance: str)
                 f"[{first}, {last}] must lie in the active frames "
                 f"[{startup + 1}, {startup + active}]",
             )
-        hitboxes.append(
-            Hitbox(box.vec3("center"), box.number("radius_m", positive=True), first, last)
-        )
+        joint = box.string("joint", choices=JOINTS)
+        offset = box.vec3("offset", default=[0.0, 0.0, 0.0])
+        hitboxes.append(Hitbox(joint, offset, box.number("radius_m", positive=True), first, last))
         box.finish()
     pancake = None
     if table.has("pancake"):
@@ -318,20 +343,80 @@ def _parse_attack(table: Table, name: str, command: Command | None, stance: str)
         lunge_per_tick=lunge / (startup + active),
         hitboxes=tuple(hitboxes),
         pancake=pancake,
-        reach_m=lunge + max(h.center[2] + h.radius for h in hitboxes),
-        low_m=min(h.center[1] - h.radius for h in hitboxes),
     )
 
 
-def _parse_volume(table: Table, part: str) -> Volume:
-    radius = table.number("radius_m", positive=True)
-    if table.has("center"):
-        center = table.vec3("center")
-        volume = Volume(part, center, center, radius)
-    else:
-        volume = Volume(part, table.vec3("a"), table.vec3("b"), radius)
+def _parse_skeleton(table: Table) -> Skeleton:
+    keys = (
+        "hip_height_m", "hip_width_m", "torso_length_m", "shoulder_width_m", "neck_m",
+        "head_radius_m", "upper_arm_m", "lower_arm_m", "thigh_m", "shin_m", "torso_radius_m",
+        "arm_radius_m", "fist_radius_m", "leg_radius_m", "foot_length_m",
+    )  # fmt: skip
+    values = {key: table.number(key, minimum=0.0) for key in keys}
     table.finish()
-    return volume
+    try:
+        return build_skeleton(**values)
+    except ValueError as exc:
+        raise table.error("thigh_m", str(exc)) from None
+
+
+# The pose (and frame) whose joints carry the hurt volumes of each stance.
+STANCE_POSES = {"stand": "idle", "crouch": "crouch", "air": "airborne"}
+# Built-in states need poses too (moves need one each, by their own name).
+BUILT_IN_POSES = ("idle", "hitstun", "blockstun", "launched", "down", "land", "airborne")
+
+
+def _hurt_volumes(skeleton: Skeleton, joints: dict[str, Transform3]) -> tuple[Volume, ...]:
+    """Head sphere, torso capsule and a capsule round both legs, on a pose's joints."""
+    head = joints["head"].translation
+    torso = joints["torso"]
+    r = skeleton.torso_radius_m
+    chest = torso.apply((0.0, skeleton.torso_length_m - r * 0.5, 0.0))
+    waist = torso.apply((0.0, r * 0.5, 0.0))
+    hip = _midpoint(joints["thigh_l"].translation, joints["thigh_r"].translation)
+    ankle = _midpoint(joints["foot_l"].translation, joints["foot_r"].translation)
+    spread = abs(joints["thigh_l"].translation[0] - joints["thigh_r"].translation[0]) / 2.0
+    return (
+        Volume("head", head, head, skeleton.head_radius_m),
+        Volume("torso", waist, chest, r),
+        Volume("legs", hip, ankle, skeleton.leg_radius_m + spread),
+    )
+
+
+def _midpoint(a: Vec3, b: Vec3) -> Vec3:
+    return ((a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0)
+
+
+def phases_of(move: Move | None) -> PhaseFrames:
+    if move is None or move.kind != "attack":
+        return PhaseFrames(0, 0, 0, move.duration if move is not None else 0)
+    return PhaseFrames(move.startup_frames, move.first_active, move.last_active, move.duration)
+
+
+def pose_joints(
+    skeleton: Skeleton, pose: Pose, frame: float, move: Move | None = None
+) -> dict[str, Transform3]:
+    """Forward kinematics of `pose` at `frame`: every joint, fighter-local."""
+    angles, hips = sample(pose, frame, phases_of(move))
+    return forward_kinematics(skeleton, angles, hips)
+
+
+def _place_hitboxes(move: Move, skeleton: Skeleton, pose: Pose) -> Move:
+    """Put each attack sphere on its limb at every live frame (one source with the drawing)."""
+    boxes = []
+    for box in move.hitboxes:
+        centers = tuple(
+            pose_joints(skeleton, pose, frame, move)[box.joint].apply(box.offset)
+            for frame in range(box.first_frame, box.last_frame + 1)
+        )
+        boxes.append(dataclasses.replace(box, centers=centers))
+    lunge = move.lunge_per_tick * (move.startup_frames + move.active_frames)
+    return dataclasses.replace(
+        move,
+        hitboxes=tuple(boxes),
+        reach_m=lunge + max(c[2] + b.radius for b in boxes for c in b.centers),
+        low_m=min(c[1] - b.radius for b in boxes for c in b.centers),
+    )
 
 
 def _merge_move(base: dict[str, Any], override: dict[str, Any]) -> dict[str, Any]:
@@ -340,15 +425,28 @@ def _merge_move(base: dict[str, Any], override: dict[str, Any]) -> dict[str, Any
     return merged
 
 
-def load_moveset(name: str, *, moveset_dir: Path = MOVESETS_DIR) -> tuple[Path, dict[str, Any]]:
+@dataclass(frozen=True)
+class Moveset:
+    path: Path
+    raw_moves: dict[str, Any]
+    poses_path: Path
+    poses: dict[str, Pose]
+
+
+def load_moveset(
+    name: str, *, moveset_dir: Path = MOVESETS_DIR, poses_dir: Path = POSES_DIR
+) -> Moveset:
     path = moveset_dir / f"{name}.toml"
     raw = load_toml(path)
     top = Table(path, "", raw)
+    poses_path = poses_dir / f"{top.string('poses')}.toml"
     moves = top.table("moves")
     # Check the move set on its own, so its errors name its own file.
-    _index_commands(path, [parse_move(table, name) for name, table in moves.subtables()])
+    parsed = [parse_move(table, name) for name, table in moves.subtables()]
+    _index_commands(path, parsed)
     top.finish()
-    return path, raw["moves"]
+    poses = load_pose_library(poses_path)
+    return Moveset(path, raw["moves"], poses_path, poses)
 
 
 def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int], str]:
@@ -371,8 +469,9 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
     """Read and check one fighter file (and its move set); raise AssetError if unusable."""
     top = Table(path, "", load_toml(path))
     name = top.string("name")
-    moveset_name = top.string("moveset")
-    moveset_path, base_moves = load_moveset(moveset_name, moveset_dir=moveset_dir)
+    moveset = load_moveset(top.string("moveset"), moveset_dir=moveset_dir)
+    moveset_path, base_moves, poses = moveset.path, moveset.raw_moves, moveset.poses
+    model = top.string("model", default=f"{path.stem}.glb")
 
     mat = top.table("material")
     material = Material(
@@ -395,13 +494,7 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
     swing_frames = body.integer("head_shake_swing_frames", minimum=2)
     body.finish()
 
-    hurt_table = top.table("hurt")
-    hurt: dict[str, tuple[Volume, ...]] = {}
-    for stance in STANCES:
-        stance_table = hurt_table.table(stance)
-        hurt[stance] = tuple(_parse_volume(stance_table.table(part), part) for part in BODY_PARTS)
-        stance_table.finish()
-    hurt_table.finish()
+    skeleton = _parse_skeleton(top.table("skeleton"))
 
     shield_table = top.table("shield")
     shields: dict[str, ShieldShape] = {}
@@ -442,6 +535,17 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
     # The move set alone was checked; a clash now comes from this file's moves.
     commands = _index_commands(path, list(moves.values()))
 
+    check_pose_names(
+        moveset.poses_path, poses, [*BUILT_IN_POSES, *(m.pose_name for m in moves.values())]
+    )
+    hurt = {
+        stance: _hurt_volumes(skeleton, pose_joints(skeleton, poses[pose_name], 0.0))
+        for stance, pose_name in STANCE_POSES.items()
+    }
+    for move_name, move in moves.items():
+        if move.kind == "attack":
+            moves[move_name] = _place_hitboxes(move, skeleton, poses[move.pose_name])
+
     law = ShockLaw.from_material(material.hardness_hz, material.half_life_ms)
     return FighterDef(
         id=path.stem,
@@ -462,8 +566,12 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
         launch_travel_per_tick=launch_travel,
         head_shake_swings=swings,
         head_shake_swing_frames=swing_frames,
+        skeleton=skeleton,
+        poses=poses,
+        model_file=path.parent / model,
         digest=hashlib.blake2b(
-            path.read_bytes() + moveset_path.read_bytes(), digest_size=8
+            path.read_bytes() + moveset_path.read_bytes() + moveset.poses_path.read_bytes(),
+            digest_size=8,
         ).hexdigest(),
     )
 

@@ -418,7 +418,7 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
     for box in move.hitboxes:
         if not box.first_frame <= frame <= box.last_frame:
             continue
-        center = geometry.to_world(ta, box.center)
+        center = geometry.to_world(ta, box.centers[frame - box.first_frame])
         # The hit test includes the shield's volume (step 225): it stands in front.
         if shield.up:
             point = geometry.sphere_hits_shield(center, box.radius, td, shape)
