@@ -201,7 +201,5 @@ def forward_kinematics(
             world[name] = Transform3(local_rotation, offset)
             continue
         parent = world[PARENT[name]]
-        world[name] = Transform3(
-            mat_mul(parent.rotation, local_rotation), parent.apply(offset)
-        )
+        world[name] = Transform3(mat_mul(parent.rotation, local_rotation), parent.apply(offset))
     return world
