@@ -24,6 +24,8 @@ FREE_KINDS = frozenset({IDLE, "walk", "crouch", "guard"})
 REELING_KINDS = frozenset({HITSTUN, LAUNCHED, DOWN})
 # States with no hurt volumes at all: knocked down, getting up.
 UNTOUCHABLE_KINDS = frozenset({LAUNCHED, DOWN, "getup"})
+# Lying or flying fighters can be walked over; everyone else takes up room.
+PASS_THROUGH_KINDS = frozenset({LAUNCHED, DOWN})
 # States kept inside the ring: a fighter only leaves it when a blow sends it out.
 CONTROLLED_KINDS = frozenset(
     {IDLE, "walk", "crouch", "guard", "attack", "jump", BLOCKSTUN, LAND, AIRBORNE, "getup"}

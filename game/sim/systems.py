@@ -18,6 +18,7 @@ from game.sim.actions import (
     IDLE,
     LAND,
     LAUNCHED,
+    PASS_THROUGH_KINDS,
     REELING_KINDS,
     TRACKING_KINDS,
     UNTOUCHABLE_KINDS,
@@ -325,7 +326,7 @@ def _push_apart(state: GameState) -> None:
     a, b = state.fighters
     ta, tb = world.component(a, Transform), world.component(b, Transform)
     ka, kb = world.component(a, Action).kind, world.component(b, Action).kind
-    if ka in UNTOUCHABLE_KINDS or kb in UNTOUCHABLE_KINDS:
+    if ka in PASS_THROUGH_KINDS or kb in PASS_THROUGH_KINDS:
         return
     reach = state.fighter_def(a).push_radius_m + state.fighter_def(b).push_radius_m
     d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
