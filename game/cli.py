@@ -11,8 +11,9 @@ import argparse
 import json
 import logging
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 from game import __version__
 from game.bench import bench_sim
@@ -25,6 +26,7 @@ from game.sim.tables import AssetError
 from game.sim.trace import shock_trace, trace_list
 
 DEFAULT_FIGHTERS = "bonbon,tetsu"
+T = TypeVar("T")
 
 
 class CliError(Exception):
@@ -90,11 +92,33 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--json", action="store_true", help="print JSON (the only format)")
     tr.set_defaults(func=cmd_shock_trace)
 
-    bench = sub.add_parser("bench", help="measure simulation speed")
+    bench = sub.add_parser("bench", help="measure simulation and rendering speed")
     bench.add_argument("--sim", action="store_true", help="time the simulation and rollback")
+    bench.add_argument("--render", action="store_true", help="time a full frame at 1280x720")
     bench.add_argument("--json", action="store_true", help="print JSON")
     bench.add_argument("--ticks", type=int, default=3000, help="ticks per measured match")
     bench.set_defaults(func=cmd_bench)
+
+    render = sub.add_parser("render", help="render a named scene offscreen to a PNG")
+    render.add_argument("--scene", help="idle, shock-top, shock-side, shock-front, shield, ko")
+    render.add_argument("--out", type=Path, help="the PNG file to write")
+    render.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT (default 1280x720)")
+    render.add_argument(
+        "--debug-volumes",
+        action="store_true",
+        help="draw the simulation's hit and hurt volumes over the models",
+    )
+    render.add_argument("--list", action="store_true", help="list the scenes")
+    render.set_defaults(func=cmd_render)
+
+    demo = sub.add_parser("demo", help="a CPU-vs-CPU match (the attract mode)")
+    demo.add_argument("--headless", action="store_true", help="render offscreen to --out")
+    demo.add_argument("--seconds", type=float, default=20.0, help="how much of the match")
+    demo.add_argument("--out", type=Path, help="the animated GIF to write")
+    demo.add_argument("--size", default="640x360", help="WIDTHxHEIGHT (default 640x360)")
+    demo.add_argument("--seed", type=int, default=0)
+    demo.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
+    demo.set_defaults(func=cmd_demo)
     return parser
 
 
@@ -204,12 +228,116 @@ def cmd_shock_trace(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    if not args.sim:
-        raise CliError("bench: say what to measure: --sim")
-    result = bench_sim(load_roster(), ticks=_positive(args.ticks, "--ticks"))
+    if not args.sim and not args.render:
+        raise CliError("bench: say what to measure: --sim and/or --render")
+    roster = load_roster()
+    result: dict[str, float] = {}
+    if args.sim:
+        result.update(bench_sim(roster, ticks=_positive(args.ticks, "--ticks")))
+    if args.render:
+        from game.render.bench import bench_render  # GL only when asked for
+
+        result.update(_gl(lambda: bench_render(roster)))
     if args.json:
         print(json.dumps(result))
-    else:
+        return 0
+    if args.sim:
         print(f"simulation: {result['sim_us_per_tick']:.1f} us per tick (median, CPU vs CPU)")
         print(f"rollback:   {result['rollback_ms']:.3f} ms for save + load + 8 ticks (median)")
+    if args.render:
+        fps = 1000.0 / result["frame_ms"]
+        print(
+            f"full frame: {result['frame_ms']:.2f} ms at 1280x720 ({fps:.0f} fps), "
+            f"{int(result['triangles'])} triangles"
+        )
+        print(
+            f"baseline:   {result['baseline_ms']:.2f} ms (same triangles, flat colour), "
+            f"ratio {result['frame_ms'] / result['baseline_ms']:.2f}"
+        )
+    return 0
+
+
+def _size(text: str, flag: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise CliError(f"{flag}: expected WIDTHxHEIGHT like 1280x720, got {text!r}") from None
+    if not (16 <= w <= 7680 and 16 <= h <= 4320):
+        raise CliError(f"{flag}: {w}x{h} is out of range (16x16 to 7680x4320)")
+    return w, h
+
+
+def _gl(work: Callable[[], T]) -> T:
+    """Run GL work; a missing EGL/GL or a broken model or shader is one line."""
+    from game.render.gl import RenderError
+
+    try:
+        return work()
+    except RenderError as exc:
+        raise CliError(str(exc)) from None
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from game.render.offscreen import OffscreenTarget, save_png
+    from game.render.renderer import DrawOptions
+    from game.render.scenes import SCENES
+
+    if args.list:
+        print("\n".join(SCENES))
+        return 0
+    if args.scene not in SCENES:
+        raise CliError(f"--scene: expected one of {', '.join(SCENES)}, got {args.scene!r}")
+    if args.out is None:
+        raise CliError("render: give --out FILE.png")
+    size = _size(args.size, "--size")
+    roster = load_roster()
+    director = SCENES[args.scene](roster)
+
+    def draw() -> None:
+        target = OffscreenTarget(roster, size)
+        options = DrawOptions(debug_volumes=args.debug_volumes)
+        image = target.frame(director.state, director.presentation, options)
+        try:
+            save_png(image, args.out)
+        except OSError as exc:
+            raise CliError(f"{args.out}: cannot write: {exc.strerror}") from None
+
+    _gl(draw)
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    if not args.headless:
+        raise CliError("demo: only --headless is available until the game window lands")
+    if args.out is None:
+        raise CliError("demo: give --out FILE.gif")
+    if not 0 < args.seconds <= 600:
+        raise CliError(f"--seconds: must be in (0, 600], got {args.seconds}")
+    from game.render.demo import render_demo
+
+    roster = load_roster()
+    fighters = _fighter_pair(args.fighters, roster)
+    size = _size(args.size, "--size")
+
+    def progress(done: int, total: int) -> None:
+        if done == 1 or done % 60 < 3 or done == total:
+            percent = done * 100 // total
+            print(f"\rdemo: {percent:3d}% ({done}/{total} ticks)", end="", file=sys.stderr)
+
+    def work() -> int:
+        try:
+            return render_demo(
+                roster,
+                fighters,
+                seconds=args.seconds,
+                out=args.out,
+                size=size,
+                seed=args.seed,
+                progress=progress,
+            )
+        except OSError as exc:
+            raise CliError(f"{args.out}: cannot write: {exc.strerror}") from None
+
+    frames = _gl(work)
+    print(f"\ndemo: wrote {args.out} ({frames} frames)", file=sys.stderr)
     return 0

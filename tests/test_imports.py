@@ -39,9 +39,12 @@ def test_importing_the_sim_loads_no_gl_or_windowing_module() -> None:
         "game.sim.trace; print(json.dumps(sorted(set(sys.modules) - before)))"
     )
     out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True,
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
         cwd=SIM_DIR.parent.parent,
-    ).stdout  # fmt: skip
+    ).stdout
     loaded = {name.split(".")[0] for name in json.loads(out)}
     assert "game" in loaded
     # (`time` and `random` are loaded by the interpreter itself, so only the source check

@@ -20,8 +20,14 @@ def formula_1(s0: float, v0: float, k: float, omega: float, t: float) -> float:
     return math.exp(-k * t) * (s0 * math.cos(omega * t) + v0 / omega * math.sin(omega * t))
 
 
-def trace(roster: dict[str, FighterDef], fighter: str, move: str, axis: str, ticks: int,
-          rehit: int | None = None) -> tuple[dict[str, object], list[list[float]]]:  # fmt: skip
+def trace(
+    roster: dict[str, FighterDef],
+    fighter: str,
+    move: str,
+    axis: str,
+    ticks: int,
+    rehit: int | None = None,
+) -> tuple[dict[str, object], list[list[float]]]:
     result = shock_trace(roster, fighter, move, axis, ticks, rehit)
     params = result["params"]
     rows = result["scale"]
@@ -82,7 +88,7 @@ def test_rehit_continues_without_a_jump(roster: dict[str, FighterDef]) -> None:
     rehit = 7
     _, single = trace(roster, "kiko", "roundhouse_kick", "x", 60)
     params, double = trace(roster, "kiko", "roundhouse_kick", "x", 60, rehit)
-    assert double[:rehit + 1] == single[:rehit + 1]  # fmt: skip
+    assert double[: rehit + 1] == single[: rehit + 1]
     k, omega, dt = params["k"], params["omega"], params["dt"]
     for a in range(3):
         s0 = double[rehit][a] - 1.0

@@ -348,10 +348,22 @@ def _parse_attack(table: Table, name: str, command: Command | None, stance: str)
 
 def _parse_skeleton(table: Table) -> Skeleton:
     keys = (
-        "hip_height_m", "hip_width_m", "torso_length_m", "shoulder_width_m", "neck_m",
-        "head_radius_m", "upper_arm_m", "lower_arm_m", "thigh_m", "shin_m", "torso_radius_m",
-        "arm_radius_m", "fist_radius_m", "leg_radius_m", "foot_length_m",
-    )  # fmt: skip
+        "hip_height_m",
+        "hip_width_m",
+        "torso_length_m",
+        "shoulder_width_m",
+        "neck_m",
+        "head_radius_m",
+        "upper_arm_m",
+        "lower_arm_m",
+        "thigh_m",
+        "shin_m",
+        "torso_radius_m",
+        "arm_radius_m",
+        "fist_radius_m",
+        "leg_radius_m",
+        "foot_length_m",
+    )
     values = {key: table.number(key, minimum=0.0) for key in keys}
     table.finish()
     try:

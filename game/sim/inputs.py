@@ -46,10 +46,23 @@ NEUTRAL: TickInput = (0, 0)
 def parse_buttons(text: str) -> int:
     """'F+P' / 'forward+punch' / 'D+G' -> bitmask; used by tests and scripted scenes."""
     names = {
-        "U": UP, "UP": UP, "D": DOWN, "DOWN": DOWN, "B": BACK, "BACK": BACK,
-        "F": FORWARD, "FORWARD": FORWARD, "P": PUNCH, "PUNCH": PUNCH, "K": KICK,
-        "KICK": KICK, "G": GUARD, "GUARD": GUARD, "S": START, "START": START,
-    }  # fmt: skip
+        "U": UP,
+        "UP": UP,
+        "D": DOWN,
+        "DOWN": DOWN,
+        "B": BACK,
+        "BACK": BACK,
+        "F": FORWARD,
+        "FORWARD": FORWARD,
+        "P": PUNCH,
+        "PUNCH": PUNCH,
+        "K": KICK,
+        "KICK": KICK,
+        "G": GUARD,
+        "GUARD": GUARD,
+        "S": START,
+        "START": START,
+    }
     mask = 0
     for part in text.upper().replace(" ", "").split("+"):
         if not part:

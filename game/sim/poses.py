@@ -124,8 +124,11 @@ def _blend(a: PoseKey, b: PoseKey, t: float) -> tuple[JointAngles, Vec3]:
         if joint not in ra and joint not in rb:
             continue
         x, y = ra.get(joint, zero), rb.get(joint, zero)
-        angles[joint] = (x[0] + (y[0] - x[0]) * s, x[1] + (y[1] - x[1]) * s,
-                         x[2] + (y[2] - x[2]) * s)  # fmt: skip
+        angles[joint] = (
+            x[0] + (y[0] - x[0]) * s,
+            x[1] + (y[1] - x[1]) * s,
+            x[2] + (y[2] - x[2]) * s,
+        )
     ha, hb = a.hips, b.hips
     hips = (ha[0] + (hb[0] - ha[0]) * s, ha[1] + (hb[1] - ha[1]) * s, ha[2] + (hb[2] - ha[2]) * s)
     return angles, hips

@@ -191,12 +191,15 @@ def forward_kinematics(
     for name in JOINTS:
         offset = skeleton.offsets[name]
         if name == "hips":
-            offset = (offset[0] + hips_offset[0], offset[1] + hips_offset[1],
-                      offset[2] + hips_offset[2])  # fmt: skip
+            offset = (
+                offset[0] + hips_offset[0],
+                offset[1] + hips_offset[1],
+                offset[2] + hips_offset[2],
+            )
         angles = rotations.get(name)
-        local_rotation = IDENTITY if angles is None or angles == (0.0, 0.0, 0.0) else (
-            rotation_xyz(angles)
-        )  # fmt: skip
+        local_rotation = (
+            IDENTITY if angles is None or angles == (0.0, 0.0, 0.0) else (rotation_xyz(angles))
+        )
         if name == "root":
             world[name] = Transform3(local_rotation, offset)
             continue

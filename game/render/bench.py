@@ -1,0 +1,72 @@
+"""`bench --render`: milliseconds per full frame at 1280x720 offscreen, against a baseline.
+
+The full frame is the `shield` scene (two fighters mid-exchange, stage, mesh shield,
+overlay, impact effects). The baseline, in the same run and context, is a bare moderngl
+program drawing the same number of triangles with flat colour: what any renderer of this
+scene must pay for rasterising it.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Mapping
+
+import glm
+import moderngl
+
+from game.render.gl import Uniforms, load_program
+from game.render.offscreen import OffscreenTarget
+from game.render.presentation import camera_target
+from game.render.scenes import SCENES
+from game.sim.fighters import FighterDef
+
+SIZE = (1280, 720)
+WARMUP_FRAMES = 10
+
+
+def bench_render(roster: Mapping[str, FighterDef], *, frames: int = 120) -> dict[str, float]:
+    director = SCENES["shield"](roster)
+    state, presentation = director.state, director.presentation
+    target = OffscreenTarget(roster, SIZE)
+    ctx = target.ctx
+
+    def full() -> None:
+        target.fbo.use()
+        target.renderer.draw(state, SIZE, presentation)
+
+    rig = camera_target(state)
+    # The very same triangles, posed, in world space: same count, same screen coverage.
+    data = target.renderer.world_triangles(state)
+    program = load_program(ctx, "baseline")
+    vao = ctx.vertex_array(
+        program, [(ctx.buffer(data.tobytes()), "3f 3f", "in_position", "in_color")]
+    )
+    view = glm.lookAt(glm.vec3(*rig.eye), glm.vec3(*rig.target), glm.vec3(0.0, 1.0, 0.0))
+    proj = glm.perspective(glm.radians(38.0), SIZE[0] / SIZE[1], 0.1, 60.0)
+    Uniforms(program, "shaders/baseline.glsl")["u_view_proj"] = proj * view
+
+    def baseline() -> None:
+        target.fbo.use()
+        ctx.viewport = (0, 0, *SIZE)
+        ctx.clear(0.5, 0.6, 0.8, 1.0, depth=1.0)
+        ctx.enable(moderngl.DEPTH_TEST)
+        vao.render(moderngl.TRIANGLES)
+
+    return {
+        "frame_ms": round(_median_ms(ctx, full, frames), 3),
+        "baseline_ms": round(_median_ms(ctx, baseline, frames), 3),
+        "triangles": float(len(data) // 3),
+    }
+
+
+def _median_ms(ctx: moderngl.Context, draw: object, frames: int) -> float:
+    assert callable(draw)
+    times = []
+    for i in range(WARMUP_FRAMES + frames):
+        start = time.perf_counter()
+        draw()
+        ctx.finish()
+        if i >= WARMUP_FRAMES:
+            times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e3

@@ -1,0 +1,131 @@
+"""Fighter models: glTF 2.0 binary files loaded with trimesh onto the shared skeleton.
+
+A model must have one node per joint of `game.sim.skeleton.JOINTS`, each a child of the
+joint the convention names, at the rest offset the fighter's `[skeleton]` gives (within
+`REST_TOLERANCE_M`): the simulation hits what the renderer draws only if both agree.
+Meshes may hang on a joint node or on any node below it (eyes under the head); they are
+baked into that joint's axes, so each vertex belongs to exactly one joint.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import trimesh
+
+from game.render.gl import RenderError
+from game.sim.fighters import FighterDef
+from game.sim.skeleton import JOINT_INDEX, JOINTS, PARENT
+
+REST_TOLERANCE_M = 0.002
+FloatArray = npt.NDArray[np.float32]
+
+
+@dataclass(frozen=True)
+class FighterModel:
+    """Interleaved vertex data: position (joint-local), normal, colour (RGB), joint index."""
+
+    vertices: FloatArray  # (n, 10) float32
+    triangle_count: int
+    source: Path
+
+
+def load_model(fighter: FighterDef) -> FighterModel:
+    path = fighter.model_file
+    if not path.exists():
+        raise RenderError(f"{path}: model file not found (run scripts/build_fighters.py)")
+    logging.getLogger("trimesh").setLevel(logging.ERROR)
+    try:
+        scene = trimesh.load_scene(path, file_type="glb")
+    except Exception as exc:  # trimesh raises many kinds on a broken file
+        raise RenderError(f"{path}: not a readable glTF binary file ({_first_line(exc)})") from None
+    graph = scene.graph
+    nodes = set(graph.nodes)
+    parents = graph.transforms.parents
+    for joint in JOINTS:
+        if joint not in nodes:
+            raise RenderError(f"{path}: node '{joint}' missing (see the skeleton convention)")
+    for joint, parent in PARENT.items():
+        if parents.get(joint) != parent:
+            raise RenderError(
+                f"{path}: node '{joint}' must be a child of '{parent}', "
+                f"not of '{parents.get(joint)}'"
+            )
+    for joint in JOINTS[1:]:
+        local, _ = graph.get(frame_to=joint, frame_from=PARENT[joint])
+        offset = np.asarray(local)[:3, 3]
+        expected = np.asarray(fighter.skeleton.offsets[joint])
+        if np.abs(offset - expected).max() > REST_TOLERANCE_M:
+            raise RenderError(
+                f"{path}: node '{joint}': rest offset {offset.round(3).tolist()} disagrees "
+                f"with {fighter.source.name} [skeleton] {expected.round(3).tolist()}"
+            )
+
+    chunks: list[FloatArray] = []
+    triangles = 0
+    for node in graph.nodes_geometry:
+        transform, geometry_name = graph.get(node)
+        mesh = scene.geometry.get(geometry_name) if geometry_name else None
+        if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+            continue
+        owner = _owning_joint(node, parents)
+        if owner is None:
+            raise RenderError(f"{path}: mesh node '{node}' is not below any skeleton joint")
+        # The mesh in its joint's axes: joint^-1 * node (both from the scene's root).
+        joint_world, _ = graph.get(owner)
+        local = np.linalg.inv(np.asarray(joint_world)) @ np.asarray(transform)
+        chunks.append(_vertex_rows(mesh, local, JOINT_INDEX[owner]))
+        triangles += len(mesh.faces)
+    if not chunks:
+        raise RenderError(f"{path}: no meshes")
+    return FighterModel(np.concatenate(chunks).astype(np.float32), triangles, path)
+
+
+def _owning_joint(node: str, parents: dict[str, str]) -> str | None:
+    current: str | None = node
+    while current is not None:
+        if current in JOINT_INDEX:
+            return current
+        current = parents.get(current)
+    return None
+
+
+def _vertex_rows(mesh: trimesh.Trimesh, local: npt.NDArray[np.float64], joint: int) -> FloatArray:
+    faces = np.asarray(mesh.faces).reshape(-1)
+    positions = np.asarray(mesh.vertices, dtype=np.float64)
+    normals = np.asarray(mesh.vertex_normals, dtype=np.float64)
+    rotation = local[:3, :3]
+    positions = positions @ rotation.T + local[:3, 3]
+    normals = normals @ np.linalg.inv(rotation)
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-9)
+    colors = _colors(mesh)
+    rows = np.empty((len(faces), 10), dtype=np.float32)
+    rows[:, 0:3] = positions[faces]
+    rows[:, 3:6] = normals[faces]
+    rows[:, 6:9] = colors[faces]
+    rows[:, 9] = joint
+    return rows
+
+
+def _colors(mesh: trimesh.Trimesh) -> npt.NDArray[np.float64]:
+    visual = mesh.visual
+    count = len(mesh.vertices)
+    if isinstance(visual, trimesh.visual.ColorVisuals) and visual.kind == "vertex":
+        rgba = np.asarray(visual.vertex_colors, dtype=np.float64)
+        return rgba[:, :3] / 255.0
+    material = getattr(visual, "material", None)
+    base = getattr(material, "baseColorFactor", None)
+    if base is not None:
+        rgba = np.asarray(base, dtype=np.float64).reshape(-1)
+        scale = 255.0 if rgba.max() > 1.0 else 1.0
+        return np.tile(rgba[:3] / scale, (count, 1))
+    return np.full((count, 3), 0.8)
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__

@@ -1,0 +1,71 @@
+"""Drawing frames without a window: an EGL context, a framebuffer, PNG and GIF files."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import moderngl
+from PIL import Image
+
+from game.render.gl import create_offscreen_context
+from game.render.presentation import Presentation
+from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
+from game.sim.fighters import FighterDef
+from game.sim.state import GameState
+
+
+class OffscreenTarget:
+    """A renderer drawing into an offscreen colour + depth framebuffer of a fixed size."""
+
+    def __init__(
+        self,
+        roster: Mapping[str, FighterDef],
+        size: tuple[int, int],
+        ctx: moderngl.Context | None = None,
+    ) -> None:
+        self.ctx = ctx or create_offscreen_context()
+        self.size = size
+        self.renderer = Renderer(self.ctx, roster)
+        self.fbo = self.ctx.framebuffer(
+            color_attachments=[self.ctx.renderbuffer(size, 4)],
+            depth_attachment=self.ctx.depth_renderbuffer(size),
+        )
+
+    def frame(
+        self,
+        state: GameState,
+        presentation: Presentation | None = None,
+        options: DrawOptions = DEFAULT_OPTIONS,
+    ) -> Image.Image:
+        self.fbo.use()
+        self.renderer.draw(state, self.size, presentation, options)
+        data = self.fbo.read(components=3, alignment=1)
+        image = Image.frombytes("RGB", self.size, data)
+        return image.transpose(Image.Transpose.FLIP_TOP_BOTTOM)
+
+    def release(self) -> None:
+        self.fbo.release()
+
+
+def save_png(image: Image.Image, path: Path) -> None:
+    """Write via a temporary file, so a failed write leaves no half image."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    image.save(tmp, format="PNG")
+    tmp.replace(path)
+
+
+def save_gif(frames: list[Image.Image], path: Path, frame_ms: int) -> None:
+    """An animated GIF (looping), written via a temporary file."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    first, rest = frames[0], frames[1:]
+    first.save(
+        tmp,
+        format="GIF",
+        save_all=True,
+        append_images=rest,
+        duration=frame_ms,
+        loop=0,
+        optimize=False,
+    )
+    tmp.replace(path)

@@ -1,0 +1,143 @@
+"""Named scenes for `render --scene NAME`: real fights driven by scripted inputs.
+
+Each scene runs the simulation from a new match through its intro with fixed inputs and
+stops on the frame worth showing (for the shock scenes, the struck head's peak squash).
+Scenes are deterministic, which is what lets their pictures be golden test images.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from game.render.presentation import Presentation
+from game.sim import inputs
+from game.sim.components import Health, Shock, Transform
+from game.sim.constants import ROUND_INTRO_TICKS
+from game.sim.events import Block, Event, Hit
+from game.sim.fighters import FighterDef
+from game.sim.geometry import floor_distance
+from game.sim.inputs import TickInput
+from game.sim.shock import dominant_axis
+from game.sim.state import GameState, new_game
+from game.sim.step import step
+
+ATTACKER, DEFENDER = "kiko", "bonbon"
+CLOSE_M = 0.64
+
+
+@dataclass
+class Director:
+    """Steps a match and its presentation together."""
+
+    state: GameState
+    presentation: Presentation
+
+    def tick(self, tick_input: TickInput) -> list[Event]:
+        self.presentation.before_step(self.state)
+        events = step(self.state, tick_input)
+        self.presentation.after_step(self.state, events)
+        return events
+
+    def hold(self, tick_input: TickInput, ticks: int) -> list[Event]:
+        events: list[Event] = []
+        for _ in range(ticks):
+            events.extend(self.tick(tick_input))
+        return events
+
+    def distance(self) -> float:
+        a, b = (self.state.world.component(e, Transform) for e in self.state.fighters)
+        return floor_distance(a.x, a.z, b.x, b.z)
+
+    def close_in(self, p2: int = 0) -> None:
+        """Player 1 walks in until in reach; player 2 holds `p2`."""
+        for _ in range(240):
+            if self.distance() <= CLOSE_M:
+                break
+            self.tick((inputs.FORWARD, p2))
+        self.hold((0, p2), 12)
+
+
+def _start(roster: Mapping[str, FighterDef]) -> Director:
+    state = new_game(roster, (ATTACKER, DEFENDER), seed=7)
+    director = Director(state, Presentation())
+    director.hold((0, 0), ROUND_INTRO_TICKS)
+    return director
+
+
+def idle(roster: Mapping[str, FighterDef]) -> Director:
+    director = _start(roster)
+    director.hold((0, 0), 70)
+    return director
+
+
+def _peak_shock(command: int) -> Callable[[Mapping[str, FighterDef]], Director]:
+    """The blow lands; stop on the first peak of the struck head's squash or swell."""
+
+    def build(roster: Mapping[str, FighterDef]) -> Director:
+        director = _start(roster)
+        director.close_in()
+        events = director.tick((command, 0))
+        for _ in range(40):
+            if any(isinstance(e, Hit) for e in events):
+                break
+            events = director.tick((0, 0))
+        hits = [e for e in events if isinstance(e, Hit)]
+        if not hits:
+            raise RuntimeError(f"scene blow {command} did not land")
+        axis = dominant_axis(hits[0].head_direction)
+        shock = director.state.world.component(director.state.fighters[1], Shock)
+        last = abs(shock.s[axis])
+        for _ in range(30):
+            # Look one tick ahead on a copy of the oscillator: stop before it turns back.
+            law = director.state.fighter_def(director.state.fighters[1]).law
+            ahead, _ = law.advance(shock.s, shock.u)
+            if abs(ahead[axis]) < last:
+                break
+            director.tick((0, 0))
+            shock = director.state.world.component(director.state.fighters[1], Shock)
+            last = abs(shock.s[axis])
+        return director
+
+    return build
+
+
+def shield(roster: Mapping[str, FighterDef]) -> Director:
+    director = _start(roster)
+    director.close_in(p2=inputs.GUARD)
+    director.tick((inputs.KICK, inputs.GUARD))
+    for _ in range(30):
+        events = director.tick((0, inputs.GUARD))
+        if any(isinstance(e, Block) for e in events):
+            break
+    director.hold((0, inputs.GUARD), 3)
+    return director
+
+
+def ko(roster: Mapping[str, FighterDef]) -> Director:
+    director = _start(roster)
+    state = director.state
+    defender = state.fighters[1]
+    # Both step in between blows, so the fight stays mid-ring and ends by K.O.
+    for _ in range(3000):
+        if state.match.phase != "fight":
+            break
+        if director.distance() > CLOSE_M:
+            director.tick((inputs.FORWARD, inputs.FORWARD))
+            continue
+        hp = state.world.component(defender, Health).hp
+        blow = inputs.PUNCH | inputs.KICK if hp <= 18 else inputs.FORWARD | inputs.PUNCH
+        director.tick((blow, 0))
+        director.hold((0, 0), 24)
+    director.hold((0, 0), 40)
+    return director
+
+
+SCENES: dict[str, Callable[[Mapping[str, FighterDef]], Director]] = {
+    "idle": idle,
+    "shock-top": _peak_shock(inputs.BACK | inputs.KICK),  # the axe kick, from the top
+    "shock-side": _peak_shock(inputs.BACK | inputs.PUNCH),  # the hook, from the side
+    "shock-front": _peak_shock(inputs.FORWARD | inputs.PUNCH),  # the straight, from the front
+    "shield": shield,
+    "ko": ko,
+}
