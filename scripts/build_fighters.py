@@ -73,7 +73,7 @@ def sphere(
 
 def limb(length: float, radius: float, color: Color) -> trimesh.Trimesh:
     """A capsule from the joint (origin) straight down to (0, -length, 0)."""
-    mesh = trimesh.creation.capsule(height=length, radius=radius, count=[16, 12])
+    mesh = trimesh.creation.capsule(height=length, radius=radius, count=[12, 8])
     # trimesh's capsule is centred on the origin along Z; turn it to hang along -Y.
     mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
     mesh.apply_translation((0.0, -length / 2.0, 0.0))
@@ -106,7 +106,7 @@ def head_parts(s: Skeleton, look: Look) -> dict[str, trimesh.Trimesh]:
         eye_z = 0.9 * r
         if look.head_style == "round":
             parts["hair"] = sphere(
-                r * 1.03, (0.0, 0.18 * r, -0.1 * r), look.hair, scale=(1.0, 0.8, 0.95), detail=3
+                r * 1.03, (0.0, 0.18 * r, -0.1 * r), look.hair, scale=(1.0, 0.8, 0.95), detail=2
             )
             parts["ear_l"] = sphere(0.32 * r, (0.72 * r, 0.72 * r, -0.05 * r), look.hair)
             parts["ear_r"] = sphere(0.32 * r, (-0.72 * r, 0.72 * r, -0.05 * r), look.hair)
@@ -115,30 +115,32 @@ def head_parts(s: Skeleton, look: Look) -> dict[str, trimesh.Trimesh]:
                 (0.5 * r, -0.25 * r, 0.8 * r),
                 (255, 140, 140),
                 scale=(1.0, 0.6, 0.5),
-                detail=2,
+                detail=1,
             )
             parts["cheek_r"] = sphere(
                 0.13 * r,
                 (-0.5 * r, -0.25 * r, 0.8 * r),
                 (255, 140, 140),
                 scale=(1.0, 0.6, 0.5),
-                detail=2,
+                detail=1,
             )
         else:
             parts["hair"] = sphere(
-                r * 1.05, (0.0, 0.14 * r, -0.16 * r), look.hair, scale=(1.0, 0.9, 0.95), detail=3
+                r * 1.05, (0.0, 0.14 * r, -0.16 * r), look.hair, scale=(1.0, 0.9, 0.95), detail=2
             )
             parts["bun"] = sphere(0.36 * r, (0.0, 0.55 * r, -0.85 * r), look.hair)
             parts["headband"] = sphere(
                 r * 1.07, (0.0, 0.42 * r, 0.0), (220, 40, 48), scale=(1.0, 0.16, 1.0)
             )
     for side, x in (("l", 0.36 * r), ("r", -0.36 * r)):
-        parts[f"eye_{side}"] = sphere(0.17 * r, (x, 0.0, eye_z), look.eyes, scale=(0.8, 1.15, 0.5))
+        parts[f"eye_{side}"] = sphere(
+            0.17 * r, (x, 0.0, eye_z), look.eyes, scale=(0.8, 1.15, 0.5), detail=1
+        )
         parts[f"eye_shine_{side}"] = sphere(
             0.06 * r, (x + 0.04 * r, 0.07 * r, eye_z + 0.07 * r), (255, 255, 255), detail=1
         )
     parts["mouth"] = sphere(
-        0.12 * r, (0.0, -0.42 * r, 0.88 * r), (150, 50, 60), scale=(1.0, 0.45, 0.5), detail=2
+        0.12 * r, (0.0, -0.42 * r, 0.88 * r), (150, 50, 60), scale=(1.0, 0.45, 0.5), detail=1
     )
     return parts
 

@@ -38,12 +38,15 @@ in float v_edge;
 
 out vec4 f_color;
 
-const float BAYER[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0,
-                                  3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
+// The 4x4 Bayer matrix [0 8 2 10; 12 4 14 6; 3 11 1 9; 15 7 13 5] from the pixel's bits.
+float bayer4(ivec2 p) {
+    int a = p.x ^ p.y;
+    int v = ((a & 1) << 3) | ((p.y & 1) << 2) | (a & 2) | ((p.y & 2) >> 1);
+    return (float(v) + 0.5) / 16.0;
+}
 
 void main() {
-    ivec2 p = ivec2(gl_FragCoord.xy) & 3;
-    float threshold = (BAYER[p.y * 4 + p.x] + 0.5) / 16.0;
+    float threshold = bayer4(ivec2(gl_FragCoord.xy) & 3);
     float rim = smoothstep(u_radius * 0.82, u_radius, v_edge);
     if (threshold > max(u_coverage, rim)) discard;
     vec3 n = normalize(v_normal);

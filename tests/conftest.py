@@ -1,6 +1,8 @@
-"""Shared fixtures: the shipped roster, loaded once per test session."""
+"""Shared fixtures: the shipped roster, and one offscreen GL context for the GL tests."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import pytest
 
@@ -10,3 +12,36 @@ from game.sim.fighters import FighterDef, load_roster
 @pytest.fixture(scope="session")
 def roster() -> dict[str, FighterDef]:
     return load_roster()
+
+
+@pytest.fixture(scope="session")
+def gl_context() -> Any:
+    """One offscreen EGL context for every GL test; skip them all where there is none."""
+    from game.render.gl import RenderError, create_offscreen_context
+
+    try:
+        ctx = create_offscreen_context()
+    except RenderError as exc:
+        pytest.skip(f"no EGL/OpenGL here: {exc}")
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture(scope="session")
+def target(gl_context: Any, roster: dict[str, FighterDef]) -> Any:
+    """A 640x360 offscreen renderer (the goldens' size) on the shared context."""
+    from game.render.offscreen import OffscreenTarget
+    from tests.images import GOLDEN_SIZE
+
+    target = OffscreenTarget(roster, GOLDEN_SIZE, ctx=gl_context)
+    yield target
+    target.release()
+
+
+@pytest.fixture(autouse=True)
+def _no_gl_errors(request: pytest.FixtureRequest) -> Any:
+    """A GL test must leave no GL error behind (moderngl's conftest does the same)."""
+    yield
+    if "gl_context" in request.fixturenames:
+        ctx = request.getfixturevalue("gl_context")
+        assert ctx.error == "GL_NO_ERROR"

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import statistics
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
-import glm
 import moderngl
+from pyglm import glm
 
 from game.render.gl import Uniforms, load_program
 from game.render.offscreen import OffscreenTarget
@@ -25,7 +25,7 @@ SIZE = (1280, 720)
 WARMUP_FRAMES = 10
 
 
-def bench_render(roster: Mapping[str, FighterDef], *, frames: int = 120) -> dict[str, float]:
+def bench_render(roster: Mapping[str, FighterDef], *, frames: int = 200) -> dict[str, float]:
     director = SCENES["shield"](roster)
     state, presentation = director.state, director.presentation
     target = OffscreenTarget(roster, SIZE)
@@ -53,20 +53,24 @@ def bench_render(roster: Mapping[str, FighterDef], *, frames: int = 120) -> dict
         ctx.enable(moderngl.DEPTH_TEST)
         vao.render(moderngl.TRIANGLES)
 
+    full_ms, baseline_ms = _interleaved_medians(ctx, full, baseline, frames)
     return {
-        "frame_ms": round(_median_ms(ctx, full, frames), 3),
-        "baseline_ms": round(_median_ms(ctx, baseline, frames), 3),
+        "frame_ms": round(full_ms, 3),
+        "baseline_ms": round(baseline_ms, 3),
         "triangles": float(len(data) // 3),
     }
 
 
-def _median_ms(ctx: moderngl.Context, draw: object, frames: int) -> float:
-    assert callable(draw)
-    times = []
+def _interleaved_medians(
+    ctx: moderngl.Context, a: Callable[[], None], b: Callable[[], None], frames: int
+) -> tuple[float, float]:
+    """Median ms of each, measured in alternation so drift in the machine hits both alike."""
+    times: tuple[list[float], list[float]] = ([], [])
     for i in range(WARMUP_FRAMES + frames):
-        start = time.perf_counter()
-        draw()
-        ctx.finish()
-        if i >= WARMUP_FRAMES:
-            times.append(time.perf_counter() - start)
-    return statistics.median(times) * 1e3
+        for which, draw in enumerate((a, b)):
+            start = time.perf_counter()
+            draw()
+            ctx.finish()
+            if i >= WARMUP_FRAMES:
+                times[which].append(time.perf_counter() - start)
+    return statistics.median(times[0]) * 1e3, statistics.median(times[1]) * 1e3

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
-import glm
 import moderngl
 import numpy as np
+from pyglm import glm
 
 from game.paths import SHADERS_DIR
 

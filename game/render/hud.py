@@ -56,7 +56,7 @@ def draw_hud(batch: OverlayBatch, state: GameState, width: int, height: int) -> 
         batch.text(
             message,
             width / 2.0,
-            height * 0.36,
+            height * 0.2,
             size,
             color,
             align="center",

@@ -16,11 +16,13 @@ from game.sim.fighters import ShieldShape, Volume
 FloatArray = npt.NDArray[np.float32]
 Vec3 = tuple[float, float, float]
 
-RING_TOP = (0.86, 0.78, 0.62)
+RING_TOP = (0.88, 0.8, 0.64)
+RING_TOP_DARK = (0.8, 0.72, 0.56)
 RING_SIDE = (0.55, 0.2, 0.22)
 RING_TRIM = (0.95, 0.82, 0.3)
-FLOOR = (0.36, 0.5, 0.34)
-FLOOR_EXTENT_M = 30.0
+FLOOR = (0.36, 0.52, 0.34)
+FLOOR_DARK = (0.32, 0.46, 0.3)
+FLOOR_EXTENT_M = 24.0
 
 
 def _quad(
@@ -31,31 +33,54 @@ def _quad(
 
 
 def stage_mesh(half: float) -> FloatArray:
-    """The ring platform (top, trim, four sides) and the wide floor around it."""
+    """The ring platform (tiled top, trim, four sides) and the wide tiled floor around it.
+
+    Tiles are geometry with per-vertex colours, not a pattern computed per pixel: on a
+    software rasteriser the floor covers most of the screen, and flat shading keeps it as
+    cheap as the benchmark's baseline.
+    """
     rows: list[list[float]] = []
+    up = (0.0, 1.0, 0.0)
+    tiles = 8
+    size = 2.0 * half / tiles
+    # Checkered tiles (no grout quad beneath: each ring pixel is drawn once), then the
+    # trim band along the edge on top.
+    for i in range(tiles):
+        for k in range(tiles):
+            x0, z0 = -half + i * size, -half + k * size
+            x1, z1 = x0 + size, z0 + size
+            color = RING_TOP if (i + k) % 2 else RING_TOP_DARK
+            _quad(rows, (x0, 0.0, z0), (x0, 0.0, z1), (x1, 0.0, z1), (x1, 0.0, z0), up, color)
+    band = 0.1
+    for a, b, c, d in (
+        ((-half, -half), (-half, half), (-half + band, half), (-half + band, -half)),
+        ((half - band, -half), (half - band, half), (half, half), (half, -half)),
+        ((-half, -half), (-half, -half + band), (half, -half + band), (half, -half)),
+        ((-half, half - band), (-half, half), (half, half), (half, half - band)),
+    ):
+        _quad(
+            rows,
+            (a[0], 0.002, a[1]),
+            (b[0], 0.002, b[1]),
+            (c[0], 0.002, c[1]),
+            (d[0], 0.002, d[1]),
+            up,
+            RING_TRIM,
+        )
     h = OUTSIDE_FLOOR_M
-    _quad(
-        rows,
-        (-half, 0, -half),
-        (-half, 0, half),
-        (half, 0, half),
-        (half, 0, -half),
-        (0, 1, 0),
-        RING_TOP,
-    )
     trim = 0.07
     for sign in (-1.0, 1.0):
         x = sign * half
-        # Sides facing +-x and +-z, with a bright trim band along the top edge.
         _quad(
             rows, (x, 0, -half), (x, 0, half), (x, h, half), (x, h, -half), (sign, 0, 0), RING_SIDE
         )
+        xt = x + sign * 0.002
         _quad(
             rows,
-            (x + sign * 0.001, 0, -half),
-            (x + sign * 0.001, 0, half),
-            (x + sign * 0.001, -trim, half),
-            (x + sign * 0.001, -trim, -half),
+            (xt, 0, -half),
+            (xt, 0, half),
+            (xt, -trim, half),
+            (xt, -trim, -half),
             (sign, 0, 0),
             RING_TRIM,
         )
@@ -63,18 +88,42 @@ def stage_mesh(half: float) -> FloatArray:
         _quad(
             rows, (-half, 0, z), (half, 0, z), (half, h, z), (-half, h, z), (0, 0, sign), RING_SIDE
         )
+        zt = z + sign * 0.002
         _quad(
             rows,
-            (-half, 0, z + sign * 0.001),
-            (half, 0, z + sign * 0.001),
-            (half, -trim, z + sign * 0.001),
-            (-half, -trim, z + sign * 0.001),
+            (-half, 0, zt),
+            (half, 0, zt),
+            (half, -trim, zt),
+            (-half, -trim, zt),
             (0, 0, sign),
             RING_TRIM,
         )
-    e = FLOOR_EXTENT_M
-    _quad(rows, (-e, h, -e), (-e, h, e), (e, h, e), (e, h, -e), (0, 1, 0), FLOOR)
+    cells = 16
+    cell = 2.0 * FLOOR_EXTENT_M / cells
+    for i in range(cells):
+        for k in range(cells):
+            x0, z0 = -FLOOR_EXTENT_M + i * cell, -FLOOR_EXTENT_M + k * cell
+            color = FLOOR if (i + k) % 2 else FLOOR_DARK
+            _quad(
+                rows,
+                (x0, h, z0),
+                (x0, h, z0 + cell),
+                (x0 + cell, h, z0 + cell),
+                (x0 + cell, h, z0),
+                up,
+                color,
+            )
     return np.asarray(rows, dtype=np.float32)
+
+
+def shadow_quads(spots: list[tuple[float, float, float, float]]) -> FloatArray:
+    """Blob shadows lying on the ring: (x, z, radius, strength) -> rows of xyz, uv, alpha."""
+    rows: list[list[float]] = []
+    for x, z, r, strength in spots:
+        corners = ((-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1))
+        for u, v in corners:
+            rows.append([x + u * r, 0.003, z + v * r, u, v, strength])
+    return np.asarray(rows, dtype=np.float32).reshape(-1, 6)
 
 
 def shield_mesh(shape: ShieldShape, rings: int = 10, segments: int = 40) -> FloatArray:

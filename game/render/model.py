@@ -27,11 +27,15 @@ FloatArray = npt.NDArray[np.float32]
 
 @dataclass(frozen=True)
 class FighterModel:
-    """Interleaved vertex data: position (joint-local), normal, colour (RGB), joint index."""
+    """Indexed mesh: rows of position (joint-local), normal, colour (RGB), joint index."""
 
     vertices: FloatArray  # (n, 10) float32
-    triangle_count: int
+    indices: npt.NDArray[np.uint32]  # (3 * triangles,)
     source: Path
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.indices) // 3
 
 
 def load_model(fighter: FighterDef) -> FighterModel:
@@ -66,7 +70,8 @@ def load_model(fighter: FighterDef) -> FighterModel:
             )
 
     chunks: list[FloatArray] = []
-    triangles = 0
+    index_chunks: list[npt.NDArray[np.uint32]] = []
+    base = 0
     for node in graph.nodes_geometry:
         transform, geometry_name = graph.get(node)
         mesh = scene.geometry.get(geometry_name) if geometry_name else None
@@ -78,11 +83,15 @@ def load_model(fighter: FighterDef) -> FighterModel:
         # The mesh in its joint's axes: joint^-1 * node (both from the scene's root).
         joint_world, _ = graph.get(owner)
         local = np.linalg.inv(np.asarray(joint_world)) @ np.asarray(transform)
-        chunks.append(_vertex_rows(mesh, local, JOINT_INDEX[owner]))
-        triangles += len(mesh.faces)
+        rows = _vertex_rows(mesh, local, JOINT_INDEX[owner])
+        chunks.append(rows)
+        index_chunks.append(np.asarray(mesh.faces, dtype=np.uint32).reshape(-1) + base)
+        base += len(rows)
     if not chunks:
         raise RenderError(f"{path}: no meshes")
-    return FighterModel(np.concatenate(chunks).astype(np.float32), triangles, path)
+    return FighterModel(
+        np.concatenate(chunks).astype(np.float32), np.concatenate(index_chunks), path
+    )
 
 
 def _owning_joint(node: str, parents: dict[str, str]) -> str | None:
@@ -95,7 +104,6 @@ def _owning_joint(node: str, parents: dict[str, str]) -> str | None:
 
 
 def _vertex_rows(mesh: trimesh.Trimesh, local: npt.NDArray[np.float64], joint: int) -> FloatArray:
-    faces = np.asarray(mesh.faces).reshape(-1)
     positions = np.asarray(mesh.vertices, dtype=np.float64)
     normals = np.asarray(mesh.vertex_normals, dtype=np.float64)
     rotation = local[:3, :3]
@@ -103,10 +111,10 @@ def _vertex_rows(mesh: trimesh.Trimesh, local: npt.NDArray[np.float64], joint: i
     normals = normals @ np.linalg.inv(rotation)
     normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-9)
     colors = _colors(mesh)
-    rows = np.empty((len(faces), 10), dtype=np.float32)
-    rows[:, 0:3] = positions[faces]
-    rows[:, 3:6] = normals[faces]
-    rows[:, 6:9] = colors[faces]
+    rows = np.empty((len(positions), 10), dtype=np.float32)
+    rows[:, 0:3] = positions
+    rows[:, 3:6] = normals
+    rows[:, 6:9] = colors
     rows[:, 9] = joint
     return rows
 

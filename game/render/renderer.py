@@ -8,14 +8,15 @@ centre (patent step 203); a blocked blow's head shake is a small turn of the sam
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import cast
 
-import glm
 import moderngl
 import numpy as np
+from pyglm import glm
 
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
@@ -73,7 +74,14 @@ class Renderer:
         self._models: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
         self._shields: dict[tuple[str, str], tuple[moderngl.VertexArray, int]] = {}
         self._stage: tuple[moderngl.VertexArray, float] | None = None
-        sky = ctx.buffer(np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype="f4"))
+        # Horizontal bands, so the gradient's bend is carried by the vertices.
+        bands = np.linspace(-1.0, 1.0, 25)
+        strip = [
+            (x, y)
+            for y0, y1 in itertools.pairwise(bands)
+            for x, y in ((-1, y0), (1, y0), (1, y1), (-1, y0), (1, y1), (-1, y1))
+        ]
+        sky = ctx.buffer(np.asarray(strip, dtype="f4").tobytes())
         self.sky_vao = ctx.vertex_array(self.sky_program, [(sky, "2f", "in_position")])
         corners = np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], dtype="f4")
         self.corner_buffer = ctx.buffer(corners)
@@ -93,6 +101,13 @@ class Renderer:
                 ),
             ],
         )
+        self.shadow_program = load_program(ctx, "shadow")
+        self.shadow_uniforms = Uniforms(self.shadow_program, "shaders/shadow.glsl")
+        self.shadow_buffer = ctx.buffer(reserve=4 * 6 * 6 * 2, dynamic=True)
+        self.shadow_vao = ctx.vertex_array(
+            self.shadow_program,
+            [(self.shadow_buffer, "3f 2f 1f", "in_position", "in_uv", "in_strength")],
+        )
         self.debug_buffer = ctx.buffer(reserve=4 * 6 * 20000, dynamic=True)
         self.debug_vao = ctx.vertex_array(
             self.debug_program, [(self.debug_buffer, "3f 3f", "in_position", "in_color")]
@@ -105,9 +120,12 @@ class Renderer:
         if cached is None:
             model = load_model(fighter)
             vbo = self.ctx.buffer(model.vertices.tobytes())
+            ibo = self.ctx.buffer(model.indices.tobytes())
             vao = self.ctx.vertex_array(
                 self.fighter_program,
                 [(vbo, "3f 3f 3f 1f", "in_position", "in_normal", "in_color", "in_joint")],
+                index_buffer=ibo,
+                index_element_size=4,
             )
             cached = (vao, model)
             self._models[fighter.id] = cached
@@ -121,7 +139,7 @@ class Renderer:
             _, model = self.model(state.fighter_def(entity))
             joints, scales = self.joint_matrices(state, entity, 1.0, DEFAULT_OPTIONS)
             place = np.array(self._place(state, entity, None, 1.0).to_list(), dtype="f4")
-            rows = model.vertices
+            rows = model.vertices[model.indices]
             index = rows[:, 9].astype(int)
             local = rows[:, 0:3] * scales[index]
             # Stored column-major: joints[i] is the transpose of the joint matrix.
@@ -180,18 +198,17 @@ class Renderer:
         view_proj = _mul(proj, view)
         fog = (6.0, 26.0)
 
-        ctx.disable(moderngl.DEPTH_TEST)
-        self.sky_uniforms["u_top"] = SKY_TOP
-        self.sky_uniforms["u_horizon"] = FOG_COLOR
-        self.sky_uniforms["u_horizon_y"] = _horizon_y(view_proj, rig)
-        self.sky_vao.render(moderngl.TRIANGLES)
-
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
-        self._draw_stage(state, view_proj, eye, fog, presentation, alpha)
+        # Nearest first: the fighters, then the stage and sky only where they still show.
         placed = [self._place(state, e, presentation, alpha) for e in state.fighters]
         for entity, model_matrix in zip(state.fighters, placed, strict=True):
             self._draw_fighter(state, entity, model_matrix, view_proj, eye, fog, alpha, options)
+        self._draw_stage(state, view_proj, eye, fog, presentation, alpha)
+        self.sky_uniforms["u_top"] = SKY_TOP
+        self.sky_uniforms["u_horizon"] = FOG_COLOR
+        self.sky_uniforms["u_horizon_y"] = _horizon_y(view_proj, rig) * 2.0 - 1.0
+        self.sky_vao.render(moderngl.TRIANGLES)
         if options.shields:
             for entity, model_matrix in zip(state.fighters, placed, strict=True):
                 self._draw_shield(state, entity, model_matrix, view, proj)
@@ -225,23 +242,29 @@ class Renderer:
         presentation: Presentation | None,
         alpha: float,
     ) -> None:
-        vao, half = self._stage_vao(state)
+        vao, _ = self._stage_vao(state)
         u = self.stage_uniforms
         u["u_view_proj"] = view_proj
         u["u_eye"] = tuple(eye)
         u["u_light_dir"] = tuple(LIGHT_DIR)
-        u["u_ring_half"] = half
-        shadows: list[float] = []
-        for entity in state.fighters:
-            t = state.world.component(entity, Transform)
-            lift = max(0.0, t.y)
-            radius = 0.42 * (1.0 + lift * 0.8)
-            strength = 0.55 / (1.0 + lift * 2.5) if t.y > -0.05 else 0.0
-            shadows.extend((t.x, t.z, radius, strength))
-        u["u_shadows"] = np.asarray(shadows, dtype="f4").tobytes()
         u["u_fog_start"], u["u_fog_end"] = fog
         u["u_fog_color"] = FOG_COLOR
         vao.render(moderngl.TRIANGLES)
+        spots = []
+        for entity in state.fighters:
+            t = state.world.component(entity, Transform)
+            if t.y < -0.05:
+                continue  # fallen off the ring: no ring under it to shade
+            lift = max(0.0, t.y)
+            spots.append((t.x, t.z, 0.42 * (1.0 + lift * 0.8), 0.55 / (1.0 + lift * 2.5)))
+        if spots:
+            data = meshes.shadow_quads(spots)
+            self.shadow_buffer.write(data.tobytes())
+            self.shadow_uniforms["u_view_proj"] = view_proj
+            self.ctx.enable(moderngl.BLEND)
+            self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+            self.shadow_vao.render(moderngl.TRIANGLES, vertices=len(data))
+            self.ctx.disable(moderngl.BLEND)
 
     def _draw_fighter(
         self,

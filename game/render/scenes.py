@@ -128,7 +128,7 @@ def ko(roster: Mapping[str, FighterDef]) -> Director:
         hp = state.world.component(defender, Health).hp
         blow = inputs.PUNCH | inputs.KICK if hp <= 18 else inputs.FORWARD | inputs.PUNCH
         director.tick((blow, 0))
-        director.hold((0, 0), 24)
+        director.hold((0, inputs.FORWARD), 24)
     director.hold((0, 0), 40)
     return director
 

@@ -1,0 +1,84 @@
+"""Golden screenshots of the named scenes, and proof that the tolerance can catch a change.
+
+Tolerance (tests/images.py): a pixel differs when a channel is off by more than 16/255;
+at most 0.2% of the pixels may differ. On failure the actual image and a diff image are
+written to tests/output/. Regenerate with `.venv/bin/python scripts/update_goldens.py`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+from PIL import Image
+
+from game.render.renderer import DrawOptions
+from game.render.scenes import SCENES
+from game.sim.fighters import FighterDef
+from tests.images import GOLDEN_DIR, SHARE_TOLERANCE, differing_share, matches, write_failure
+
+
+def render(
+    target: Any, roster: dict[str, FighterDef], scene: str, options: DrawOptions | None = None
+) -> Image.Image:
+    director = SCENES[scene](roster)
+    image: Image.Image = target.frame(
+        director.state, director.presentation, options or DrawOptions()
+    )
+    return image
+
+
+@pytest.mark.parametrize("scene", list(SCENES))
+def test_scene_matches_its_golden(target: Any, roster: dict[str, FighterDef], scene: str) -> None:
+    golden = Image.open(GOLDEN_DIR / f"{scene}.png")
+    actual = render(target, roster, scene)
+    if not matches(actual, golden):
+        diff = write_failure(scene, actual, golden)
+        share, _ = differing_share(actual, golden)
+        pytest.fail(
+            f"{scene}: {share:.2%} of pixels differ (allowed {SHARE_TOLERANCE:.2%}); see {diff}"
+        )
+
+
+def test_rendering_is_deterministic(target: Any, roster: dict[str, FighterDef]) -> None:
+    a = render(target, roster, "shock-front")
+    b = render(target, roster, "shock-front")
+    assert a.tobytes() == b.tobytes()
+
+
+def test_tolerance_catches_a_head_that_does_not_squash(
+    target: Any, roster: dict[str, FighterDef]
+) -> None:
+    golden = Image.open(GOLDEN_DIR / "shock-top.png")
+    flat = render(target, roster, "shock-top", DrawOptions(shock_scale=False))
+    share, _ = differing_share(flat, golden)
+    assert share > SHARE_TOLERANCE * 5, share
+
+
+def test_tolerance_catches_a_missing_shield(target: Any, roster: dict[str, FighterDef]) -> None:
+    golden = Image.open(GOLDEN_DIR / "shield.png")
+    bare = render(target, roster, "shield", DrawOptions(shields=False))
+    share, _ = differing_share(bare, golden)
+    assert share > SHARE_TOLERANCE * 5, share
+
+
+def test_shield_is_screen_door_dithered_not_blended(
+    target: Any, roster: dict[str, FighterDef]
+) -> None:
+    """Where the shield covers the defender, about half the pixels are the defender's own."""
+    import numpy as np
+
+    with_shield = np.asarray(render(target, roster, "shield"), dtype=np.int16)
+    without = np.asarray(
+        render(target, roster, "shield", DrawOptions(shields=False)), dtype=np.int16
+    )
+    changed = np.abs(with_shield - without).max(axis=2) > 0
+    ys, xs = np.nonzero(changed)
+    assert len(xs) > 500  # the shield is there
+    # Inside the shield's bounding box, a 4x4 ordered pattern keeps some pixels untouched.
+    box = changed[ys.min() : ys.max() + 1, xs.min() : xs.max() + 1]
+    kept = 1.0 - box.mean()
+    assert 0.25 < kept < 0.85, kept
+    # And the touched pixels are shield-coloured, not a blend of shield and fighter.
+    touched = with_shield[changed]
+    assert (touched[:, 2] >= touched[:, 0]).mean() > 0.9  # blue-white, not the fighter's
