@@ -132,8 +132,8 @@ class Renderer:
         return cached
 
     def world_triangles(self, state: GameState) -> FloatArray:
-        """The frame's fighter and stage triangles, posed, in world space: rows of
-        position and colour (the render benchmark's baseline draws exactly these)."""
+        """The frame's 3D triangles (stage, posed fighters, raised shields) in world space:
+        rows of position and colour. The render benchmark's baseline draws exactly these."""
         parts = [meshes.stage_mesh(state.config.ring_half_size_m)[:, [0, 1, 2, 6, 7, 8]]]
         for entity in state.fighters:
             _, model = self.model(state.fighter_def(entity))
@@ -147,6 +147,16 @@ class Renderer:
             posed += joints[index][:, 3, :3]
             world = posed @ place[:3, :3] + place[3, :3]
             parts.append(np.concatenate([world, rows[:, 6:9]], axis=1))
+            shield = state.world.component(entity, Shield)
+            if shield.up:
+                shape = state.fighter_def(entity).shields["crouch" if shield.crouching else "stand"]
+                disc = meshes.shield_mesh(shape)[:, 0:3] + (
+                    0.0,
+                    shape.center_height_m,
+                    shape.forward_m,
+                )
+                world = disc @ place[:3, :3] + place[3, :3]
+                parts.append(np.concatenate([world, np.full_like(world, 0.6)], axis=1))
         return np.ascontiguousarray(np.concatenate(parts).astype("f4"))
 
     def _stage_vao(self, state: GameState) -> tuple[moderngl.VertexArray, float]:
