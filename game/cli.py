@@ -296,7 +296,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     def draw() -> None:
         target = OffscreenTarget(roster, size)
         options = DrawOptions(debug_volumes=args.debug_volumes)
-        image = target.frame(director.state, director.presentation, options)
+        try:
+            image = target.frame(director.state, director.presentation, options)
+        finally:
+            target.release()
         try:
             save_png(image, args.out)
         except OSError as exc:

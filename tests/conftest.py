@@ -39,9 +39,14 @@ def target(gl_context: Any, roster: dict[str, FighterDef]) -> Any:
 
 
 @pytest.fixture(autouse=True)
-def _no_gl_errors(request: pytest.FixtureRequest) -> Any:
-    """A GL test must leave no GL error behind (moderngl's conftest does the same)."""
-    yield
-    if "gl_context" in request.fixturenames:
-        ctx = request.getfixturevalue("gl_context")
+def _gl_test(request: pytest.FixtureRequest) -> Any:
+    """A GL test runs with the shared context current (commands under test may make and
+    release contexts of their own) and must leave no GL error behind, as moderngl's own
+    conftest checks."""
+    if "gl_context" not in request.fixturenames:
+        yield
+        return
+    ctx = request.getfixturevalue("gl_context")
+    with ctx:
+        yield
         assert ctx.error == "GL_NO_ERROR"

@@ -17,9 +17,10 @@ from pyglm import glm
 
 from game.render.gl import Uniforms, load_program
 from game.render.offscreen import OffscreenTarget
-from game.render.presentation import camera_target
+from game.render.presentation import Presentation, camera_target
 from game.render.scenes import SCENES
 from game.sim.fighters import FighterDef
+from game.sim.state import GameState
 
 SIZE = (1280, 720)
 WARMUP_FRAMES = 10
@@ -29,6 +30,16 @@ def bench_render(roster: Mapping[str, FighterDef], *, frames: int = 200) -> dict
     director = SCENES["shield"](roster)
     state, presentation = director.state, director.presentation
     target = OffscreenTarget(roster, SIZE)
+    try:
+        with target.ctx:
+            return _measure(target, state, presentation, frames)
+    finally:
+        target.release()
+
+
+def _measure(
+    target: OffscreenTarget, state: GameState, presentation: Presentation, frames: int
+) -> dict[str, float]:
     ctx = target.ctx
 
     def full() -> None:

@@ -34,12 +34,16 @@ def render_demo(
     ticks = max(1, round(seconds * TICK_HZ))
     every = TICK_HZ // GIF_FPS
     frames = []
-    for tick in range(ticks):
-        presentation.before_step(state)
-        events = step(state, (cpu(state, 0), cpu(state, 1)))
-        presentation.after_step(state, events)
-        if tick % every == 0:
-            frames.append(target.frame(state, presentation).quantize(colors=255))
-            progress(tick + 1, ticks)
+    try:
+        for tick in range(ticks):
+            presentation.before_step(state)
+            events = step(state, (cpu(state, 0), cpu(state, 1)))
+            presentation.after_step(state, events)
+            if tick % every == 0:
+                frames.append(target.frame(state, presentation).quantize(colors=255))
+            if tick % every == 0 or tick == ticks - 1:
+                progress(tick + 1, ticks)
+    finally:
+        target.release()
     save_gif(frames, out, 1000 // GIF_FPS)
     return len(frames)

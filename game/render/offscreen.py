@@ -16,7 +16,12 @@ from game.sim.state import GameState
 
 
 class OffscreenTarget:
-    """A renderer drawing into an offscreen colour + depth framebuffer of a fixed size."""
+    """A renderer drawing into an offscreen colour + depth framebuffer of a fixed size.
+
+    Every GL call it makes runs with its own context current and restores the caller's
+    afterwards, so several targets (a test's and a command's) can live in one process.
+    A context it created itself, it releases with `release()`.
+    """
 
     def __init__(
         self,
@@ -24,13 +29,15 @@ class OffscreenTarget:
         size: tuple[int, int],
         ctx: moderngl.Context | None = None,
     ) -> None:
+        self._owns_context = ctx is None
         self.ctx = ctx or create_offscreen_context()
         self.size = size
-        self.renderer = Renderer(self.ctx, roster)
-        self.fbo = self.ctx.framebuffer(
-            color_attachments=[self.ctx.renderbuffer(size, 4)],
-            depth_attachment=self.ctx.depth_renderbuffer(size),
-        )
+        with self.ctx:
+            self.renderer = Renderer(self.ctx, roster)
+            self.fbo = self.ctx.framebuffer(
+                color_attachments=[self.ctx.renderbuffer(size, 4)],
+                depth_attachment=self.ctx.depth_renderbuffer(size),
+            )
 
     def frame(
         self,
@@ -38,14 +45,18 @@ class OffscreenTarget:
         presentation: Presentation | None = None,
         options: DrawOptions = DEFAULT_OPTIONS,
     ) -> Image.Image:
-        self.fbo.use()
-        self.renderer.draw(state, self.size, presentation, options)
-        data = self.fbo.read(components=3, alignment=1)
+        with self.ctx:
+            self.fbo.use()
+            self.renderer.draw(state, self.size, presentation, options)
+            data = self.fbo.read(components=3, alignment=1)
         image = Image.frombytes("RGB", self.size, data)
         return image.transpose(Image.Transpose.FLIP_TOP_BOTTOM)
 
     def release(self) -> None:
-        self.fbo.release()
+        with self.ctx:
+            self.fbo.release()
+        if self._owns_context:
+            self.ctx.release()
 
 
 def save_png(image: Image.Image, path: Path) -> None:

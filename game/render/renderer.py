@@ -39,6 +39,7 @@ SHIELD_COVERAGE = 0.5
 SHIELD_PRIORITY_M = 0.6
 HEAD_SHAKE_DEG = 9.0
 MAX_JOINTS = 16
+POSE_CACHE_LIMIT = 20_000
 
 
 @dataclass(frozen=True)
@@ -72,6 +73,7 @@ class Renderer:
         self.debug_uniforms = Uniforms(self.debug_program, "shaders/debug.glsl")
         self.overlay = OverlayRenderer(ctx)
         self._models: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
+        self._pose_cache: dict[tuple[str, str, float], FloatArray] = {}
         self._shields: dict[tuple[str, str], tuple[moderngl.VertexArray, int]] = {}
         self._stage: tuple[moderngl.VertexArray, float] | None = None
         # Horizontal bands, so the gradient's bend is carried by the vertices.
@@ -310,12 +312,9 @@ class Renderer:
         action = state.world.component(entity, Action)
         frozen = state.world.component(entity, Freeze).hitstop_until >= state.tick
         frame = float(action.frame) - (0.0 if frozen else 1.0 - alpha)
-        joints = fighter.joints(_pose_name(action, fighter), max(0.0, frame))
-        matrices = np.tile(np.eye(4, dtype="f4"), (MAX_JOINTS, 1, 1))
+        matrices = self._posed(fighter, _pose_name(action, fighter), max(0.0, frame)).copy()
         scales = np.ones((MAX_JOINTS, 3), dtype="f4")
         head = JOINT_INDEX["head"]
-        for name in JOINTS:
-            matrices[JOINT_INDEX[name]] = _mat4(joints[name])
         shield = state.world.component(entity, Shield)
         if shield.shake_ticks:
             matrices[head] = matrices[head] @ _yaw(_shake_angle(fighter, shield.shake_ticks))
@@ -323,6 +322,20 @@ class Renderer:
             scales[head] = shock.scale(state.world.component(entity, Shock).s)
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
+
+    def _posed(self, fighter: FighterDef, pose: str, frame: float) -> FloatArray:
+        """Row-major joint matrices of a pose at a frame; whole frames are kept, since a
+        fight shows the same few hundred again and again."""
+        key = (fighter.id, pose, frame)
+        cached = self._pose_cache.get(key)
+        if cached is None:
+            joints = fighter.joints(pose, frame)
+            cached = np.tile(np.eye(4, dtype="f4"), (MAX_JOINTS, 1, 1))
+            for name in JOINTS:
+                cached[JOINT_INDEX[name]] = _mat4(joints[name])
+            if frame.is_integer() and len(self._pose_cache) < POSE_CACHE_LIMIT:
+                self._pose_cache[key] = cached
+        return cached
 
     def _draw_shield(
         self,
