@@ -73,7 +73,7 @@ def sphere(
 
 def limb(length: float, radius: float, color: Color) -> trimesh.Trimesh:
     """A capsule from the joint (origin) straight down to (0, -length, 0)."""
-    mesh = trimesh.creation.capsule(height=length, radius=radius, count=[12, 8])
+    mesh = trimesh.creation.capsule(height=length, radius=radius, count=[10, 6])
     # trimesh's capsule is centred on the origin along Z; turn it to hang along -Y.
     mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
     mesh.apply_translation((0.0, -length / 2.0, 0.0))

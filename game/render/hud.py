@@ -64,6 +64,25 @@ def draw_hud(batch: OverlayBatch, state: GameState, width: int, height: int) -> 
         )
 
 
+def hud_key(state: GameState, width: int, height: int) -> tuple[object, ...]:
+    """Everything `draw_hud` reads: equal keys, identical overlays."""
+    healths = tuple(
+        (h.hp, h.max_hp) for h in (state.world.component(e, Health) for e in state.fighters)
+    )
+    seconds = math.ceil(max(0, state.match.timer_ticks) / TICK_HZ)
+    names = tuple(state.fighter_def(e).name for e in state.fighters)
+    return (
+        width,
+        height,
+        names,
+        healths,
+        state.match.wins,
+        state.config.rounds_to_win,
+        seconds,
+        banner(state),
+    )
+
+
 def banner(state: GameState) -> tuple[str, Color]:
     """The big message of this moment, if any."""
     match = state.match

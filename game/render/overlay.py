@@ -8,6 +8,7 @@ frame; `OverlayBatch` collects quads and draws them in one call.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 
 import moderngl
@@ -174,22 +175,33 @@ class OverlayRenderer:
         self.vao = ctx.vertex_array(
             self.program, [(self.buffer, "2f 2f 4f", "in_position", "in_uv", "in_color")]
         )
+        self._key: Hashable = None
+        self._count = 0
 
     def batch(self) -> OverlayBatch:
         return OverlayBatch(self.atlas)
 
-    def draw(self, batch: OverlayBatch, width: int, height: int) -> None:
-        if not batch.rows:
+    def draw(
+        self, key: Hashable, build: Callable[[OverlayBatch], None], width: int, height: int
+    ) -> None:
+        """Draw the overlay `build` lays out; when `key` (all it depends on) is the same
+        as last frame's, the quads already in the buffer are drawn again as they are."""
+        if key != self._key:
+            batch = self.batch()
+            build(batch)
+            data = np.asarray(batch.rows, dtype=np.float32).reshape(-1, 8)
+            if data.nbytes > self.buffer.size:
+                self.buffer.orphan(data.nbytes)
+            if len(data):
+                self.buffer.write(data.tobytes())
+            self._key, self._count = key, len(data)
+        if not self._count:
             return
-        data = np.asarray(batch.rows, dtype=np.float32)
-        if data.nbytes > self.buffer.size:
-            self.buffer.orphan(data.nbytes)
-        self.buffer.write(data.tobytes())
         self.uniforms["u_screen"] = (float(width), float(height))
         self.atlas.texture.use(0)
         self.uniforms["u_atlas"] = 0
         self.ctx.disable(moderngl.DEPTH_TEST)
         self.ctx.enable(moderngl.BLEND)
         self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.vao.render(moderngl.TRIANGLES, vertices=len(batch.rows))
+        self.vao.render(moderngl.TRIANGLES, vertices=self._count)
         self.ctx.disable(moderngl.BLEND)

@@ -20,7 +20,7 @@ from pyglm import glm
 
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
-from game.render.hud import draw_hud
+from game.render.hud import draw_hud, hud_key
 from game.render.model import FighterModel, FloatArray, load_model
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import CameraRig, Presentation, camera_target
@@ -229,9 +229,12 @@ class Renderer:
         if options.debug_volumes:
             self._draw_debug(state, view_proj)
         if options.overlay:
-            batch = self.overlay.batch()
-            draw_hud(batch, state, width, height)
-            self.overlay.draw(batch, width, height)
+            self.overlay.draw(
+                hud_key(state, width, height),
+                lambda batch: draw_hud(batch, state, width, height),
+                width,
+                height,
+            )
 
     def _place(
         self, state: GameState, entity: int, presentation: Presentation | None, alpha: float
