@@ -1,0 +1,354 @@
+"""The screens a player goes through, as a state machine stepped once per 60 Hz tick.
+
+    title -> select -> match <-> pause
+                         |-> results -> (rematch | select | title)
+    title --(20 s idle)--> attract (CPU vs CPU, loops) --(any input)--> title
+
+`Flow.tick(pads)` takes each device's controls for the tick, moves the menus, steps the
+match (the simulation's `step`, with inputs sampled this very tick), and returns the
+match's events for presentation. It draws nothing and reads no clock, so tests drive it
+with scripted pads exactly as the window does with real ones.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+from game.app.devices import (
+    NEUTRAL_PAD,
+    NO_PRESS,
+    MenuPress,
+    Pad,
+    menu_press,
+    newly_pressed,
+    to_buttons,
+)
+from game.sim import rng
+from game.sim.constants import TICK_HZ
+from game.sim.cpu import LEVELS, cpu_input
+from game.sim.events import Event
+from game.sim.fighters import FighterDef
+from game.sim.state import GameState, new_game, start_round
+from game.sim.step import step
+
+ATTRACT_AFTER_TICKS = 20 * TICK_HZ
+RESULTS_AFTER_TICKS = 2 * TICK_HZ  # the match-over banner shows this long first
+TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "CONTROLS", "QUIT")
+PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "QUIT TO TITLE")
+RESULT_ITEMS = ("REMATCH", "CHARACTER SELECT", "TITLE")
+LEVEL_NAMES = tuple(LEVELS)
+
+
+@dataclass
+class Side:
+    """Who plays one side: a person (on device `device`) or the CPU at `level`."""
+
+    cpu: bool
+    device: int  # index into the pads passed to tick (ignored for the CPU)
+    fighter: int = 0  # index into the roster
+    level: int = 1  # index into LEVEL_NAMES
+    ready: bool = False
+
+
+@dataclass
+class Flow:
+    roster: Mapping[str, FighterDef]
+    screen: str = "title"
+    cursor: int = 0
+    idle_ticks: int = 0
+    sides: list[Side] = field(default_factory=list)
+    match: GameState | None = None
+    match_seed: int = 1
+    over_ticks: int = 0
+    previous_screen: str = ""
+    message: str = ""
+    quit: bool = False
+    attract_count: int = 0
+    unplugged: set[int] = field(default_factory=set)
+    _before: list[Pad] = field(default_factory=list)
+
+    @property
+    def fighter_ids(self) -> list[str]:
+        return list(self.roster)
+
+    # -- the tick -----------------------------------------------------------------------
+
+    def tick(self, pads: Sequence[Pad | None]) -> list[Event]:
+        """One 60 Hz tick. `pads[i]` is device i's controls, None if it is unplugged."""
+        live = [p if p is not None else NEUTRAL_PAD for p in pads]
+        while len(self._before) < len(live):
+            self._before.append(NEUTRAL_PAD)
+        presses = [menu_press(p, self._before[i]) for i, p in enumerate(live)]
+        # Any newly pressed control at all (guard included): wakes the title, ends attract.
+        anything = any(newly_pressed(p, self._before[i]) for i, p in enumerate(live))
+        self._before = list(live)
+        handler = getattr(self, f"_tick_{self.screen}")
+        events: list[Event] = handler(live, presses, pads, anything)
+        return events
+
+    def start_match(self, sides: list[Side], seed: int | None = None) -> None:
+        self.sides = sides
+        if seed is not None:
+            self.match_seed = seed
+        ids = self.fighter_ids
+        self.match = new_game(
+            self.roster,
+            (ids[sides[0].fighter], ids[sides[1].fighter]),
+            seed=self.match_seed,
+        )
+        self.match_seed += 1
+        self.over_ticks = 0
+        self.screen = "match"
+        self.message = ""
+
+    # -- screens ------------------------------------------------------------------------
+
+    def _tick_title(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        self.idle_ticks = 0 if anything else self.idle_ticks + 1
+        press = _first(presses)
+        self.cursor = _move(self.cursor, press, len(TITLE_ITEMS))
+        if press.confirm or press.start:
+            choice = TITLE_ITEMS[self.cursor]
+            if choice == "1P VS CPU":
+                self._to_select(
+                    [
+                        Side(cpu=False, device=self._device_of(presses)),
+                        Side(cpu=True, device=-1, fighter=1),
+                    ]
+                )
+            elif choice == "2P VERSUS":
+                self._to_select([Side(cpu=False, device=0), Side(cpu=False, device=1, fighter=1)])
+            elif choice == "WATCH":
+                self._to_select([Side(cpu=True, device=-1), Side(cpu=True, device=-1, fighter=1)])
+            elif choice == "CONTROLS":
+                self.previous_screen, self.screen = "title", "controls"
+            else:
+                self.quit = True
+        elif self.idle_ticks >= ATTRACT_AFTER_TICKS:
+            self._start_attract()
+        return []
+
+    def _to_select(self, sides: list[Side]) -> None:
+        count = len(self.roster)
+        for side in sides:
+            side.fighter %= count
+        self.sides = sides
+        self.screen = "select"
+        self.cursor = 0
+
+    def _device_of(self, presses: list[MenuPress]) -> int:
+        """The device that pressed something this tick (player 1's device in 1P mode)."""
+        for i, p in enumerate(presses):
+            if p.any():
+                return i
+        return 0
+
+    def _tick_select(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        """Each person picks with their own device (left/right, punch = ready, kick =
+        back). Then CPU sides are picked in turn, by the first person (or, in Watch, by
+        any device): left/right the fighter, up/down the CPU level."""
+        count = len(self.roster)
+        humans = [s for s in self.sides if not s.cpu]
+        cpus = [s for s in self.sides if s.cpu]
+        readied_now = False
+        for side in humans:
+            press = presses[side.device] if 0 <= side.device < len(presses) else NO_PRESS
+            if side.ready:
+                if press.back and not any(c.ready for c in cpus):
+                    side.ready = False
+                continue
+            if press.back and not any(s.ready for s in self.sides):
+                self._to_title()
+                return []
+            side.fighter = (side.fighter + press.right - press.left) % count
+            if press.confirm or press.start:
+                side.ready = readied_now = True
+        if all(h.ready for h in humans) and not readied_now:
+            pending = next((c for c in cpus if not c.ready), None)
+            press = (
+                presses[humans[0].device]
+                if humans and 0 <= humans[0].device < len(presses)
+                else _first(presses)
+            )
+            if pending is not None:
+                if press.back:
+                    done = [c for c in cpus if c.ready]
+                    if done:
+                        done[-1].ready = False
+                    elif humans:
+                        humans[-1].ready = False
+                    else:
+                        self._to_title()
+                        return []
+                else:
+                    pending.fighter = (pending.fighter + press.right - press.left) % count
+                    levels = len(LEVEL_NAMES)
+                    pending.level = (pending.level + press.up - press.down) % levels
+                    if press.confirm or press.start:
+                        pending.ready = True
+        if all(s.ready for s in self.sides):
+            self.start_match(self.sides)
+        return []
+
+    def _tick_match(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        assert self.match is not None
+        # A person's pad pulled out mid-match: their input goes neutral and the game pauses.
+        for side_index, side in enumerate(self.sides):
+            if side.cpu:
+                continue
+            gone = side.device >= len(pads) or pads[side.device] is None
+            if gone and side.device not in self.unplugged:
+                self.unplugged.add(side.device)
+                self.message = f"P{side_index + 1}: CONTROLLER DISCONNECTED"
+                self.previous_screen, self.screen = "match", "pause"
+                self.cursor = 0
+                return []
+        for side in self.sides:
+            if not side.cpu and 0 <= side.device < len(presses) and presses[side.device].start:
+                self.previous_screen, self.screen = "match", "pause"
+                self.cursor = 0
+                return []
+        events = self._step_match(live)
+        if self.match.match.phase == "match_over":
+            self.over_ticks += 1
+            if self.over_ticks >= RESULTS_AFTER_TICKS:
+                self.screen = "results"
+                self.cursor = 0
+        return events
+
+    def _step_match(self, live: list[Pad]) -> list[Event]:
+        assert self.match is not None
+        state = self.match
+        buttons = []
+        for player, side in enumerate(self.sides):
+            if side.cpu:
+                buttons.append(cpu_input(state, player, LEVELS[LEVEL_NAMES[side.level]]))
+            else:
+                pad = live[side.device] if 0 <= side.device < len(live) else NEUTRAL_PAD
+                buttons.append(to_buttons(pad, player))
+        return step(state, (buttons[0], buttons[1]))
+
+    def _tick_pause(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        # A pad that comes back, or any other device pressing start, takes the side over.
+        for side in self.sides:
+            if side.cpu or side.device not in self.unplugged:
+                continue
+            if side.device < len(pads) and pads[side.device] is not None:
+                self.unplugged.discard(side.device)
+            else:
+                for i, p in enumerate(presses):
+                    taken = {s.device for s in self.sides if not s.cpu}
+                    if p.start and i not in taken and i < len(pads) and pads[i] is not None:
+                        self.unplugged.discard(side.device)
+                        side.device = i
+                        break
+        waiting = any(not s.cpu and s.device in self.unplugged for s in self.sides)
+        if not waiting and self.message:
+            self.message = ""
+        press = _first(presses)
+        self.cursor = _move(self.cursor, press, len(PAUSE_ITEMS))
+        if waiting:
+            return []
+        if press.start or (press.confirm and PAUSE_ITEMS[self.cursor] == "RESUME"):
+            self.screen = "match"
+        elif press.confirm:
+            choice = PAUSE_ITEMS[self.cursor]
+            if choice == "RESTART ROUND":
+                assert self.match is not None
+                if self.match.match.phase in ("intro", "fight"):
+                    start_round(self.match)
+                self.screen = "match"
+            elif choice == "CONTROLS":
+                self.previous_screen, self.screen = "pause", "controls"
+            else:
+                self._to_title()
+        return []
+
+    def _tick_results(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        press = _first(presses)
+        self.cursor = _move(self.cursor, press, len(RESULT_ITEMS))
+        if press.confirm or press.start:
+            choice = RESULT_ITEMS[self.cursor]
+            if choice == "REMATCH":
+                for side in self.sides:
+                    side.ready = True
+                self.start_match(self.sides)
+            elif choice == "CHARACTER SELECT":
+                for side in self.sides:
+                    side.ready = False
+                self.screen = "select"
+            else:
+                self._to_title()
+        return []
+
+    def _tick_controls(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        press = _first(presses)
+        if press.back or press.confirm or press.start:
+            self.screen = self.previous_screen or "title"
+            self.cursor = 0
+        return []
+
+    def _start_attract(self) -> None:
+        count = len(self.roster)
+        self.attract_count += 1
+        # Different fighters each loop, from the same fixed sequence every time.
+        a = int(rng.draw(rng.seed_state(self.attract_count), 0) * count)
+        b = (a + 1 + int(rng.draw(rng.seed_state(self.attract_count), 1) * (count - 1))) % count
+        self.start_match(
+            [
+                Side(cpu=True, device=-1, fighter=a, level=2),
+                Side(cpu=True, device=-1, fighter=b, level=1),
+            ],
+            seed=1000 + self.attract_count,
+        )
+        self.screen = "attract"
+
+    def _tick_attract(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        if anything:
+            self._to_title()
+            return []
+        events = self._step_match(live)
+        assert self.match is not None
+        if self.match.match.phase == "match_over":
+            self.over_ticks += 1
+            if self.over_ticks >= RESULTS_AFTER_TICKS:
+                self._start_attract()
+        return events
+
+    def _to_title(self) -> None:
+        self.screen = "title"
+        self.cursor = 0
+        self.idle_ticks = 0
+        self.match = None
+        self.message = ""
+
+
+def _first(presses: list[MenuPress]) -> MenuPress:
+    """Menus answer to any device: the first that pressed something this tick."""
+    for p in presses:
+        if p.any():
+            return p
+    return NO_PRESS
+
+
+def _move(cursor: int, press: MenuPress, count: int) -> int:
+    if press.up:
+        return (cursor - 1) % count
+    if press.down:
+        return (cursor + 1) % count
+    return cursor

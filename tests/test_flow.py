@@ -1,0 +1,178 @@
+"""The screen flow, driven headless by scripted pads, as the window drives it."""
+
+from __future__ import annotations
+
+from game.app.devices import Pad
+from game.app.flow import ATTRACT_AFTER_TICKS, RESULTS_AFTER_TICKS, Flow
+from game.sim import events as ev
+from game.sim.components import Health
+from game.sim.fighters import FighterDef
+
+NONE = Pad()
+PUNCH = Pad(punch=True)
+KICK = Pad(kick=True)
+START = Pad(start=True)
+DOWN = Pad(down=True)
+RIGHT = Pad(right=True)
+
+
+def press(flow: Flow, pad: Pad, device: int = 0, devices: int = 2) -> None:
+    """Press on one device for a tick, then release for a tick."""
+    pads = [NONE] * devices
+    pads[device] = pad
+    flow.tick(pads)
+    flow.tick([NONE] * devices)
+
+
+def idle(flow: Flow, ticks: int, devices: int = 2) -> list[ev.Event]:
+    events: list[ev.Event] = []
+    for _ in range(ticks):
+        events.extend(flow.tick([NONE] * devices))
+    return events
+
+
+def test_title_select_match_pause_results_title(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    assert flow.screen == "title"
+    press(flow, PUNCH)  # 1P VS CPU
+    assert flow.screen == "select" and not flow.sides[0].cpu and flow.sides[1].cpu
+    press(flow, RIGHT)  # player 1 picks the next fighter
+    assert flow.sides[0].fighter == 1
+    press(flow, PUNCH)  # ready
+    press(flow, Pad(up=True))  # the CPU side: a harder level
+    assert flow.sides[1].level == 2
+    press(flow, PUNCH)  # CPU ready: the match starts
+    assert flow.screen == "match" and flow.match is not None
+    assert flow.match.fighter_def(flow.match.fighters[0]).id == list(roster)[1]
+    idle(flow, 100)
+    press(flow, START)
+    assert flow.screen == "pause"
+    tick = flow.match.tick
+    idle(flow, 30)
+    assert flow.match.tick == tick  # paused: the simulation does not move
+    press(flow, PUNCH)  # RESUME
+    assert flow.screen == "match"
+    # Finish the match quickly: knock player 1 out twice.
+    for _ in range(2):
+        p1 = flow.match.world.component(flow.match.fighters[0], Health)
+        p1.hp = 0
+        events = idle(flow, 400)
+        assert any(isinstance(e, ev.RoundEnd) for e in events)
+    idle(flow, RESULTS_AFTER_TICKS + 200)
+    assert flow.screen == "results"
+    assert flow.match.match.winner == "p2"
+    press(flow, DOWN)
+    press(flow, DOWN)  # TITLE
+    press(flow, PUNCH)
+    assert flow.screen == "title" and flow.match is None
+
+
+def test_rematch_and_character_select_from_results(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, Pad(down=True))
+    press(flow, Pad(down=True))  # WATCH
+    press(flow, PUNCH)
+    assert flow.screen == "select" and all(s.cpu for s in flow.sides)
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    assert flow.screen == "match"
+    first = flow.match
+    idle(flow, 20000)
+    assert flow.screen == "results"
+    press(flow, PUNCH)  # REMATCH
+    assert flow.screen == "match" and flow.match is not first
+    idle(flow, 20000)
+    press(flow, DOWN)
+    press(flow, PUNCH)  # CHARACTER SELECT
+    assert flow.screen == "select" and not any(s.ready for s in flow.sides)
+
+
+def test_attract_mode_after_idle_and_back_on_any_input(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    idle(flow, ATTRACT_AFTER_TICKS - 1)
+    assert flow.screen == "title"
+    events = idle(flow, 2)
+    assert flow.screen == "attract" and flow.match is not None
+    events = idle(flow, 2000)
+    assert any(isinstance(e, ev.Hit) for e in events)  # a real fight is going on
+    press(flow, Pad(guard=True), device=1)
+    assert flow.screen == "title" and flow.match is None
+
+
+def test_attract_mode_loops(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    idle(flow, ATTRACT_AFTER_TICKS + 1)
+    first = flow.match
+    idle(flow, 20000)
+    assert flow.screen == "attract" and flow.match is not first and flow.attract_count >= 2
+
+
+def test_unplugged_pad_pauses_naming_the_player_until_it_returns(
+    roster: dict[str, FighterDef],
+) -> None:
+    flow = Flow(roster)
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    assert flow.screen == "match"
+    held = [Pad(right=True), NONE]
+    flow.tick(held)
+    flow.tick([None, NONE])  # device 0 (player 1's) pulled out
+    assert flow.screen == "pause" and "P1" in flow.message
+    tick = flow.match.tick
+    for _ in range(10):
+        flow.tick([None, NONE])
+    flow.tick([None, PUNCH])  # menus do not let the game go on without the controller
+    flow.tick([None, NONE])
+    assert flow.screen == "pause" and flow.match.tick == tick
+    flow.tick([NONE, NONE])  # it is back
+    assert flow.message == ""
+    press(flow, START)
+    assert flow.screen == "match"
+
+
+def test_another_device_can_take_over_an_unplugged_side(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, PUNCH, devices=3)
+    press(flow, PUNCH, devices=3)
+    press(flow, PUNCH, devices=3)
+    flow.tick([None, NONE, NONE])
+    assert flow.screen == "pause"
+    flow.tick([None, NONE, START])
+    assert flow.sides[0].device == 2 and flow.message == ""
+
+
+def test_pause_restart_round_and_quit(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, Pad(down=True))
+    press(flow, PUNCH)  # 2P VERSUS
+    press(flow, PUNCH, device=0)
+    press(flow, PUNCH, device=1)
+    assert flow.screen == "match"
+    idle(flow, 200)
+    p2 = flow.match.world.component(flow.match.fighters[1], Health)
+    p2.hp = 50
+    press(flow, START, device=1)
+    assert flow.screen == "pause"
+    press(flow, DOWN)
+    press(flow, PUNCH)  # RESTART ROUND
+    p2 = flow.match.world.component(flow.match.fighters[1], Health)
+    assert flow.screen == "match" and p2.hp == p2.max_hp
+    assert flow.match.match.phase == "intro"
+    press(flow, START)
+    press(flow, Pad(up=True))  # QUIT TO TITLE (wraps)
+    press(flow, PUNCH)
+    assert flow.screen == "title"
+
+
+def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    for _ in range(3):
+        press(flow, DOWN)
+    press(flow, PUNCH)
+    assert flow.screen == "controls"
+    press(flow, KICK)
+    assert flow.screen == "title"
+    press(flow, Pad(up=True))
+    press(flow, PUNCH)
+    assert flow.quit
