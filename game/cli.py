@@ -38,8 +38,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="chibi-shock: %(message)s")
     if args.command is None:
-        parser.print_help()
-        return 0
+        args.func = cmd_title
     try:
         code: int = args.func(args)
         return code
@@ -57,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
         "blow (the shock scale and mesh shield of Sega's 1996 patent JP H9-231409).",
     )
     parser.add_argument("--version", action="version", version=f"chibi-shock {__version__}")
+    _add_window_args(parser)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     sim = sub.add_parser("sim", help="run a match headless and print its result as JSON")
@@ -111,15 +111,39 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--list", action="store_true", help="list the scenes")
     render.set_defaults(func=cmd_render)
 
-    demo = sub.add_parser("demo", help="a CPU-vs-CPU match (the attract mode)")
+    play = sub.add_parser("play", help="straight into a match in the game window")
+    for player in ("p1", "p2"):
+        play.add_argument(
+            f"--{player}",
+            default="keyboard" if player == "p1" else "cpu",
+            choices=("keyboard", "gamepad", "cpu"),
+            help=f"who plays {player}",
+        )
+    play.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
+    play.add_argument("--cpu-level", default="normal", choices=tuple(LEVELS))
+    _add_window_args(play)
+    play.set_defaults(func=cmd_play)
+
+    demo = sub.add_parser("demo", help="the attract mode (CPU vs CPU) in the window, or --headless")
     demo.add_argument("--headless", action="store_true", help="render offscreen to --out")
     demo.add_argument("--seconds", type=float, default=20.0, help="how much of the match")
     demo.add_argument("--out", type=Path, help="the animated GIF to write")
     demo.add_argument("--size", default="640x360", help="WIDTHxHEIGHT (default 640x360)")
     demo.add_argument("--seed", type=int, default=0)
     demo.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
+    demo.add_argument("--fullscreen", action="store_true", help="open the window full screen")
+    demo.add_argument("--quit-after", type=float, help=argparse.SUPPRESS)
+    demo.add_argument("--capture", type=Path, help=argparse.SUPPRESS)
     demo.set_defaults(func=cmd_demo)
     return parser
+
+
+def _add_window_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--fullscreen", action="store_true", help="open the window full screen")
+    parser.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
+    # For tests: stop after N seconds and save the last frame drawn as a PNG.
+    parser.add_argument("--quit-after", type=float, help=argparse.SUPPRESS)
+    parser.add_argument("--capture", type=Path, help=argparse.SUPPRESS)
 
 
 def _add_player_args(parser: argparse.ArgumentParser) -> None:
@@ -311,7 +335,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     if not args.headless:
-        raise CliError("demo: only --headless is available until the game window lands")
+        return _window(args, "attract")
     if args.out is None:
         raise CliError("demo: give --out FILE.gif")
     if not 0 < args.seconds <= 600:
@@ -344,3 +368,67 @@ def cmd_demo(args: argparse.Namespace) -> int:
     frames = _gl(work)
     print(f"\ndemo: wrote {args.out} ({frames} frames)", file=sys.stderr)
     return 0
+
+
+def cmd_title(args: argparse.Namespace) -> int:
+    return _window(args, "title")
+
+
+def cmd_play(args: argparse.Namespace) -> int:
+    return _window(args, "play")
+
+
+def _window(args: argparse.Namespace, start: str) -> int:
+    """Open the game window on the title screen, straight into a match, or in attract."""
+    from game.app.controls import controls_path, load_bindings
+    from game.app.flow import LEVEL_NAMES, Flow, Side
+    from game.app.window import GameWindow, RunOptions, WindowError
+    from game.render.gl import RenderError
+
+    roster = load_roster()
+    bindings, warnings = load_bindings(controls_path())
+    for warning in warnings:
+        logging.warning("%s", warning)
+    size = _size(getattr(args, "size", "1280x720"), "--size")
+    options = RunOptions(
+        size=size, fullscreen=args.fullscreen, quit_after_s=args.quit_after, capture=args.capture
+    )
+    flow = Flow(roster)
+    if start == "play":
+        fighters = _fighter_pair(args.fighters, roster)
+        ids = list(roster)
+        level = LEVEL_NAMES.index(args.cpu_level)
+        sides = []
+        next_pad = 2  # device 2 + n is gamepad n
+        for player, kind in enumerate((args.p1, args.p2)):
+            if kind == "cpu":
+                device = -1
+            elif kind == "keyboard":
+                device = player  # the two halves of the keyboard
+            else:
+                device, next_pad = next_pad, next_pad + 1
+            sides.append(
+                Side(
+                    cpu=kind == "cpu",
+                    device=device,
+                    fighter=ids.index(fighters[player]),
+                    level=level,
+                    ready=True,
+                )
+            )
+        flow.start_match(sides)
+    elif start == "attract":
+        flow.start_attract()
+    try:
+        window = GameWindow(roster, bindings, options)
+    except WindowError as exc:
+        raise CliError(
+            f"{exc}; without a display try the headless demo: "
+            "python -m game demo --headless --seconds 20 --out demo.gif"
+        ) from None
+    try:
+        return window.run(flow)
+    except RenderError as exc:
+        raise CliError(str(exc)) from None
+    finally:
+        window.close()

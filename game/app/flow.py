@@ -128,7 +128,7 @@ class Flow:
             else:
                 self.quit = True
         elif self.idle_ticks >= ATTRACT_AFTER_TICKS:
-            self._start_attract()
+            self.start_attract()
         return []
 
     def _to_select(self, sides: list[Side]) -> None:
@@ -301,7 +301,7 @@ class Flow:
             self.cursor = 0
         return []
 
-    def _start_attract(self) -> None:
+    def start_attract(self) -> None:
         count = len(self.roster)
         self.attract_count += 1
         # Different fighters each loop, from the same fixed sequence every time.
@@ -327,7 +327,7 @@ class Flow:
         if self.match.match.phase == "match_over":
             self.over_ticks += 1
             if self.over_ticks >= RESULTS_AFTER_TICKS:
-                self._start_attract()
+                self.start_attract()
         return events
 
     def _to_title(self) -> None:

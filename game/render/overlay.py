@@ -166,9 +166,9 @@ class OverlayBatch:
 
 
 class OverlayRenderer:
-    def __init__(self, ctx: moderngl.Context) -> None:
+    def __init__(self, ctx: moderngl.Context, atlas: GlyphAtlas | None = None) -> None:
         self.ctx = ctx
-        self.atlas = GlyphAtlas(ctx)
+        self.atlas = atlas or GlyphAtlas(ctx)
         self.program = load_program(ctx, "overlay")
         self.uniforms = Uniforms(self.program, "shaders/overlay.glsl")
         self.buffer = ctx.buffer(reserve=4 * 8 * 6 * 4096, dynamic=True)

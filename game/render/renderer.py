@@ -194,12 +194,16 @@ class Renderer:
         presentation: Presentation | None = None,
         options: DrawOptions = DEFAULT_OPTIONS,
         alpha: float = 1.0,
+        origin: tuple[int, int] = (0, 0),
     ) -> None:
-        """Draw one frame into the bound framebuffer (viewport `size`)."""
+        """Draw one frame into the bound framebuffer, in the viewport at `origin` of `size`.
+
+        `alpha` in [0, 1] draws between the previous tick (0) and this one (1).
+        """
         ctx = self.ctx
         width, height = size
-        ctx.viewport = (0, 0, width, height)
-        ctx.clear(*FOG_COLOR, 1.0, depth=1.0)
+        ctx.viewport = (origin[0], origin[1], width, height)
+        ctx.clear(*FOG_COLOR, 1.0, depth=1.0, viewport=ctx.viewport)
         rig = presentation.camera if presentation and presentation.camera else None
         rig = rig or camera_target(state)
         shake = presentation.shake_offset() if presentation else (0.0, 0.0, 0.0)

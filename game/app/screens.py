@@ -1,0 +1,175 @@
+"""Drawing the screens around the fight: title, character select, pause, results, controls,
+the attract overlay. Each screen is the 3D scene (a match, or a preview of the fighters)
+with the menu text laid over it through the same glyph atlas as the HUD.
+"""
+
+from __future__ import annotations
+
+import math
+
+from game.app.controls import ACTIONS, Bindings
+from game.app.flow import LEVEL_NAMES, PAUSE_ITEMS, RESULT_ITEMS, TITLE_ITEMS, Flow
+from game.render.hud import GOLD, WHITE
+from game.render.overlay import Color, OverlayBatch
+from game.sim.components import Transform
+from game.sim.state import GameState, new_game
+
+DIM: Color = (0.0, 0.0, 0.0, 0.55)
+GREY: Color = (0.75, 0.78, 0.85, 1.0)
+
+
+def preview_state(flow: Flow, turn_ticks: int) -> GameState:
+    """Two fighters standing in the ring, turning slowly: the title and select backdrop."""
+    ids = flow.fighter_ids
+    if flow.sides:
+        pair = (ids[flow.sides[0].fighter], ids[flow.sides[1].fighter])
+    else:
+        pair = (ids[0], ids[1 % len(ids)])
+    state = new_game(flow.roster, pair)
+    if flow.screen == "select":
+        for i, entity in enumerate(state.fighters):
+            t = state.world.component(entity, Transform)
+            angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
+            t.facing_x, t.facing_z = math.cos(angle), math.sin(angle)
+    return state
+
+
+def menu_key(flow: Flow, bindings: Bindings, blink: bool) -> tuple[object, ...]:
+    sides = tuple((s.cpu, s.fighter, s.level, s.ready, s.device) for s in flow.sides)
+    return (flow.screen, flow.cursor, sides, flow.message, blink, id(bindings))
+
+
+def draw_menu(
+    batch: OverlayBatch, flow: Flow, bindings: Bindings, width: int, height: int, blink: bool
+) -> None:
+    u = height / 720.0
+    screen = flow.screen
+    if screen == "title":
+        batch.text(
+            "CHIBI SHOCK",
+            width / 2,
+            120 * u,
+            120 * u,
+            GOLD,
+            align="center",
+            shadow=(0.3, 0.05, 0.0, 0.9),
+        )
+        batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
+        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 340 * u, u)
+        batch.text(
+            "PUNCH: choose   KICK: back   arrows / WASD: move",
+            width / 2,
+            660 * u,
+            24 * u,
+            GREY,
+            align="center",
+        )
+    elif screen == "select":
+        _select(batch, flow, width, height, u)
+    elif screen in ("pause", "results", "controls"):
+        batch.box(0, 0, width, height, DIM)
+        if screen == "pause":
+            batch.text("PAUSE", width / 2, 150 * u, 96 * u, GOLD, align="center")
+            if flow.message:
+                batch.text(
+                    flow.message, width / 2, 270 * u, 36 * u, (1.0, 0.4, 0.3, 1.0), align="center"
+                )
+                batch.text(
+                    "reconnect it, or press START on another controller",
+                    width / 2,
+                    320 * u,
+                    28 * u,
+                    WHITE,
+                    align="center",
+                )
+            else:
+                _items(batch, PAUSE_ITEMS, flow.cursor, width / 2, 300 * u, u)
+        elif screen == "results":
+            winner = flow.match.match.winner if flow.match else None
+            names = (
+                [flow.match.fighter_def(e).name.upper() for e in flow.match.fighters]
+                if flow.match
+                else ["", ""]
+            )
+            title = (
+                "DRAW GAME"
+                if winner in (None, "draw")
+                else (f"{names[0 if winner == 'p1' else 1]} WINS")
+            )
+            batch.text(title, width / 2, 150 * u, 96 * u, GOLD, align="center")
+            _items(batch, RESULT_ITEMS, flow.cursor, width / 2, 320 * u, u)
+        else:
+            _controls(batch, bindings, width, u)
+    elif screen == "attract":
+        batch.text("DEMO", width / 2, 120 * u, 80 * u, GOLD, align="center")
+        if blink:
+            batch.text("PRESS START", width / 2, 600 * u, 48 * u, WHITE, align="center")
+
+
+def _items(
+    batch: OverlayBatch, items: tuple[str, ...], cursor: int, x: float, y: float, u: float
+) -> None:
+    for i, item in enumerate(items):
+        selected = i == cursor
+        text = f"> {item} <" if selected else item
+        batch.text(text, x, y + i * 62 * u, 44 * u, GOLD if selected else WHITE, align="center")
+
+
+def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) -> None:
+    batch.text("CHOOSE YOUR FIGHTER", width / 2, 40 * u, 56 * u, GOLD, align="center")
+    ids = flow.fighter_ids
+    for i, side in enumerate(flow.sides):
+        fighter = flow.roster[ids[side.fighter]]
+        x = width * (0.25 if i == 0 else 0.75)
+        who = "CPU" if side.cpu else f"P{i + 1}"
+        batch.text(who, x, 130 * u, 40 * u, GREY, align="center")
+        batch.text(
+            f"< {fighter.name.upper()} >",
+            x,
+            520 * u,
+            52 * u,
+            GOLD if side.ready else WHITE,
+            align="center",
+        )
+        material = fighter.material
+        batch.text(
+            f"{material.name}: {material.hardness_hz:g} Hz, settles "
+            f"{material.half_life_ms:g} ms half-life",
+            x,
+            585 * u,
+            24 * u,
+            GREY,
+            align="center",
+        )
+        if side.cpu:
+            batch.text(
+                f"LEVEL: {LEVEL_NAMES[side.level].upper()} (up/down)",
+                x,
+                620 * u,
+                26 * u,
+                WHITE,
+                align="center",
+            )
+        if side.ready:
+            batch.text("READY", x, 660 * u, 34 * u, GOLD, align="center")
+
+
+def _controls(batch: OverlayBatch, bindings: Bindings, width: int, u: float) -> None:
+    batch.text("CONTROLS", width / 2, 60 * u, 72 * u, GOLD, align="center")
+    for i, action in enumerate(ACTIONS):
+        y = 170 * u + i * 48 * u
+        batch.text(action.upper(), width * 0.2, y, 32 * u, GREY)
+        for p in (0, 1):
+            keys = " / ".join(bindings.key_names[p].get(action, ()))
+            batch.text(keys, width * (0.45 + 0.25 * p), y, 32 * u, WHITE)
+    batch.text("P1 KEYS", width * 0.45, 125 * u, 28 * u, GOLD)
+    batch.text("P2 KEYS", width * 0.70, 125 * u, 28 * u, GOLD)
+    batch.text(
+        "GAMEPAD: X punch, A kick, B guard, START pause; d-pad or left stick",
+        width / 2,
+        580 * u,
+        28 * u,
+        WHITE,
+        align="center",
+    )
+    batch.text("KICK: back", width / 2, 650 * u, 26 * u, GREY, align="center")

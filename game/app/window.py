@@ -1,0 +1,236 @@
+"""The game window: glfw, an OpenGL 3.3 core context, the fixed-step loop, drawing.
+
+Each frame: the accumulator (`loop.FixedStep`) says how many 60 Hz ticks are due; before
+each tick the window polls glfw and reads every device, so input is sampled once per tick
+and acts in that tick. Then the frame is drawn between the last two ticks (alpha),
+letterboxed to 16:9, and the loop sleeps to its own frame cap (software GL ignores vsync).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import cast
+
+import glfw
+import moderngl
+from PIL import Image
+
+from game.app.controls import Bindings
+from game.app.devices import Gamepad, GamepadState, KeyboardHalf, Pad
+from game.app.flow import Flow
+from game.app.loop import FixedStep
+from game.app.screens import draw_menu, menu_key, preview_state
+from game.render.offscreen import save_png
+from game.render.overlay import OverlayRenderer
+from game.render.presentation import Presentation
+from game.render.renderer import DrawOptions, Renderer
+from game.sim.fighters import FighterDef
+
+log = logging.getLogger(__name__)
+
+ASPECT = 16 / 9
+FRAME_CAP_HZ = 60
+GAMEPAD_SLOTS = 16  # glfw.JOYSTICK_1 .. JOYSTICK_16; device index = 2 + jid
+WORLD_ONLY = DrawOptions(overlay=False)
+
+
+class WindowError(RuntimeError):
+    """No display, or no OpenGL 3.3 context on it: one line for the player."""
+
+
+@dataclass
+class RunOptions:
+    size: tuple[int, int] = (1280, 720)
+    fullscreen: bool = False
+    # For tests and screenshots: stop after this many seconds and save the last frame.
+    quit_after_s: float | None = None
+    capture: Path | None = None
+
+
+class GameWindow:
+    def __init__(
+        self, roster: Mapping[str, FighterDef], bindings: Bindings, options: RunOptions
+    ) -> None:
+        self.roster = roster
+        self.bindings = bindings
+        self.options = options
+        self._errors: list[str] = []
+        glfw.set_error_callback(lambda code, text: self._errors.append(_text(text)))
+        if not glfw.init():
+            reason = self._errors[-1] if self._errors else "glfw could not start"
+            raise WindowError(f"no display to open a window on ({reason})")
+        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+        width, height = options.size
+        monitor = glfw.get_primary_monitor() if options.fullscreen else None
+        if monitor is not None:
+            mode = glfw.get_video_mode(monitor)
+            width, height = mode.size.width, mode.size.height
+        window = glfw.create_window(width, height, "Chibi Shock", monitor, None)
+        if not window:
+            glfw.terminate()
+            reason = self._errors[-1] if self._errors else "no OpenGL 3.3 core context"
+            raise WindowError(f"cannot open a window ({reason})")
+        self.window = window
+        self._windowed = (100, 100, options.size[0], options.size[1])
+        glfw.make_context_current(window)
+        glfw.swap_interval(1)
+        glfw.set_key_callback(window, self._on_key)
+        self.ctx = moderngl.create_context()
+        self.renderer = Renderer(self.ctx, roster)
+        self.menu_overlay = OverlayRenderer(self.ctx, self.renderer.overlay.atlas)
+        keys = bindings.keys
+        self.keyboard = [
+            KeyboardHalf("keyboard (player 1 keys)", self._key_down, keys[0]),
+            KeyboardHalf("keyboard (player 2 keys)", self._key_down, keys[1]),
+        ]
+        self.gamepads = [
+            Gamepad(jid, f"gamepad {jid + 1}", _gamepad_state, bindings.pad)
+            for jid in range(GAMEPAD_SLOTS)
+        ]
+
+    # -- input ----------------------------------------------------------------------------
+
+    def _key_down(self, code: int) -> bool:
+        return bool(glfw.get_key(self.window, code) == glfw.PRESS)
+
+    def _on_key(self, window: object, key: int, scancode: int, action: int, mods: int) -> None:
+        if action != glfw.PRESS:
+            return
+        if key == glfw.KEY_F11 or (key == glfw.KEY_ENTER and mods & glfw.MOD_ALT):
+            self.toggle_fullscreen()
+
+    def toggle_fullscreen(self) -> None:
+        monitor = glfw.get_window_monitor(self.window)
+        if monitor:
+            x, y, w, h = self._windowed
+            glfw.set_window_monitor(self.window, None, x, y, w, h, 0)  # type: ignore[arg-type]
+        else:
+            x, y = glfw.get_window_pos(self.window)
+            w, h = glfw.get_window_size(self.window)
+            self._windowed = (x, y, w, h)
+            target = glfw.get_primary_monitor()
+            if target:
+                mode = glfw.get_video_mode(target)
+                glfw.set_window_monitor(
+                    self.window, target, 0, 0, mode.size.width, mode.size.height, mode.refresh_rate
+                )
+
+    def read_pads(self) -> list[Pad | None]:
+        """Device 0 and 1: the two keyboard halves; 2 + n: gamepad n (None if absent)."""
+        pads: list[Pad | None] = [k.read() for k in self.keyboard]
+        pads.extend(p.read() for p in self.gamepads)
+        return pads
+
+    # -- the loop -------------------------------------------------------------------------
+
+    def run(self, flow: Flow) -> int:
+        clock = time.perf_counter
+        step = FixedStep()
+        presentation = Presentation()
+        shown_match = flow.match
+        started = last = clock()
+        frame_budget = 1.0 / FRAME_CAP_HZ
+        quit_after = self.options.quit_after_s
+        frames = 0
+        while not glfw.window_should_close(self.window) and not flow.quit:
+            now = clock()
+            due = step.advance(now - last)
+            last = now
+            if due == 0:
+                glfw.poll_events()
+            for _ in range(due):
+                glfw.poll_events()
+                pads = self.read_pads()
+                if flow.match is not shown_match:
+                    presentation, shown_match = Presentation(), flow.match
+                tick_before = flow.match.tick if flow.match is not None else -1
+                if flow.match is not None:
+                    presentation.before_step(flow.match)
+                events = flow.tick(pads)
+                stepped = flow.match is not None and flow.match.tick != tick_before
+                if stepped and flow.match is shown_match and flow.match is not None:
+                    presentation.after_step(flow.match, events)
+            final = quit_after is not None and clock() - started >= quit_after
+            self.draw(
+                flow, presentation, step.alpha, frames, self.options.capture if final else None
+            )
+            frames += 1
+            if final:
+                break
+            spare = frame_budget - (clock() - now)
+            if spare > 0:
+                time.sleep(spare)
+        return 0
+
+    def draw(
+        self,
+        flow: Flow,
+        presentation: Presentation,
+        alpha: float,
+        frames: int,
+        capture: Path | None = None,
+    ) -> None:
+        fb_w, fb_h = glfw.get_framebuffer_size(self.window)
+        if fb_w <= 0 or fb_h <= 0:
+            return  # minimised: nothing to draw into
+        # Letterbox: the largest 16:9 rectangle in the window, black bars around it.
+        w = min(fb_w, round(fb_h * ASPECT))
+        h = min(fb_h, round(w / ASPECT))
+        x, y = (fb_w - w) // 2, (fb_h - h) // 2
+        self.ctx.screen.use()
+        self.ctx.viewport = (0, 0, fb_w, fb_h)
+        self.ctx.clear(0.0, 0.0, 0.0, 1.0)
+        in_match = flow.screen in ("match", "attract", "pause", "results") and flow.match
+        if in_match and flow.match is not None:
+            live = flow.screen in ("match", "attract")
+            self.renderer.draw(
+                flow.match, (w, h), presentation, alpha=alpha if live else 1.0, origin=(x, y)
+            )
+        else:
+            self.renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
+        blink = (frames // 30) % 2 == 0
+        if flow.screen != "match":
+            self.menu_overlay.draw(
+                menu_key(flow, self.bindings, blink),
+                lambda batch: draw_menu(batch, flow, self.bindings, w, h, blink),
+                w,
+                h,
+            )
+        if capture is not None:
+            self.capture(capture)
+        glfw.swap_buffers(self.window)
+
+    def capture(self, path: Path) -> None:
+        """The frame just drawn (before it is swapped away), as a PNG."""
+        fb_w, fb_h = glfw.get_framebuffer_size(self.window)
+        data = self.ctx.screen.read(viewport=(0, 0, fb_w, fb_h), components=3, alignment=1)
+        image = Image.frombytes("RGB", (fb_w, fb_h), data).transpose(
+            Image.Transpose.FLIP_TOP_BOTTOM
+        )
+        save_png(image, path)
+
+    def close(self) -> None:
+        self.ctx.release()
+        glfw.destroy_window(self.window)
+        glfw.terminate()
+
+
+def _gamepad_state(jid: int) -> GamepadState | None:
+    if not glfw.joystick_present(jid) or not glfw.joystick_is_gamepad(jid):
+        return None
+    state = glfw.get_gamepad_state(jid)
+    # ctypes arrays of buttons and axes: indexable like the Protocol says.
+    return cast(GamepadState, state) if state is not None else None
+
+
+def _text(value: object) -> str:
+    if isinstance(value, bytes):
+        return value.decode("utf-8", "replace")
+    return str(value)
