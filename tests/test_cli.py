@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import subprocess
 import sys
@@ -84,10 +85,24 @@ def test_python_m_game_help() -> None:
         assert command in proc.stdout
 
 
-def test_no_command_prints_help(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _err = _run(capsys, [])
-    assert code == 0
-    assert "usage:" in out
+def test_no_command_without_a_display_says_so_in_one_line(tmp_path: Path) -> None:
+    """`python -m game` opens the title screen; with no display it explains, no traceback."""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env["XDG_CONFIG_HOME"] = str(tmp_path)
+    result = subprocess.run(
+        [sys.executable, "-m", "game"],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("chibi-shock: error: no display")
+    assert "demo --headless" in lines[0]
+    assert "Traceback" not in result.stderr
 
 
 def test_root_is_the_repository() -> None:

@@ -1,0 +1,114 @@
+"""The real window under Xvfb: start the game, press keys, read back a frame of the match.
+
+Needs Xvfb and xdotool (scripts/test installs them with apt-get where they are missing);
+skips, saying why, where they cannot be had.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+ROOT = Path(__file__).resolve().parent.parent
+HEALTH_YELLOW = np.array([250, 209, 46])
+
+pytestmark = pytest.mark.skipif(
+    not (shutil.which("Xvfb") and shutil.which("xdotool")),
+    reason="Xvfb and xdotool are needed for the window test (scripts/test installs them)",
+)
+
+
+@pytest.fixture
+def display() -> object:
+    number = 80 + os.getpid() % 100
+    server = subprocess.Popen(
+        ["Xvfb", f":{number}", "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    socket = Path(f"/tmp/.X11-unix/X{number}")
+    deadline = time.monotonic() + 10
+    while not socket.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    if not socket.exists():
+        server.kill()
+        pytest.skip("Xvfb did not start")
+    yield f":{number}"
+    server.terminate()
+    server.wait(timeout=10)
+
+
+def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        ["xdotool", *args],
+        env={**os.environ, "DISPLAY": display},
+        capture_output=True,
+        text=True,
+        timeout=10,
+        check=False,
+    )
+
+
+def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) -> None:
+    shot = tmp_path / "frame.png"
+    env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(tmp_path / "config")}
+    game = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "game",
+            "--size",
+            "640x360",
+            "--quit-after",
+            "14",
+            "--capture",
+            str(shot),
+        ],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        deadline = time.monotonic() + 30
+        window = ""
+        while not window and time.monotonic() < deadline and game.poll() is None:
+            window = xdotool(display, "search", "--name", "Chibi Shock").stdout.strip()
+            time.sleep(0.2)
+        assert window, f"no game window appeared: {game.stderr.read() if game.stderr else ''}"
+        xdotool(display, "mousemove", "320", "180")
+        time.sleep(1.0)
+        # Title: 1P VS CPU; select: ready; CPU side: ready. Punch is F for player 1.
+        for _ in range(3):
+            xdotool(display, "key", "--delay", "100", "f")
+            time.sleep(0.5)
+        # Walk in and throw a punch once the fight has started.
+        time.sleep(2.5)
+        xdotool(display, "keydown", "d")
+        time.sleep(0.6)
+        xdotool(display, "keyup", "d")
+        xdotool(display, "key", "f")
+        _, err = game.communicate(timeout=60)
+    finally:
+        if game.poll() is None:
+            game.kill()
+    assert game.returncode == 0, err
+    assert "Traceback" not in err
+    frame = np.asarray(Image.open(shot).convert("RGB"), dtype=np.int16)
+    assert frame.shape == (360, 640, 3)
+    # The match's health bars (not the title or the select screen) fill the top band.
+    top = frame[: frame.shape[0] // 8]
+    yellow = (np.abs(top - HEALTH_YELLOW).max(axis=2) < 40).mean()
+    assert yellow > 0.05, f"no health bars in the frame (yellow share {yellow:.3f})"
+    # And the 3D scene is there below them: many colours, not a blank or a menu card.
+    colors = len(np.unique(frame.reshape(-1, 3), axis=0))
+    assert colors > 500
