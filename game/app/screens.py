@@ -10,12 +10,54 @@ import math
 from game.app.controls import ACTIONS, Bindings
 from game.app.flow import LEVEL_NAMES, PAUSE_ITEMS, RESULT_ITEMS, TITLE_ITEMS, Flow
 from game.render.hud import GOLD, WHITE
-from game.render.overlay import Color, OverlayBatch
+from game.render.overlay import Color, OverlayBatch, OverlayRenderer
+from game.render.presentation import Presentation
+from game.render.renderer import DrawOptions, Renderer
 from game.sim.components import Transform
 from game.sim.state import GameState, new_game
 
+ASPECT = 16 / 9
+WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
+
+
+def letterbox(width: int, height: int) -> tuple[int, int, int, int] | None:
+    """The largest 16:9 viewport centred in the framebuffer; None when minimised (0x0)."""
+    if width <= 0 or height <= 0:
+        return None
+    w = min(width, round(height * ASPECT))
+    h = min(height, round(w / ASPECT))
+    if w <= 0 or h <= 0:
+        return None
+    return (width - w) // 2, (height - h) // 2, w, h
+
+
+def draw_screen(
+    renderer: Renderer,
+    menus: OverlayRenderer,
+    bindings: Bindings,
+    flow: Flow,
+    presentation: Presentation | None,
+    box: tuple[int, int, int, int],
+    alpha: float,
+    frames: int,
+) -> None:
+    """One frame of whatever screen the flow is on, into the bound framebuffer's `box`."""
+    x, y, w, h = box
+    if flow.screen in ("match", "attract", "pause", "results") and flow.match is not None:
+        live = flow.screen in ("match", "attract")
+        renderer.draw(flow.match, (w, h), presentation, alpha=alpha if live else 1.0, origin=(x, y))
+    else:
+        renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
+    blink = (frames // 30) % 2 == 0
+    if flow.screen != "match":
+        menus.draw(
+            menu_key(flow, bindings, blink),
+            lambda batch: draw_menu(batch, flow, bindings, w, h, blink),
+            w,
+            h,
+        )
 
 
 def preview_state(flow: Flow, turn_ticks: int) -> GameState:

@@ -23,19 +23,17 @@ from game.app.controls import Bindings
 from game.app.devices import Gamepad, GamepadState, KeyboardHalf, Pad
 from game.app.flow import Flow
 from game.app.loop import FixedStep
-from game.app.screens import draw_menu, menu_key, preview_state
+from game.app.screens import draw_screen, letterbox
 from game.render.offscreen import save_png
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import Presentation
-from game.render.renderer import DrawOptions, Renderer
+from game.render.renderer import Renderer
 from game.sim.fighters import FighterDef
 
 log = logging.getLogger(__name__)
 
-ASPECT = 16 / 9
 FRAME_CAP_HZ = 60
 GAMEPAD_SLOTS = 16  # glfw.JOYSTICK_1 .. JOYSTICK_16; device index = 2 + jid
-WORLD_ONLY = DrawOptions(overlay=False)
 
 
 class WindowError(RuntimeError):
@@ -178,31 +176,15 @@ class GameWindow:
         capture: Path | None = None,
     ) -> None:
         fb_w, fb_h = glfw.get_framebuffer_size(self.window)
-        if fb_w <= 0 or fb_h <= 0:
+        box = letterbox(fb_w, fb_h)
+        if box is None:
             return  # minimised: nothing to draw into
-        # Letterbox: the largest 16:9 rectangle in the window, black bars around it.
-        w = min(fb_w, round(fb_h * ASPECT))
-        h = min(fb_h, round(w / ASPECT))
-        x, y = (fb_w - w) // 2, (fb_h - h) // 2
         self.ctx.screen.use()
         self.ctx.viewport = (0, 0, fb_w, fb_h)
         self.ctx.clear(0.0, 0.0, 0.0, 1.0)
-        in_match = flow.screen in ("match", "attract", "pause", "results") and flow.match
-        if in_match and flow.match is not None:
-            live = flow.screen in ("match", "attract")
-            self.renderer.draw(
-                flow.match, (w, h), presentation, alpha=alpha if live else 1.0, origin=(x, y)
-            )
-        else:
-            self.renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
-        blink = (frames // 30) % 2 == 0
-        if flow.screen != "match":
-            self.menu_overlay.draw(
-                menu_key(flow, self.bindings, blink),
-                lambda batch: draw_menu(batch, flow, self.bindings, w, h, blink),
-                w,
-                h,
-            )
+        draw_screen(
+            self.renderer, self.menu_overlay, self.bindings, flow, presentation, box, alpha, frames
+        )
         if capture is not None:
             self.capture(capture)
         glfw.swap_buffers(self.window)
