@@ -136,12 +136,24 @@ def load_bindings(path: Path) -> tuple[Bindings, list[str]]:
             return default_bindings(), [f"{path}: cannot write the default controls: {exc}"]
         return default_bindings(), []
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
+    except OSError as exc:
+        return default_bindings(), [f"{path}: cannot read ({exc.strerror}); using the defaults"]
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        bad_line = raw[: exc.start].count(b"\n") + 1
+        return default_bindings(), [
+            f"{path}: line {bad_line}: not UTF-8 text; using the default controls"
+        ]
+    try:
         data = tomllib.loads(text)
-    except (OSError, UnicodeDecodeError) as exc:
-        return default_bindings(), [f"{path}: cannot read ({exc}); using the default controls"]
     except tomllib.TOMLDecodeError as exc:
-        return default_bindings(), [f"{path}: {exc}; using the default controls"]
+        message = str(exc)
+        if "end of document" in message:
+            # A file cut short: the trouble is on its last line.
+            message += f" (line {max(1, len(text.splitlines()))})"
+        return default_bindings(), [f"{path}: {message}; using the default controls"]
     try:
         return _parse(data, text), []
     except _BadField as bad:

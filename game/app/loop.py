@@ -27,12 +27,12 @@ class FixedStep:
         """Add a frame's elapsed time; return how many ticks to simulate now."""
         self.accumulator += max(0.0, elapsed_seconds)
         ticks = int(self.accumulator // self.tick_seconds)
+        # What is left into the next tick (never below zero, whatever the rounding).
+        remainder = max(0.0, self.accumulator - ticks * self.tick_seconds)
         if ticks > self.max_ticks:
-            excess = self.accumulator - self.max_ticks * self.tick_seconds
-            self.dropped_seconds += excess
-            self.accumulator -= excess
+            self.dropped_seconds += (ticks - self.max_ticks) * self.tick_seconds
             ticks = self.max_ticks
-        self.accumulator -= ticks * self.tick_seconds
+        self.accumulator = remainder
         return ticks
 
     @property
