@@ -146,6 +146,9 @@ def test_pause_restart_round_and_quit(roster: dict[str, FighterDef]) -> None:
     flow = Flow(roster)
     press(flow, Pad(down=True))
     press(flow, PUNCH)  # 2P VERSUS
+    assert flow.sides[1].device < 0  # player 2 has not joined yet
+    press(flow, PUNCH, device=1)  # joins
+    assert flow.sides[1].device == 1 and not flow.sides[1].ready
     press(flow, PUNCH, device=0)
     press(flow, PUNCH, device=1)
     assert flow.screen == "match"
@@ -176,3 +179,18 @@ def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
     press(flow, Pad(up=True))
     press(flow, PUNCH)
     assert flow.quit
+
+
+def test_a_new_challenger_joins_a_match_against_the_cpu(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, PUNCH, devices=3)
+    press(flow, PUNCH, devices=3)
+    press(flow, PUNCH, devices=3)
+    assert flow.screen == "match" and flow.sides[1].cpu
+    idle(flow, 100, devices=3)
+    press(flow, START, device=2, devices=3)  # a gamepad plugged in mid-game presses start
+    assert flow.screen == "select" and not flow.sides[1].cpu and flow.sides[1].device == 2
+    assert "CHALLENGER" in flow.message
+    press(flow, PUNCH, device=0, devices=3)
+    press(flow, PUNCH, device=2, devices=3)
+    assert flow.screen == "match" and flow.message == ""

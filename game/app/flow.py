@@ -33,6 +33,7 @@ from game.sim.state import GameState, new_game, start_round
 from game.sim.step import step
 
 ATTRACT_AFTER_TICKS = 20 * TICK_HZ
+UNJOINED = -2  # a person's side no device has claimed yet (2P versus, before P2 joins)
 RESULTS_AFTER_TICKS = 2 * TICK_HZ  # the match-over banner shows this long first
 TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "CONTROLS", "QUIT")
 PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "QUIT TO TITLE")
@@ -120,7 +121,11 @@ class Flow:
                     ]
                 )
             elif choice == "2P VERSUS":
-                self._to_select([Side(cpu=False, device=0), Side(cpu=False, device=1, fighter=1)])
+                # Player 2 joins in the select screen from any other device.
+                chooser = self._device_of(presses)
+                self._to_select(
+                    [Side(cpu=False, device=chooser), Side(cpu=False, device=UNJOINED, fighter=1)]
+                )
             elif choice == "WATCH":
                 self._to_select([Side(cpu=True, device=-1), Side(cpu=True, device=-1, fighter=1)])
             elif choice == "CONTROLS":
@@ -138,6 +143,14 @@ class Flow:
         self.sides = sides
         self.screen = "select"
         self.cursor = 0
+
+    def _join(self, side: Side, presses: list[MenuPress]) -> None:
+        """A device no side uses presses punch or start: it takes this side."""
+        taken = {s.device for s in self.sides if not s.cpu}
+        for i, p in enumerate(presses):
+            if (p.confirm or p.start) and i not in taken:
+                side.device = i
+                return
 
     def _device_of(self, presses: list[MenuPress]) -> int:
         """The device that pressed something this tick (player 1's device in 1P mode)."""
@@ -157,6 +170,9 @@ class Flow:
         cpus = [s for s in self.sides if s.cpu]
         readied_now = False
         for side in humans:
+            if side.device == UNJOINED:
+                self._join(side, presses)
+                continue
             press = presses[side.device] if 0 <= side.device < len(presses) else NO_PRESS
             if side.ready:
                 if press.back and not any(c.ready for c in cpus):
@@ -192,6 +208,7 @@ class Flow:
                     if press.confirm or press.start:
                         pending.ready = True
         if all(s.ready for s in self.sides):
+            self.message = ""
             self.start_match(self.sides)
         return []
 
@@ -215,6 +232,19 @@ class Flow:
                 self.previous_screen, self.screen = "match", "pause"
                 self.cursor = 0
                 return []
+        # Here comes a new challenger: a free device presses start against the CPU.
+        if any(s.cpu for s in self.sides) and any(not s.cpu for s in self.sides):
+            taken = {s.device for s in self.sides if not s.cpu}
+            for i, p in enumerate(presses):
+                if p.start and i not in taken and i < len(pads) and pads[i] is not None:
+                    cpu_side = next(s for s in self.sides if s.cpu)
+                    cpu_side.cpu, cpu_side.device = False, i
+                    for side in self.sides:
+                        side.ready = False
+                    self.message = "HERE COMES A NEW CHALLENGER!"
+                    self.match = None
+                    self.screen = "select"
+                    return []
         events = self._step_match(live)
         if self.match.match.phase == "match_over":
             self.over_ticks += 1

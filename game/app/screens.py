@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 from game.app.controls import ACTIONS, Bindings
-from game.app.flow import LEVEL_NAMES, PAUSE_ITEMS, RESULT_ITEMS, TITLE_ITEMS, Flow
+from game.app.flow import LEVEL_NAMES, PAUSE_ITEMS, RESULT_ITEMS, TITLE_ITEMS, UNJOINED, Flow
 from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import Presentation
@@ -159,12 +159,17 @@ def _items(
 
 def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) -> None:
     batch.text("CHOOSE YOUR FIGHTER", width / 2, 40 * u, 56 * u, GOLD, align="center")
+    if flow.message:
+        batch.text(flow.message, width / 2, 100 * u, 34 * u, (1.0, 0.4, 0.3, 1.0), align="center")
     ids = flow.fighter_ids
     for i, side in enumerate(flow.sides):
         fighter = flow.roster[ids[side.fighter]]
         x = width * (0.25 if i == 0 else 0.75)
         who = "CPU" if side.cpu else f"P{i + 1}"
         batch.text(who, x, 130 * u, 40 * u, GREY, align="center")
+        if side.device == UNJOINED:
+            batch.text("PRESS PUNCH TO JOIN", x, 520 * u, 36 * u, WHITE, align="center")
+            continue
         batch.text(
             f"< {fighter.name.upper()} >",
             x,
