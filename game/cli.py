@@ -95,6 +95,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="measure simulation and rendering speed")
     bench.add_argument("--sim", action="store_true", help="time the simulation and rollback")
     bench.add_argument("--render", action="store_true", help="time a full frame at 1280x720")
+    bench.add_argument(
+        "--latency",
+        action="store_true",
+        help="key down to the frame showing the move, in the game window",
+    )
     bench.add_argument("--json", action="store_true", help="print JSON")
     bench.add_argument("--ticks", type=int, default=3000, help="ticks per measured match")
     bench.set_defaults(func=cmd_bench)
@@ -252,8 +257,8 @@ def cmd_shock_trace(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    if not args.sim and not args.render:
-        raise CliError("bench: say what to measure: --sim and/or --render")
+    if not args.sim and not args.render and not args.latency:
+        raise CliError("bench: say what to measure: --sim, --render and/or --latency")
     roster = load_roster()
     result: dict[str, float] = {}
     if args.sim:
@@ -262,12 +267,21 @@ def cmd_bench(args: argparse.Namespace) -> int:
         from game.render.bench import bench_render  # GL only when asked for
 
         result.update(_gl(lambda: bench_render(roster)))
+    if args.latency:
+        result.update(_latency(roster))
     if args.json:
         print(json.dumps(result))
         return 0
     if args.sim:
         print(f"simulation: {result['sim_us_per_tick']:.1f} us per tick (median, CPU vs CPU)")
         print(f"rollback:   {result['rollback_ms']:.3f} ms for save + load + 8 ticks (median)")
+    if args.latency:
+        print(
+            f"latency:    key down to the frame showing the move: median "
+            f"{result['median_ms']:.1f} ms, worst {result['max_ms']:.1f} ms over "
+            f"{int(result['presses'])} presses; shown on the move's first tick: "
+            f"{'yes' if result['ticks_late'] == 0 else 'no'}"
+        )
     if args.render:
         fps = 1000.0 / result["frame_ms"]
         print(
@@ -279,6 +293,17 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"ratio {result['frame_ms'] / result['baseline_ms']:.2f}"
         )
     return 0
+
+
+def _latency(roster: dict[str, FighterDef]) -> dict[str, float]:
+    from game.app.controls import default_bindings
+    from game.app.latency import measure_latency
+    from game.app.window import WindowError
+
+    try:
+        return measure_latency(roster, default_bindings())
+    except WindowError as exc:
+        raise CliError(f"bench --latency needs a display: {exc}") from None
 
 
 def _size(text: str, flag: str) -> tuple[int, int]:

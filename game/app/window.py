@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import cast
@@ -128,7 +128,9 @@ class GameWindow:
 
     # -- the loop -------------------------------------------------------------------------
 
-    def run(self, flow: Flow) -> int:
+    def run(self, flow: Flow, probe: Callable[[Flow, float], None] | None = None) -> int:
+        """Play until the window closes or the flow quits. `probe(flow, t)` is told the
+        time each frame was presented (the latency benchmark listens there)."""
         clock = time.perf_counter
         step = FixedStep()
         presentation = Presentation()
@@ -159,6 +161,8 @@ class GameWindow:
             self.draw(
                 flow, presentation, step.alpha, frames, self.options.capture if final else None
             )
+            if probe is not None:
+                probe(flow, clock())
             frames += 1
             if final:
                 break
