@@ -125,7 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
             help=f"who plays {player}",
         )
     play.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
-    play.add_argument("--cpu-level", default="normal", choices=tuple(LEVELS))
+    play.add_argument("--cpu-level", default="normal", choices=tuple(LEVELS), help="CPU level")
     _add_window_args(play)
     play.set_defaults(func=cmd_play)
 
@@ -137,8 +137,18 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--seed", type=int, default=0)
     demo.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
     demo.add_argument("--fullscreen", action="store_true", help="open the window full screen")
-    demo.add_argument("--quit-after", type=float, help=argparse.SUPPRESS)
-    demo.add_argument("--capture", type=Path, help=argparse.SUPPRESS)
+    demo.add_argument(
+        "--quit-after",
+        type=float,
+        metavar="SECONDS",
+        help="close the window after this many seconds (scripted runs)",
+    )
+    demo.add_argument(
+        "--capture",
+        type=Path,
+        metavar="FILE.png",
+        help="save the last frame drawn as a PNG when the window closes",
+    )
     demo.set_defaults(func=cmd_demo)
     return parser
 
@@ -146,9 +156,18 @@ def build_parser() -> argparse.ArgumentParser:
 def _add_window_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fullscreen", action="store_true", help="open the window full screen")
     parser.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
-    # For tests: stop after N seconds and save the last frame drawn as a PNG.
-    parser.add_argument("--quit-after", type=float, help=argparse.SUPPRESS)
-    parser.add_argument("--capture", type=Path, help=argparse.SUPPRESS)
+    parser.add_argument(
+        "--quit-after",
+        type=float,
+        metavar="SECONDS",
+        help="close the window after this many seconds (scripted runs)",
+    )
+    parser.add_argument(
+        "--capture",
+        type=Path,
+        metavar="FILE.png",
+        help="save the last frame drawn as a PNG when the window closes",
+    )
 
 
 def _add_player_args(parser: argparse.ArgumentParser) -> None:
