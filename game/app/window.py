@@ -80,6 +80,9 @@ class GameWindow:
         glfw.make_context_current(window)
         glfw.swap_interval(1)
         glfw.set_key_callback(window, self._on_key)
+        # A tap shorter than a tick (down and up between two polls) still counts once:
+        # with sticky keys, glfw reports PRESS until the key has been read.
+        glfw.set_input_mode(window, glfw.STICKY_KEYS, glfw.TRUE)
         self.ctx = moderngl.create_context()
         self.renderer = Renderer(self.ctx, roster)
         self.menu_overlay = OverlayRenderer(self.ctx, self.renderer.overlay.atlas)
