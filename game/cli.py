@@ -133,29 +133,22 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--headless", action="store_true", help="render offscreen to --out")
     demo.add_argument("--seconds", type=float, default=20.0, help="how much of the match")
     demo.add_argument("--out", type=Path, help="the animated GIF to write")
-    demo.add_argument("--size", default="640x360", help="WIDTHxHEIGHT (default 640x360)")
+    demo.add_argument(
+        "--size",
+        help="WIDTHxHEIGHT: the GIF's with --headless (default "
+        "640x360), else the window's (default 1280x720)",
+    )
     demo.add_argument("--seed", type=int, default=0)
     demo.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
-    demo.add_argument("--fullscreen", action="store_true", help="open the window full screen")
-    demo.add_argument(
-        "--quit-after",
-        type=float,
-        metavar="SECONDS",
-        help="close the window after this many seconds (scripted runs)",
-    )
-    demo.add_argument(
-        "--capture",
-        type=Path,
-        metavar="FILE.png",
-        help="save the last frame drawn as a PNG when the window closes",
-    )
+    _add_window_args(demo, size=False)  # --size above serves both
     demo.set_defaults(func=cmd_demo)
     return parser
 
 
-def _add_window_args(parser: argparse.ArgumentParser) -> None:
+def _add_window_args(parser: argparse.ArgumentParser, *, size: bool = True) -> None:
     parser.add_argument("--fullscreen", action="store_true", help="open the window full screen")
-    parser.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
+    if size:
+        parser.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
     parser.add_argument(
         "--quit-after",
         type=float,
@@ -388,7 +381,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     roster = load_roster()
     fighters = _fighter_pair(args.fighters, roster)
-    size = _size(args.size, "--size")
+    size = _size(args.size or "640x360", "--size")
 
     def progress(done: int, total: int) -> None:
         if done == 1 or done % 60 < 3 or done == total:
@@ -433,7 +426,7 @@ def _window(args: argparse.Namespace, start: str) -> int:
     bindings, warnings = load_bindings(controls_path())
     for warning in warnings:
         logging.warning("%s", warning)
-    size = _size(getattr(args, "size", "1280x720"), "--size")
+    size = _size(getattr(args, "size", None) or "1280x720", "--size")
     options = RunOptions(
         size=size, fullscreen=args.fullscreen, quit_after_s=args.quit_after, capture=args.capture
     )

@@ -49,13 +49,13 @@ def _measure(
     rig = camera_target(state)
     # The very same triangles, posed, in world space: same count, same screen coverage.
     data = target.renderer.world_triangles(state)
-    program = load_program(ctx, "baseline")
+    program = load_program(ctx, "flat")
     vao = ctx.vertex_array(
         program, [(ctx.buffer(data.tobytes()), "3f 3f", "in_position", "in_color")]
     )
     view = glm.lookAt(glm.vec3(*rig.eye), glm.vec3(*rig.target), glm.vec3(0.0, 1.0, 0.0))
     proj = glm.perspective(glm.radians(38.0), SIZE[0] / SIZE[1], 0.1, 60.0)
-    Uniforms(program, "shaders/baseline.glsl")["u_view_proj"] = proj * view
+    Uniforms(program, "shaders/flat.glsl")["u_view_proj"] = proj * view
 
     def baseline() -> None:
         target.fbo.use()

@@ -64,13 +64,13 @@ class Renderer:
         self.shield_program = load_program(ctx, "shield")
         self.sky_program = load_program(ctx, "sky")
         self.effect_program = load_program(ctx, "effect")
-        self.debug_program = load_program(ctx, "debug")
+        self.debug_program = load_program(ctx, "flat")
         self.fighter_uniforms = Uniforms(self.fighter_program, "shaders/fighter.glsl")
         self.stage_uniforms = Uniforms(self.stage_program, "shaders/stage.glsl")
         self.shield_uniforms = Uniforms(self.shield_program, "shaders/shield.glsl")
         self.sky_uniforms = Uniforms(self.sky_program, "shaders/sky.glsl")
         self.effect_uniforms = Uniforms(self.effect_program, "shaders/effect.glsl")
-        self.debug_uniforms = Uniforms(self.debug_program, "shaders/debug.glsl")
+        self.debug_uniforms = Uniforms(self.debug_program, "shaders/flat.glsl")
         self.overlay = OverlayRenderer(ctx)
         self._models: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
         self._pose_cache: dict[tuple[str, str, float], FloatArray] = {}

@@ -1,4 +1,5 @@
-// Debug lines: the simulation's hit and hurt volumes and shield disc over the models.
+// Flat colour, no lighting: the debug lines (the simulation's hit and hurt volumes and
+// shield disc over the models) and the render benchmark's bare baseline program.
 
 #if defined VERTEX_SHADER
 
