@@ -112,3 +112,42 @@ def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) 
     # And the 3D scene is there below them: many colours, not a blank or a menu card.
     colors = len(np.unique(frame.reshape(-1, 3), axis=0))
     assert colors > 500
+
+
+def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> None:
+    shot = tmp_path / "full.png"
+    env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(tmp_path / "config")}
+    game = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "game",
+            "--size",
+            "640x360",
+            "--quit-after",
+            "6",
+            "--capture",
+            str(shot),
+        ],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and game.poll() is None:
+            if xdotool(display, "search", "--name", "Chibi Shock").stdout.strip():
+                break
+            time.sleep(0.2)
+        xdotool(display, "mousemove", "320", "180")
+        time.sleep(1.0)
+        xdotool(display, "key", "F11")
+        _, err = game.communicate(timeout=60)
+    finally:
+        if game.poll() is None:
+            game.kill()
+    assert game.returncode == 0, err
+    # The screen is 1280x720: full screen, the frame read back is that size.
+    assert Image.open(shot).size == (1280, 720)
