@@ -21,7 +21,8 @@ from game.replay import Replay, ReplayError, check_fighters, load_replay, save_r
 from game.runner import Controller, cpu_controller, idle_controller, run_match
 from game.sim.cpu import LEVELS
 from game.sim.fighters import FighterDef, load_roster
-from game.sim.state import MatchConfig, new_game
+from game.sim.inputs import TickInput
+from game.sim.state import GameState, MatchConfig, new_game
 from game.sim.tables import AssetError
 from game.sim.trace import shock_trace, trace_list
 
@@ -74,6 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument(
         "--headless", action="store_true", help="simulate only and print the result as JSON"
     )
+    _add_window_args(rep)
     rep.set_defaults(func=cmd_replay)
 
     tr = sub.add_parser("shock-trace", help="print a head's shock scale after one blow")
@@ -226,12 +228,12 @@ def cmd_sim(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    if not args.headless:
-        raise CliError("replay: only --headless is available until the game window lands")
     replay = load_replay(args.file)
     roster = load_roster()
     check_fighters(args.file, replay, roster)
     state = new_game(roster, replay.fighters, seed=replay.seed, config=replay.config)
+    if not args.headless:
+        return _window(args, "replay", replay=(state, replay.inputs))
     run = run_match(state, None, max_ticks=len(replay.inputs), recorded=replay.inputs)
     summary = run.summary()
     print(json.dumps(summary))
@@ -415,7 +417,11 @@ def cmd_play(args: argparse.Namespace) -> int:
     return _window(args, "play")
 
 
-def _window(args: argparse.Namespace, start: str) -> int:
+def _window(
+    args: argparse.Namespace,
+    start: str,
+    replay: tuple[GameState, Sequence[TickInput]] | None = None,
+) -> int:
     """Open the game window on the title screen, straight into a match, or in attract."""
     from game.app.controls import controls_path, load_bindings
     from game.app.flow import LEVEL_NAMES, Flow, Side
@@ -456,6 +462,8 @@ def _window(args: argparse.Namespace, start: str) -> int:
         flow.start_match(sides)
     elif start == "attract":
         flow.start_attract()
+    elif replay is not None:
+        flow.start_replay(*replay)
     try:
         window = GameWindow(roster, bindings, options)
     except WindowError as exc:

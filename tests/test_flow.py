@@ -194,3 +194,23 @@ def test_a_new_challenger_joins_a_match_against_the_cpu(roster: dict[str, Fighte
     press(flow, PUNCH, device=0, devices=3)
     press(flow, PUNCH, device=2, devices=3)
     assert flow.screen == "match" and flow.message == ""
+
+
+def test_replay_screen_plays_the_recorded_inputs_exactly(roster: dict[str, FighterDef]) -> None:
+    from game.runner import cpu_controller, run_match
+    from game.sim.state import checksum, new_game
+
+    cpu = cpu_controller("normal")
+    live = run_match(new_game(roster, ("kiko", "tetsu"), seed=4), (cpu, cpu), max_ticks=900)
+    flow = Flow(roster)
+    flow.start_replay(new_game(roster, ("kiko", "tetsu"), seed=4), live.inputs)
+    assert flow.screen == "replay"
+    idle(flow, 900)
+    assert flow.match is not None and checksum(flow.match) == checksum(live.state)
+    idle(flow, RESULTS_AFTER_TICKS)
+    assert flow.quit  # the recording is over
+    other = Flow(roster)
+    other.start_replay(new_game(roster, ("kiko", "tetsu"), seed=4), live.inputs)
+    idle(other, 10)
+    press(other, PUNCH)  # any input leaves the replay
+    assert other.screen == "title"

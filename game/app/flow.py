@@ -29,6 +29,7 @@ from game.sim.constants import TICK_HZ
 from game.sim.cpu import LEVELS, cpu_input
 from game.sim.events import Event
 from game.sim.fighters import FighterDef
+from game.sim.inputs import TickInput
 from game.sim.state import GameState, new_game, start_round
 from game.sim.step import step
 
@@ -66,6 +67,7 @@ class Flow:
     message: str = ""
     quit: bool = False
     attract_count: int = 0
+    replay_inputs: tuple[TickInput, ...] = ()
     unplugged: set[int] = field(default_factory=set)
     _before: list[Pad] = field(default_factory=list)
 
@@ -359,6 +361,28 @@ class Flow:
             if self.over_ticks >= RESULTS_AFTER_TICKS:
                 self.start_attract()
         return events
+
+    def start_replay(self, state: GameState, inputs: Sequence[TickInput]) -> None:
+        """Watch a recorded match: its own inputs, tick by tick; any input ends it."""
+        self.match = state
+        self.replay_inputs = tuple(inputs)
+        self.over_ticks = 0
+        self.screen = "replay"
+
+    def _tick_replay(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        assert self.match is not None
+        state = self.match
+        if anything:
+            self._to_title()
+            return []
+        if state.tick < len(self.replay_inputs) and state.match.phase != "match_over":
+            return step(state, self.replay_inputs[state.tick])
+        self.over_ticks += 1
+        if self.over_ticks >= RESULTS_AFTER_TICKS:
+            self.quit = True  # the recording is over: back to the shell that asked for it
+        return []
 
     def _to_title(self) -> None:
         self.screen = "title"

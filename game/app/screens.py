@@ -17,6 +17,8 @@ from game.sim.components import Transform
 from game.sim.state import GameState, new_game
 
 ASPECT = 16 / 9
+# Screens drawn over a match (the rest show the two fighters standing in the ring).
+SCENE_SCREENS = ("match", "attract", "replay", "pause", "results")
 WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
@@ -45,8 +47,8 @@ def draw_screen(
 ) -> None:
     """One frame of whatever screen the flow is on, into the bound framebuffer's `box`."""
     x, y, w, h = box
-    if flow.screen in ("match", "attract", "pause", "results") and flow.match is not None:
-        live = flow.screen in ("match", "attract")
+    if flow.screen in SCENE_SCREENS and flow.match is not None:
+        live = flow.screen in ("match", "attract", "replay")
         renderer.draw(flow.match, (w, h), presentation, alpha=alpha if live else 1.0, origin=(x, y))
     else:
         renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
@@ -142,6 +144,8 @@ def draw_menu(
             _items(batch, RESULT_ITEMS, flow.cursor, width / 2, 320 * u, u)
         else:
             _controls(batch, bindings, width, u)
+    elif screen == "replay":
+        batch.text("REPLAY", width * 0.5, 120 * u, 64 * u, GOLD, align="center")
     elif screen == "attract":
         batch.text("DEMO", width / 2, 120 * u, 80 * u, GOLD, align="center")
         if blink:
