@@ -32,7 +32,6 @@ from game.sim.tables import AssetError, Table, load_toml
 
 MOVE_KINDS = ("attack", "walk", "crouch", "guard", "jump", "getup")
 STANCES = ("stand", "crouch", "air")
-BODY_PARTS = ("head", "torso", "legs")
 # Moves every fighter must have, so the game can always walk, guard, jump and get up.
 REQUIRED_MOVES = {
     "walk_forward": "walk",

@@ -85,14 +85,6 @@ class ShockLaw:
             s0 * math.cos(self.omega * t) + v0 / self.omega * math.sin(self.omega * t)
         )
 
-    @property
-    def period_s(self) -> float:
-        return 2.0 * math.pi / self.omega
-
-    @property
-    def half_life_s(self) -> float:
-        return math.log(2.0) / self.k
-
 
 def peak_gain(omega: float, k: float) -> float:
     """sqrt(w^2 + k^2) e^(k t*), t* = atan(w/k)/w: the |V| per unit of first-peak height."""
