@@ -214,3 +214,12 @@ def test_replay_screen_plays_the_recorded_inputs_exactly(roster: dict[str, Fight
     idle(other, 10)
     press(other, PUNCH)  # any input leaves the replay
     assert other.screen == "title"
+
+
+def test_a_notice_shows_for_a_while_then_goes(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    flow.announce("GAMEPAD 1 CONNECTED: PRESS START TO JOIN", seconds=1.0)
+    idle(flow, 59)
+    assert flow.notice.startswith("GAMEPAD 1")
+    idle(flow, 1)
+    assert flow.notice == ""

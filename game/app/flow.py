@@ -65,6 +65,9 @@ class Flow:
     over_ticks: int = 0
     previous_screen: str = ""
     message: str = ""
+    # A passing line at the bottom of the screen (a gamepad plugged in), and its ticks.
+    notice: str = ""
+    notice_ticks: int = 0
     quit: bool = False
     attract_count: int = 0
     replay_inputs: tuple[TickInput, ...] = ()
@@ -86,9 +89,17 @@ class Flow:
         # Any newly pressed control at all (guard included): wakes the title, ends attract.
         anything = any(newly_pressed(p, self._before[i]) for i, p in enumerate(live))
         self._before = list(live)
+        if self.notice_ticks:
+            self.notice_ticks -= 1
+            if not self.notice_ticks:
+                self.notice = ""
         handler = getattr(self, f"_tick_{self.screen}")
         events: list[Event] = handler(live, presses, pads, anything)
         return events
+
+    def announce(self, text: str, seconds: float = 3.0) -> None:
+        """Show `text` at the bottom of every screen for a while."""
+        self.notice, self.notice_ticks = text, round(seconds * TICK_HZ)
 
     def start_match(self, sides: list[Side], seed: int | None = None) -> None:
         self.sides = sides

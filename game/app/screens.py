@@ -53,7 +53,7 @@ def draw_screen(
     else:
         renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
     blink = (frames // 30) % 2 == 0
-    if flow.screen != "match":
+    if flow.screen != "match" or flow.notice:
         menus.draw(
             menu_key(flow, bindings, blink),
             lambda batch: draw_menu(batch, flow, bindings, w, h, blink),
@@ -80,7 +80,7 @@ def preview_state(flow: Flow, turn_ticks: int) -> GameState:
 
 def menu_key(flow: Flow, bindings: Bindings, blink: bool) -> tuple[object, ...]:
     sides = tuple((s.cpu, s.fighter, s.level, s.ready, s.device) for s in flow.sides)
-    return (flow.screen, flow.cursor, sides, flow.message, blink, id(bindings))
+    return (flow.screen, flow.cursor, sides, flow.message, flow.notice, blink, id(bindings))
 
 
 def draw_menu(
@@ -88,6 +88,8 @@ def draw_menu(
 ) -> None:
     u = height / 720.0
     screen = flow.screen
+    if flow.notice:
+        batch.text(flow.notice, width / 2, 690 * u, 24 * u, WHITE, align="center")
     if screen == "title":
         batch.text(
             "CHIBI SHOCK",

@@ -134,6 +134,16 @@ class GameWindow:
     def run(self, flow: Flow, probe: Callable[[Flow, float], None] | None = None) -> int:
         """Play until the window closes or the flow quits. `probe(flow, t)` is told the
         time each frame was presented (the latency benchmark listens there)."""
+
+        def joystick(jid: int, event: int) -> None:
+            # A pad plugged in can join: Start against the CPU, PUNCH in the select screen,
+            # or Start to take over a side whose pad was pulled out.
+            if event == glfw.CONNECTED and glfw.joystick_is_gamepad(jid):
+                flow.announce(f"GAMEPAD {jid + 1} CONNECTED: PRESS START TO JOIN")
+            elif event == glfw.DISCONNECTED:
+                flow.announce(f"GAMEPAD {jid + 1} DISCONNECTED")
+
+        glfw.set_joystick_callback(joystick)
         clock = time.perf_counter
         step = FixedStep()
         presentation = Presentation()
