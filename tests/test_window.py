@@ -57,8 +57,9 @@ def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
-def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) -> None:
-    shot = tmp_path / "frame.png"
+def start_game(display: str, tmp_path: Path, quit_after: float) -> subprocess.Popen[str]:
+    """The game at 640x360 on `display`, closing after `quit_after` s and saving its last
+    frame as tmp_path/frame.png; returns once its window is up (focus under the pointer)."""
     env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(tmp_path / "config")}
     game = subprocess.Popen(
         [
@@ -68,9 +69,9 @@ def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) 
             "--size",
             "640x360",
             "--quit-after",
-            "14",
+            str(quit_after),
             "--capture",
-            str(shot),
+            str(tmp_path / "frame.png"),
         ],
         cwd=ROOT,
         env=env,
@@ -78,32 +79,44 @@ def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) 
         stderr=subprocess.PIPE,
         text=True,
     )
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and game.poll() is None:
+        if xdotool(display, "search", "--name", "Chibi Shock").stdout.strip():
+            break
+        time.sleep(0.2)
+    else:
+        game.kill()
+        pytest.fail(f"no game window appeared: {game.stderr.read() if game.stderr else ''}")
+    xdotool(display, "mousemove", "320", "180")
+    time.sleep(1.0)
+    return game
+
+
+def finish(game: subprocess.Popen[str]) -> str:
     try:
-        deadline = time.monotonic() + 30
-        window = ""
-        while not window and time.monotonic() < deadline and game.poll() is None:
-            window = xdotool(display, "search", "--name", "Chibi Shock").stdout.strip()
-            time.sleep(0.2)
-        assert window, f"no game window appeared: {game.stderr.read() if game.stderr else ''}"
-        xdotool(display, "mousemove", "320", "180")
-        time.sleep(1.0)
-        # Title: 1P VS CPU; select: ready; CPU side: ready. Punch is F for player 1.
-        for _ in range(3):
-            xdotool(display, "key", "--delay", "100", "f")
-            time.sleep(0.5)
-        # Walk in and throw a punch once the fight has started.
-        time.sleep(2.5)
-        xdotool(display, "keydown", "d")
-        time.sleep(0.6)
-        xdotool(display, "keyup", "d")
-        xdotool(display, "key", "f")
         _, err = game.communicate(timeout=60)
     finally:
         if game.poll() is None:
             game.kill()
     assert game.returncode == 0, err
     assert "Traceback" not in err
-    frame = np.asarray(Image.open(shot).convert("RGB"), dtype=np.int16)
+    return err
+
+
+def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) -> None:
+    game = start_game(display, tmp_path, quit_after=14)
+    # Title: 1P VS CPU; select: ready; CPU side: ready. Punch is F for player 1.
+    for _ in range(3):
+        xdotool(display, "key", "--delay", "100", "f")
+        time.sleep(0.5)
+    # Walk in and throw a punch once the fight has started.
+    time.sleep(2.5)
+    xdotool(display, "keydown", "d")
+    time.sleep(0.6)
+    xdotool(display, "keyup", "d")
+    xdotool(display, "key", "f")
+    finish(game)
+    frame = np.asarray(Image.open(tmp_path / "frame.png").convert("RGB"), dtype=np.int16)
     assert frame.shape == (360, 640, 3)
     # The match's health bars (not the title or the select screen) fill the top band.
     top = frame[: frame.shape[0] // 8]
@@ -115,39 +128,8 @@ def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) 
 
 
 def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> None:
-    shot = tmp_path / "full.png"
-    env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(tmp_path / "config")}
-    game = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "game",
-            "--size",
-            "640x360",
-            "--quit-after",
-            "6",
-            "--capture",
-            str(shot),
-        ],
-        cwd=ROOT,
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and game.poll() is None:
-            if xdotool(display, "search", "--name", "Chibi Shock").stdout.strip():
-                break
-            time.sleep(0.2)
-        xdotool(display, "mousemove", "320", "180")
-        time.sleep(1.0)
-        xdotool(display, "key", "F11")
-        _, err = game.communicate(timeout=60)
-    finally:
-        if game.poll() is None:
-            game.kill()
-    assert game.returncode == 0, err
+    game = start_game(display, tmp_path, quit_after=6)
+    xdotool(display, "key", "F11")
+    finish(game)
     # The screen is 1280x720: full screen, the frame read back is that size.
-    assert Image.open(shot).size == (1280, 720)
+    assert Image.open(tmp_path / "frame.png").size == (1280, 720)
