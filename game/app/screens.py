@@ -12,7 +12,7 @@ from game.app.flow import LEVEL_NAMES, PAUSE_ITEMS, RESULT_ITEMS, TITLE_ITEMS, U
 from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import Presentation
-from game.render.renderer import DrawOptions, Renderer
+from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
 from game.sim.components import Transform
 from game.sim.state import GameState, new_game
 
@@ -49,7 +49,11 @@ def draw_screen(
     x, y, w, h = box
     if flow.screen in SCENE_SCREENS and flow.match is not None:
         live = flow.screen in ("match", "attract", "replay")
-        renderer.draw(flow.match, (w, h), presentation, alpha=alpha if live else 1.0, origin=(x, y))
+        # Behind a menu the fight is a dimmed backdrop: no HUD banners under the menu's text.
+        options = DEFAULT_OPTIONS if live else WORLD_ONLY
+        renderer.draw(
+            flow.match, (w, h), presentation, options, alpha=alpha if live else 1.0, origin=(x, y)
+        )
     else:
         renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
     blink = (frames // 30) % 2 == 0
@@ -142,8 +146,21 @@ def draw_menu(
                 if winner in (None, "draw")
                 else (f"{names[0 if winner == 'p1' else 1]} WINS")
             )
-            batch.text(title, width / 2, 150 * u, 96 * u, GOLD, align="center")
-            _items(batch, RESULT_ITEMS, flow.cursor, width / 2, 320 * u, u)
+            batch.text(title, width / 2, 110 * u, 96 * u, GOLD, align="center")
+            reasons = {
+                "ko": "K.O.",
+                "double_ko": "DOUBLE K.O.",
+                "ring_out": "RING OUT",
+                "time": "TIME",
+            }
+            results = flow.match.match.results if flow.match else ()
+            for i, result in enumerate(results):
+                who = (
+                    "DRAW" if result.winner == "draw" else names[0 if result.winner == "p1" else 1]
+                )
+                line = f"ROUND {result.round}: {who}  ({reasons.get(result.reason, result.reason)})"
+                batch.text(line, width / 2, (235 + 40 * i) * u, 30 * u, WHITE, align="center")
+            _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * len(results)) * u, u)
         else:
             _controls(batch, bindings, width, u)
     elif screen == "replay":
