@@ -63,8 +63,8 @@ from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import DRAW, PLAYER_NAMES, GameState, RoundResult, start_round
 
 GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
-# A blow that lands on an airborne fighter always knocks it down.
-UP: tuple[float, float, float] = (0.0, 1.0, 0.0)
+# World up: the direction the floor strikes a falling fighter in (a ground contact).
+UP: Vec3 = (0.0, 1.0, 0.0)
 
 
 # -- 201: read the controls ------------------------------------------------------------
@@ -457,6 +457,7 @@ def _apply_hit(
     m = world.component(defender, Motion)
     action = world.component(defender, Action)
     d_fighter = state.fighter_def(defender)
+    # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air.
     knockdown = move.knockdown or health.hp <= 0 or not m.grounded
     lying = action.kind in (LAUNCHED, DOWN)
     if knockdown:
