@@ -459,7 +459,6 @@ def _apply_hit(
     d_fighter = state.fighter_def(defender)
     # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air.
     knockdown = move.knockdown or health.hp <= 0 or not m.grounded
-    lying = action.kind in (LAUNCHED, DOWN)
     if knockdown:
         actions.start(action, LAUNCHED, LAUNCHED, 0, move.name)
         m.vx = ta.facing_x * d_fighter.launch_travel_per_tick
@@ -475,7 +474,8 @@ def _apply_hit(
     # The blow's direction in the struck head's own axes (step 211's "which attack and
     # its 3D direction"), then Fig. 6 (step 213) through the shock system.
     blow_world = geometry.direction_to_world(ta, move.blow)
-    head_dir = geometry.in_axes(geometry.head_axes(td, lying), blow_world)
+    # (Knocked-down fighters cannot be hit, so the struck head is always upright.)
+    head_dir = geometry.in_axes(geometry.head_axes(td, lying=False), blow_world)
     shock = world.component(defender, Shock)
     if move.pancake is not None:
         shock.pending_s0 = pancake_s0(*move.pancake)
