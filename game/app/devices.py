@@ -9,7 +9,7 @@ shows player 1 on the left, so for player 1 right is forward and for player 2 le
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Protocol
 
 import glfw
@@ -33,20 +33,10 @@ class Pad:
     start: bool = False
 
     def any(self) -> bool:
-        return any(
-            (
-                self.up,
-                self.down,
-                self.left,
-                self.right,
-                self.punch,
-                self.kick,
-                self.guard,
-                self.start,
-            )
-        )
+        return any(getattr(self, name) for name in PAD_CONTROLS)
 
 
+PAD_CONTROLS = tuple(f.name for f in fields(Pad))
 NEUTRAL_PAD = Pad()
 
 
@@ -167,9 +157,10 @@ class MenuPress:
     start: bool = False
 
     def any(self) -> bool:
-        return any((self.up, self.down, self.left, self.right, self.confirm, self.back, self.start))
+        return any(getattr(self, name) for name in MENU_CONTROLS)
 
 
+MENU_CONTROLS = tuple(f.name for f in fields(MenuPress))
 NO_PRESS = MenuPress()
 
 
@@ -192,7 +183,4 @@ def menu_press(now: Pad, before: Pad) -> MenuPress:
 
 def newly_pressed(now: Pad, before: Pad) -> bool:
     """Did any control go down this tick (guard included)?"""
-    return any(
-        getattr(now, name) and not getattr(before, name)
-        for name in ("up", "down", "left", "right", "punch", "kick", "guard", "start")
-    )
+    return any(getattr(now, name) and not getattr(before, name) for name in PAD_CONTROLS)
