@@ -1,7 +1,11 @@
 """What a tick tells the presentation: hits, blocks, shocks, falls, round and match ends.
 
-`step` returns these; it never plays a sound or spawns a spark itself, so re-simulating
-a tick (rollback) cannot show an effect twice. Players are 0 and 1.
+`step` returns these; it never plays a sound or spawns a spark itself. Every event has a
+`key`, (tick, kind, player or round): no two events of one tick share a key, and the same
+happening re-simulated after a rollback has the same key again. The match session's event
+log fires a presentation effect the first time a key appears and cancels it when a
+rollback removes the key, so a re-simulated tick never shows or plays anything twice.
+Players are 0 and 1.
 """
 
 from __future__ import annotations
@@ -9,6 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from game.sim.components import Vec3
+
+# (tick, kind, who: the player, attacker or round the event is about)
+EventKey = tuple[int, str, int]
 
 
 @dataclass(frozen=True, slots=True)
@@ -23,6 +30,10 @@ class Hit:
     damage: int
     knockdown: bool
 
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "hit", self.attacker)
+
 
 @dataclass(frozen=True, slots=True)
 class Block:
@@ -31,6 +42,10 @@ class Block:
     defender: int
     move: str
     point: Vec3
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "block", self.attacker)
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,6 +58,10 @@ class ShockEvent:
     s0: Vec3
     v0: Vec3
 
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "shock", self.player)
+
 
 @dataclass(frozen=True, slots=True)
 class Knockdown:
@@ -52,11 +71,19 @@ class Knockdown:
     player: int
     point: Vec3
 
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "knockdown", self.player)
+
 
 @dataclass(frozen=True, slots=True)
 class RingOut:
     tick: int
     player: int
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "ring_out", self.player)
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,11 +91,19 @@ class KO:
     tick: int
     player: int
 
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "ko", self.player)
+
 
 @dataclass(frozen=True, slots=True)
 class RoundStart:
     tick: int
     round: int
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "round_start", self.round)
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,6 +113,10 @@ class Fight:
     tick: int
     round: int
 
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "fight", self.round)
+
 
 @dataclass(frozen=True, slots=True)
 class RoundEnd:
@@ -86,11 +125,19 @@ class RoundEnd:
     winner: str  # "p1", "p2" or "draw"
     reason: str  # "ko", "double_ko", "ring_out", "time"
 
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "round_end", self.round)
+
 
 @dataclass(frozen=True, slots=True)
 class MatchEnd:
     tick: int
     winner: str
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "match_end", 0)
 
 
 Event = (
