@@ -8,21 +8,22 @@ checksum does not match).
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import logging
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from game import __version__
 from game.bench import bench_sim
 from game.replay import Replay, ReplayError, check_fighters, load_replay, save_replay
-from game.runner import Controller, cpu_controller, idle_controller, run_match
+from game.runner import controller_for, run_match
+from game.session import Controller, MatchSession, replay_session
 from game.sim.cpu import LEVELS
 from game.sim.fighters import FighterDef, load_roster
-from game.sim.inputs import TickInput
-from game.sim.state import GameState, MatchConfig, new_game
+from game.sim.state import MatchConfig
 from game.sim.tables import AssetError
 from game.sim.trace import shock_trace, trace_list
 
@@ -176,13 +177,21 @@ def _add_player_args(parser: argparse.ArgumentParser) -> None:
 
 
 def _controller(spec: str, flag: str) -> Controller:
-    if spec == "idle":
-        return idle_controller
-    if spec == "cpu":
-        return cpu_controller("normal")
-    if spec.startswith("cpu:") and spec[4:] in LEVELS:
-        return cpu_controller(spec[4:])
+    controller = controller_for(spec)
+    if controller is not None:
+        return controller
     raise CliError(f"{flag}: expected cpu, cpu:easy|normal|hard or idle, got {spec!r}")
+
+
+def _load_roster() -> dict[str, FighterDef]:
+    """The shipped fighters; then the heap they made is frozen out of the cycle
+    collector's reach. Everything loaded so far lives for the whole run, and without
+    this a full collection walks all of it (poses, meshes, the modules) in the middle
+    of some tick: the worst rollback measured several ms that way."""
+    roster = load_roster()
+    gc.collect()
+    gc.freeze()
+    return roster
 
 
 def _fighter_pair(text: str, roster: dict[str, FighterDef]) -> tuple[str, str]:
@@ -202,39 +211,31 @@ def _positive(value: int, flag: str) -> int:
 
 
 def cmd_sim(args: argparse.Namespace) -> int:
-    roster = load_roster()
+    roster = _load_roster()
     fighters = _fighter_pair(args.fighters, roster)
     controllers = (_controller(args.p1, "--p1"), _controller(args.p2, "--p2"))
     config = MatchConfig(
         round_seconds=_positive(args.round_seconds, "--round-seconds"),
         rounds_to_win=_positive(args.rounds_to_win, "--rounds-to-win"),
     )
-    state = new_game(roster, fighters, seed=args.seed, config=config)
-    run = run_match(state, controllers, max_ticks=_positive(args.ticks, "--ticks"))
+    session = MatchSession(
+        roster, fighters, controllers, seed=args.seed, config=config, views=False
+    )
+    run = run_match(session, max_ticks=_positive(args.ticks, "--ticks"))
     summary = run.summary()
     if args.record is not None:
-        replay = Replay(
-            seed=args.seed,
-            fighters=fighters,
-            fighter_digests=(roster[fighters[0]].digest, roster[fighters[1]].digest),
-            config=config,
-            players=(args.p1, args.p2),
-            inputs=tuple(run.inputs),
-            checksum=str(summary["checksum"]),
-        )
-        save_replay(args.record, replay)
+        save_replay(args.record, session.to_replay())
     print(json.dumps(summary))
     return 0
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
     replay = load_replay(args.file)
-    roster = load_roster()
+    roster = _load_roster()
     check_fighters(args.file, replay, roster)
-    state = new_game(roster, replay.fighters, seed=replay.seed, config=replay.config)
     if not args.headless:
-        return _window(args, "replay", replay=(state, replay.inputs))
-    run = run_match(state, None, max_ticks=len(replay.inputs), recorded=replay.inputs)
+        return _window(args, "replay", replay=replay)
+    run = run_match(replay_session(replay, roster, views=False), max_ticks=len(replay.inputs))
     summary = run.summary()
     print(json.dumps(summary))
     if summary["checksum"] != replay.checksum:
@@ -249,7 +250,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_shock_trace(args: argparse.Namespace) -> int:
-    roster = load_roster()
+    roster = _load_roster()
     if args.list:
         print(json.dumps(trace_list(roster)))
         return 0
@@ -273,8 +274,8 @@ def cmd_shock_trace(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     if not args.sim and not args.render and not args.latency:
         raise CliError("bench: say what to measure: --sim, --render and/or --latency")
-    roster = load_roster()
-    result: dict[str, float] = {}
+    roster = _load_roster()
+    result: dict[str, Any] = {}
     if args.sim:
         result.update(bench_sim(roster, ticks=_positive(args.ticks, "--ticks")))
     if args.render:
@@ -287,8 +288,28 @@ def cmd_bench(args: argparse.Namespace) -> int:
         print(json.dumps(result))
         return 0
     if args.sim:
-        print(f"simulation: {result['sim_us_per_tick']:.1f} us per tick (median, CPU vs CPU)")
-        print(f"rollback:   {result['rollback_ms']:.3f} ms for save + load + 8 ticks (median)")
+        tick, rollback, cpu = (
+            result["fight_tick_us"],
+            result["rollback_ms"],
+            result["cpu_decision_us"],
+        )
+        print(
+            f"fight tick: p50 {tick['p50']:.1f} us, p99 {tick['p99']:.1f} us, "
+            f"worst {tick['max']:.1f} us ({result['fight_ticks']} ticks: save + step + events)"
+        )
+        print(
+            f"rollback:   p50 {rollback['p50']:.3f} ms, p99 {rollback['p99']:.3f} ms, "
+            f"worst {rollback['max']:.3f} ms (load + 8 x (save + step), "
+            f"{result['rollbacks']} rollbacks)"
+        )
+        print(
+            f"CPU:        p50 {cpu['p50']:.1f} us, p99 {cpu['p99']:.1f} us, "
+            f"worst {cpu['max']:.1f} us per decision"
+        )
+        print(
+            f"state:      save {result['save_us']:.1f} us, load {result['load_us']:.1f} us, "
+            f"checksum {result['checksum_us']:.1f} us"
+        )
     if args.latency:
         print(
             f"latency:    key down to the frame showing the move: median "
@@ -353,7 +374,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     if args.out is None:
         raise CliError("render: give --out FILE.png")
     size = _size(args.size, "--size")
-    roster = load_roster()
+    roster = _load_roster()
     director = SCENES[args.scene](roster)
 
     def draw() -> None:
@@ -381,7 +402,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         raise CliError(f"--seconds: must be in (0, 600], got {args.seconds}")
     from game.render.demo import render_demo
 
-    roster = load_roster()
+    roster = _load_roster()
     fighters = _fighter_pair(args.fighters, roster)
     size = _size(args.size or "640x360", "--size")
 
@@ -420,15 +441,16 @@ def cmd_play(args: argparse.Namespace) -> int:
 def _window(
     args: argparse.Namespace,
     start: str,
-    replay: tuple[GameState, Sequence[TickInput]] | None = None,
+    replay: Replay | None = None,
 ) -> int:
     """Open the game window on the title screen, straight into a match, or in attract."""
     from game.app.controls import controls_path, load_bindings
     from game.app.flow import LEVEL_NAMES, Flow, Side
+    from game.app.replays import ReplayStore, replays_dir
     from game.app.window import GameWindow, RunOptions, WindowError
     from game.render.gl import RenderError
 
-    roster = load_roster()
+    roster = _load_roster()
     bindings, warnings = load_bindings(controls_path())
     for warning in warnings:
         logging.warning("%s", warning)
@@ -436,7 +458,7 @@ def _window(
     options = RunOptions(
         size=size, fullscreen=args.fullscreen, quit_after_s=args.quit_after, capture=args.capture
     )
-    flow = Flow(roster)
+    flow = Flow(roster, store=ReplayStore(replays_dir()))
     if start == "play":
         fighters = _fighter_pair(args.fighters, roster)
         ids = list(roster)
@@ -463,7 +485,7 @@ def _window(
     elif start == "attract":
         flow.start_attract()
     elif replay is not None:
-        flow.start_replay(*replay)
+        flow.start_replay(replay)
     try:
         window = GameWindow(roster, bindings, options)
     except WindowError as exc:

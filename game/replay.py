@@ -1,23 +1,30 @@
 """Replay files: the per-tick inputs of a match plus what is needed to start it again.
 
-Format (JSON, UTF-8), version 1:
+Format (JSON, UTF-8), version 2:
 
     {
       "format": "chibi-shock-replay",
-      "version": 1,
+      "version": 2,
       "seed": 7,                                  # the match's RNG seed
       "fighters": ["bonbon", "tetsu"],            # p1, p2 fighter ids
       "fighter_digests": ["...", "..."],          # their data files' digests
+      "derived_digests": ["...", "..."],          # what loading computed from them
       "config": {"round_seconds": 30, "rounds_to_win": 2, "ring_half_size_m": 2.6},
       "players": ["cpu:normal", "human"],         # who played (information only)
       "ticks": 3000,                              # number of recorded ticks
       "inputs": "0a10...",                        # 4 hex digits a tick: p1 byte, p2 byte
+      "commands": [[812, "restart_round"]],       # logged between ticks: [tick, name]
       "checksum": "81c7ce3eaac857c0"              # state checksum after the last tick
     }
 
-Inputs are relative bitmasks (`game.sim.inputs.Buttons`), so replaying needs neither the
-CPU nor any device. No pickle: a replay is data, safe to open from anywhere. Writing goes
-to a temporary file renamed into place, so a crash never leaves half a replay.
+`derived_digests` cover the numbers computed when the fighters load (the shock law's
+constants, hitboxes and hurt volumes placed by forward kinematics): a replay recorded on
+a machine whose maths gives other numbers is refused with that reason, rather than
+replaying to a misleading checksum mismatch. Version 1 files (checksums of an older
+state encoding) are refused. Inputs are relative bitmasks (`game.sim.inputs.Buttons`),
+so replaying needs neither the CPU nor any device. No pickle: a replay is data, safe to
+open from anywhere. Writing goes to a temporary file renamed into place, so a crash never
+leaves half a replay.
 """
 
 from __future__ import annotations
@@ -29,12 +36,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from game.sim.encoding import digest
 from game.sim.fighters import FighterDef
 from game.sim.inputs import TickInput
 from game.sim.state import MatchConfig
+from game.sim.step import COMMANDS
 
 FORMAT = "chibi-shock-replay"
-VERSION = 1
+VERSION = 2
 
 
 class ReplayError(ValueError):
@@ -46,10 +55,19 @@ class Replay:
     seed: int
     fighters: tuple[str, str]
     fighter_digests: tuple[str, str]
+    derived_digests: tuple[str, str]
     config: MatchConfig
     players: tuple[str, str]
     inputs: tuple[TickInput, ...]
+    # (tick, command name), in the order they were logged.
+    commands: tuple[tuple[int, str], ...]
     checksum: str
+
+    def command_log(self) -> dict[int, tuple[str, ...]]:
+        log: dict[int, tuple[str, ...]] = {}
+        for tick, name in self.commands:
+            log[tick] = (*log.get(tick, ()), name)
+        return log
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -58,6 +76,7 @@ class Replay:
             "seed": self.seed,
             "fighters": list(self.fighters),
             "fighter_digests": list(self.fighter_digests),
+            "derived_digests": list(self.derived_digests),
             "config": {
                 "round_seconds": self.config.round_seconds,
                 "rounds_to_win": self.config.rounds_to_win,
@@ -66,6 +85,7 @@ class Replay:
             "players": list(self.players),
             "ticks": len(self.inputs),
             "inputs": "".join(f"{a:02x}{b:02x}" for a, b in self.inputs),
+            "commands": [[tick, name] for tick, name in self.commands],
             "checksum": self.checksum,
         }
 
@@ -121,8 +141,14 @@ def load_replay(path: Path) -> Replay:
     seed = field("seed", int)
     fighters = field("fighters", list)
     digests = field("fighter_digests", list)
+    derived = field("derived_digests", list)
     players = field("players", list)
-    for name, value in (("fighters", fighters), ("fighter_digests", digests), ("players", players)):
+    for name, value in (
+        ("fighters", fighters),
+        ("fighter_digests", digests),
+        ("derived_digests", derived),
+        ("players", players),
+    ):
         if len(value) != 2 or not all(isinstance(v, str) for v in value):
             raise ReplayError(f"{path}: {name}: expected two strings")
     cfg = field("config", dict)
@@ -146,24 +172,67 @@ def load_replay(path: Path) -> Replay:
     except ValueError:
         raise ReplayError(f"{path}: inputs: not hexadecimal (corrupt)") from None
     inputs = tuple((raw[i], raw[i + 1]) for i in range(0, len(raw), 2))
+    commands = []
+    for i, entry in enumerate(field("commands", list)):
+        ok = (
+            isinstance(entry, list)
+            and len(entry) == 2
+            and type(entry[0]) is int
+            and 0 <= entry[0] < ticks
+            and entry[1] in COMMANDS
+        )
+        if not ok:
+            known = ", ".join(COMMANDS)
+            raise ReplayError(
+                f"{path}: commands[{i}]: expected [tick in 0..{ticks - 1}, one of {known}]"
+            )
+        commands.append((entry[0], entry[1]))
     checksum = field("checksum", str)
     return Replay(
         seed=seed,
         fighters=(fighters[0], fighters[1]),
         fighter_digests=(digests[0], digests[1]),
+        derived_digests=(derived[0], derived[1]),
         config=config,
         players=(players[0], players[1]),
         inputs=inputs,
+        commands=tuple(commands),
         checksum=checksum,
     )
 
 
 def check_fighters(path: Path, replay: Replay, roster: dict[str, FighterDef]) -> None:
     """The replay's fighters must exist and have the data it was recorded with."""
-    for fid, digest in zip(replay.fighters, replay.fighter_digests, strict=True):
+    for fid, files, derived in zip(
+        replay.fighters, replay.fighter_digests, replay.derived_digests, strict=True
+    ):
         if fid not in roster:
             raise ReplayError(f"{path}: fighters: no fighter {fid!r} in this game")
-        if roster[fid].digest != digest:
+        if roster[fid].digest != files:
             raise ReplayError(
                 f"{path}: fighter_digests: {fid!r} has changed since this replay was recorded"
             )
+        if derived_digest(roster[fid]) != derived:
+            raise ReplayError(
+                f"{path}: derived_digests: {fid!r} loads to different numbers on this "
+                "machine than where the replay was recorded (floating-point maths differ), "
+                "so it cannot replay exactly"
+            )
+
+
+def derived_digest(fighter: FighterDef) -> str:
+    """A digest of what loading computed from the fighter's files: the shock law's
+    constants, hitboxes and hurt volumes placed by forward kinematics, per-tick speeds,
+    shock strengths. Two machines whose maths differ get different digests."""
+    return digest(
+        (
+            fighter.law,
+            fighter.hurt,
+            fighter.shields,
+            fighter.moves,
+            fighter.fall_shock_strength,
+            fighter.launch_rise_per_tick,
+            fighter.launch_travel_per_tick,
+            fighter.landing_pancake_c,
+        )
+    )

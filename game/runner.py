@@ -1,36 +1,34 @@
-"""Running a match headless: controllers per player, statistics from events, timing.
+"""Running a match headless: a match session driven to its end, statistics from its events.
 
-This is the loop the `sim`, `replay` and `bench` commands share. It lives outside
-`game.sim` because it reads the wall clock (to report microseconds per tick); the
-simulation itself never does.
+This is the loop the `sim` and `replay` commands share. It lives outside `game.sim`
+because it reads the wall clock (to report microseconds per tick); the simulation itself
+never does.
 """
 
 from __future__ import annotations
 
 import statistics
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from game.controllers import CpuController, IdleController
+from game.session import Controller, MatchSession
 from game.sim import events as ev
-from game.sim.cpu import LEVELS, cpu_input
+from game.sim.cpu import LEVELS
 from game.sim.inputs import TickInput
 from game.sim.state import GameState, checksum, result_rows
-from game.sim.step import step
-
-# (state, player) -> that player's buttons for the coming tick.
-Controller = Callable[[GameState, int], int]
 
 
-def cpu_controller(level: str) -> Controller:
-    if level not in LEVELS:
-        raise ValueError(f"unknown CPU level {level!r} (known: {', '.join(LEVELS)})")
-    cpu_level = LEVELS[level]
-    return lambda state, player: cpu_input(state, player, cpu_level)
-
-
-def idle_controller(state: GameState, player: int) -> int:
-    return 0
+def controller_for(spec: str) -> Controller | None:
+    """A command-line player spec (cpu, cpu:LEVEL, idle) as a controller; None if unknown."""
+    if spec == "idle":
+        return IdleController()
+    if spec == "cpu":
+        return CpuController("normal")
+    if spec.startswith("cpu:") and spec[4:] in LEVELS:
+        return CpuController(spec[4:])
+    return None
 
 
 @dataclass
@@ -43,71 +41,64 @@ class MatchStats:
     shocks: list[int] = field(default_factory=lambda: [0, 0])
     ring_outs: list[int] = field(default_factory=lambda: [0, 0])
 
-    def count(self, events: Sequence[ev.Event]) -> None:
+    @classmethod
+    def of(cls, events: Sequence[ev.Event]) -> MatchStats:
+        stats = cls()
         for e in events:
             if isinstance(e, ev.Hit):
-                self.hits[e.attacker] += 1
+                stats.hits[e.attacker] += 1
             elif isinstance(e, ev.Block):
-                self.blocks[e.defender] += 1
+                stats.blocks[e.defender] += 1
             elif isinstance(e, ev.ShockEvent):
-                self.shocks[e.player] += 1
+                stats.shocks[e.player] += 1
             elif isinstance(e, ev.RingOut):
-                self.ring_outs[e.player] += 1
+                stats.ring_outs[e.player] += 1
+        return stats
 
 
 @dataclass
 class MatchRun:
-    """A finished (or stopped) run: the inputs it used and what came of them."""
+    """A finished (or stopped) run: its session and how long each tick took."""
 
-    state: GameState
-    inputs: list[TickInput]
-    stats: MatchStats
+    session: MatchSession
     tick_seconds: list[float]
 
+    @property
+    def state(self) -> GameState:
+        return self.session.state
+
+    @property
+    def inputs(self) -> tuple[TickInput, ...]:
+        return self.session.inputs
+
+    @property
+    def stats(self) -> MatchStats:
+        return MatchStats.of(self.session.events.all_events())
+
     def summary(self) -> dict[str, object]:
+        state = self.session.state
+        stats = self.stats
         per_tick = statistics.median(self.tick_seconds) if self.tick_seconds else 0.0
         return {
-            "ticks": self.state.tick,
-            "checksum": checksum(self.state),
-            "winner": self.state.match.winner,
-            "rounds": result_rows(self.state),
-            "hits": self.stats.hits,
-            "blocks": self.stats.blocks,
-            "shocks": self.stats.shocks,
-            "ring_outs": self.stats.ring_outs,
+            "ticks": state.tick,
+            "checksum": checksum(state),
+            "winner": state.match.winner,
+            "rounds": result_rows(state),
+            "hits": stats.hits,
+            "blocks": stats.blocks,
+            "shocks": stats.shocks,
+            "ring_outs": stats.ring_outs,
             "sim_us_per_tick": round(per_tick * 1e6, 2),
         }
 
 
-def run_match(
-    state: GameState,
-    controllers: tuple[Controller, Controller] | None,
-    *,
-    max_ticks: int,
-    recorded: Sequence[TickInput] | None = None,
-    on_tick: Callable[[GameState, list[ev.Event]], None] | None = None,
-) -> MatchRun:
-    """Step until the match is over or `max_ticks` pass.
-
-    Inputs come from the controllers, or from `recorded` (a replay) when given; the
-    timing covers input choice and the step, as a live game pays for both.
-    """
-    stats = MatchStats()
-    used: list[TickInput] = []
+def run_match(session: MatchSession, *, max_ticks: int) -> MatchRun:
+    """Advance until the match is over or `max_ticks` have run; the timing covers the
+    controllers' choice and the tick, as a live game pays for both."""
     timings: list[float] = []
     clock = time.perf_counter
-    limit = max_ticks if recorded is None else min(max_ticks, len(recorded))
-    while state.tick < limit and state.match.phase != "match_over":
+    while session.tick < max_ticks and not session.over:
         start = clock()
-        if recorded is not None:
-            tick_input = recorded[state.tick]
-        else:
-            assert controllers is not None
-            tick_input = (controllers[0](state, 0), controllers[1](state, 1))
-        events = step(state, tick_input)
+        session.advance()
         timings.append(clock() - start)
-        used.append(tick_input)
-        stats.count(events)
-        if on_tick is not None:
-            on_tick(state, events)
-    return MatchRun(state, used, stats, timings)
+    return MatchRun(session, timings)

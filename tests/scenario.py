@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from game.controllers import CpuController
+from game.runner import MatchRun, run_match
+from game.session import MatchSession
 from game.sim.components import Transform
 from game.sim.constants import ROUND_INTRO_TICKS
 from game.sim.events import Event
@@ -26,6 +29,34 @@ def fight_state(
     assert state.match.phase == "fight"
     place(state, -distance / 2.0, distance / 2.0)
     return state
+
+
+def cpu_session(
+    roster: Mapping[str, FighterDef],
+    fighters: tuple[str, str],
+    levels: tuple[str, str] = ("normal", "normal"),
+    *,
+    seed: int = 0,
+    config: MatchConfig | None = None,
+) -> MatchSession:
+    """A CPU-vs-CPU match session (no views: nothing is drawn)."""
+    cpus = [CpuController(levels[0]), CpuController(levels[1])]
+    return MatchSession(roster, fighters, cpus, seed=seed, config=config, views=False)
+
+
+def play_cpu(
+    roster: Mapping[str, FighterDef],
+    fighters: tuple[str, str],
+    levels: tuple[str, str] = ("normal", "normal"),
+    *,
+    seed: int = 0,
+    max_ticks: int = 20_000,
+    config: MatchConfig | None = None,
+) -> MatchRun:
+    """A CPU-vs-CPU match played through its session to the end (or `max_ticks`)."""
+    return run_match(
+        cpu_session(roster, fighters, levels, seed=seed, config=config), max_ticks=max_ticks
+    )
 
 
 def place(state: GameState, x1: float, x2: float) -> None:

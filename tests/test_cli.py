@@ -329,7 +329,11 @@ def test_bad_arguments_in_a_subprocess_show_no_traceback() -> None:
 
 def test_bench_sim_json(capsys: pytest.CaptureFixture[str]) -> None:
     result = _json(capsys, ["bench", "--sim", "--json", "--ticks", "300"])
-    assert set(result) >= {"sim_us_per_tick", "rollback_ms"}
-    for key in ("sim_us_per_tick", "rollback_ms"):
-        assert _is_number(result[key]), key
-        assert result[key] > 0, key
+    for key in ("fight_tick_us", "rollback_ms", "cpu_decision_us"):
+        spread = result[key]
+        assert set(spread) == {"p50", "p99", "max"}, key
+        assert all(_is_number(v) for v in spread.values()), key
+        assert 0 < spread["p50"] <= spread["p99"] <= spread["max"], key
+    for key in ("save_us", "load_us", "checksum_us"):
+        assert _is_number(result[key]) and result[key] > 0, key
+    assert result["fight_ticks"] > 0 and result["rollbacks"] > 0

@@ -8,13 +8,15 @@ from dataclasses import dataclass, field
 
 import pytest
 
-from game.runner import MatchRun, cpu_controller, run_match
+from game.controllers import CpuController
+from game.runner import MatchRun
 from game.sim import events as ev
 from game.sim.cpu import LEVELS, cpu_input
 from game.sim.fighters import FighterDef
 from game.sim.inputs import ALL_BUTTONS
-from game.sim.state import GameState, checksum, new_game, save
+from game.sim.state import checksum, new_game, save
 from game.sim.step import step
+from tests.scenario import play_cpu
 
 Roster = Mapping[str, FighterDef]
 FIGHTERS = ("bonbon", "kiko", "tetsu")
@@ -33,16 +35,10 @@ class Played:
 
 
 def play(roster: Roster, fighters: tuple[str, str], seed: int, levels: tuple[str, str]) -> Played:
-    state = new_game(roster, fighters, seed=seed)
-    moves: Counter[str] = Counter()
-
-    def count(s: GameState, events: list[ev.Event]) -> None:
-        for e in events:
-            if isinstance(e, ev.Hit):
-                moves[e.move] += 1
-
-    controllers = (cpu_controller(levels[0]), cpu_controller(levels[1]))
-    result = run_match(state, controllers, max_ticks=MAX_TICKS, on_tick=count)
+    result = play_cpu(roster, fighters, levels, seed=seed, max_ticks=MAX_TICKS)
+    moves: Counter[str] = Counter(
+        e.move for e in result.session.events.all_events() if isinstance(e, ev.Hit)
+    )
     return Played(result, fighters, seed, moves)
 
 
@@ -131,7 +127,7 @@ def test_different_seeds_give_different_matches(roster: Roster) -> None:
     runs = [play(roster, ("kiko", "tetsu"), seed, ("normal", "normal")) for seed in range(5)]
     checksums = {checksum(r.run.state) for r in runs}
     assert len(checksums) == len(runs)
-    inputs = {tuple(r.run.inputs) for r in runs}
+    inputs = {r.run.inputs for r in runs}
     assert len(inputs) == len(runs)
     assert len({r.run.state.tick for r in runs}) > 1
 
@@ -156,7 +152,7 @@ def test_levels_are_ordered() -> None:
     assert easy.guard_chance < normal.guard_chance < hard.guard_chance
     assert easy.punish_chance < normal.punish_chance < hard.punish_chance
     with pytest.raises(ValueError, match="unknown CPU level"):
-        cpu_controller("impossible")
+        CpuController("impossible")
 
 
 @pytest.mark.parametrize("level", sorted(LEVELS))

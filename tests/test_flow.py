@@ -62,6 +62,7 @@ def test_title_select_match_pause_results_title(roster: dict[str, FighterDef]) -
     assert flow.screen == "results"
     assert flow.match.match.winner == "p2"
     press(flow, DOWN)
+    press(flow, DOWN)
     press(flow, DOWN)  # TITLE
     press(flow, PUNCH)
     assert flow.screen == "title" and flow.match is None
@@ -82,6 +83,7 @@ def test_rematch_and_character_select_from_results(roster: dict[str, FighterDef]
     press(flow, PUNCH)  # REMATCH
     assert flow.screen == "match" and flow.match is not first
     idle(flow, 20000)
+    press(flow, DOWN)
     press(flow, DOWN)
     press(flow, PUNCH)  # CHARACTER SELECT
     assert flow.screen == "select" and not any(s.ready for s in flow.sides)
@@ -170,7 +172,7 @@ def test_pause_restart_round_and_quit(roster: dict[str, FighterDef]) -> None:
 
 def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
     flow = Flow(roster)
-    for _ in range(3):
+    for _ in range(4):
         press(flow, DOWN)
     press(flow, PUNCH)
     assert flow.screen == "controls"
@@ -197,20 +199,19 @@ def test_a_new_challenger_joins_a_match_against_the_cpu(roster: dict[str, Fighte
 
 
 def test_replay_screen_plays_the_recorded_inputs_exactly(roster: dict[str, FighterDef]) -> None:
-    from game.runner import cpu_controller, run_match
-    from game.sim.state import checksum, new_game
+    from game.sim.state import checksum
+    from tests.scenario import play_cpu
 
-    cpu = cpu_controller("normal")
-    live = run_match(new_game(roster, ("kiko", "tetsu"), seed=4), (cpu, cpu), max_ticks=900)
+    live = play_cpu(roster, ("kiko", "tetsu"), seed=4, max_ticks=900)
     flow = Flow(roster)
-    flow.start_replay(new_game(roster, ("kiko", "tetsu"), seed=4), live.inputs)
+    flow.start_replay(live.session.to_replay())
     assert flow.screen == "replay"
     idle(flow, 900)
     assert flow.match is not None and checksum(flow.match) == checksum(live.state)
     idle(flow, RESULTS_AFTER_TICKS)
     assert flow.quit  # the recording is over
     other = Flow(roster)
-    other.start_replay(new_game(roster, ("kiko", "tetsu"), seed=4), live.inputs)
+    other.start_replay(live.session.to_replay())
     idle(other, 10)
     press(other, PUNCH)  # any input leaves the replay
     assert other.screen == "title"

@@ -8,7 +8,6 @@ from typing import TypeVar
 
 import pytest
 
-from game.runner import cpu_controller, run_match
 from game.sim import events as ev
 from game.sim.actions import CONTROLLED_KINDS
 from game.sim.components import Action, Freeze, Health, Motion, Shock, Transform
@@ -18,6 +17,7 @@ from game.sim.geometry import floor_distance
 from game.sim.inputs import ALL_BUTTONS, FORWARD, GUARD, KICK, NEUTRAL, PUNCH, UP, TickInput
 from game.sim.state import GameState, MatchConfig, new_game
 from game.sim.step import step
+from tests.scenario import cpu_session
 
 Roster = Mapping[str, FighterDef]
 # (state, player) -> buttons, like game.runner's controllers.
@@ -414,7 +414,8 @@ def test_new_round_resets_fighters(roster: Roster) -> None:
 def test_fighters_never_overlap_and_stay_in_the_ring(
     roster: Roster, fighters: tuple[str, str], levels: tuple[str, str], seed: int
 ) -> None:
-    state = new_game(roster, fighters, seed=seed)
+    session = cpu_session(roster, fighters, levels, seed=seed)
+    state = session.state
     reach = roster[fighters[0]].push_radius_m + roster[fighters[1]].push_radius_m
     half = state.config.ring_half_size_m
     knocked_out = [False, False]
@@ -439,8 +440,8 @@ def test_fighters_never_overlap_and_stay_in_the_ring(
             if kinds[p] in CONTROLLED_KINDS and not knocked_out[p]:
                 assert inside, f"tick {s.tick}: p{p + 1} {kinds[p]} outside at {t.x:.3f}"
 
-    controllers = (cpu_controller(levels[0]), cpu_controller(levels[1]))
-    run_match(state, controllers, max_ticks=20_000, on_tick=check)
+    while not session.over and session.tick < 20_000:
+        check(state, session.advance())
     assert state.match.phase == "match_over"
     assert closest[0] < reach + 0.15  # the fighters really did close in
 

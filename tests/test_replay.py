@@ -17,7 +17,15 @@ import pytest
 
 import game.replay
 from game.cli import main
-from game.replay import FORMAT, VERSION, Replay, ReplayError, load_replay, save_replay
+from game.replay import (
+    FORMAT,
+    VERSION,
+    Replay,
+    ReplayError,
+    derived_digest,
+    load_replay,
+    save_replay,
+)
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig
 
@@ -145,13 +153,13 @@ def test_replay_file_is_documented_json(recorded: Path) -> None:
     assert not raw.startswith(b"\x80"), "a replay must not be a pickle"
     data = json.loads(raw.decode("utf-8"))
     assert data["format"] == "chibi-shock-replay" == FORMAT
-    assert data["version"] == 1 == VERSION
+    assert data["version"] == 2 == VERSION
     assert isinstance(data["seed"], int)
     assert data["seed"] == 3
     assert data["fighters"] == ["bonbon", "tetsu"]
     assert len(data["fighter_digests"]) == 2
     assert all(isinstance(d, str) for d in data["fighter_digests"])
-    assert data["players"] == ["cpu", "cpu:hard"]
+    assert data["players"] == ["cpu:normal", "cpu:hard"]
     assert data["ticks"] == 1500
     assert re.fullmatch(r"[0-9a-f]*", data["inputs"])
     assert len(data["inputs"]) == 4 * data["ticks"]
@@ -175,9 +183,11 @@ def _sample_replay(roster: dict[str, FighterDef], ticks: int = 10) -> Replay:
         seed=5,
         fighters=("kiko", "tetsu"),
         fighter_digests=(roster["kiko"].digest, roster["tetsu"].digest),
+        derived_digests=(derived_digest(roster["kiko"]), derived_digest(roster["tetsu"])),
         config=MatchConfig(round_seconds=20, rounds_to_win=3),
         players=("human", "cpu:easy"),
         inputs=inputs,
+        commands=((3, "restart_round"),),
         checksum="0123456789abcdef",
     )
 

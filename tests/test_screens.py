@@ -69,5 +69,5 @@ def test_every_screen_draws_its_menu_over_the_scene(
     if screen in ("pause", "results", "controls"):
         # Behind a menu the match is dimmed.
         flow_match = Flow(roster)
-        flow_match.match, flow_match.screen = flow.match, "match"
+        flow_match.session, flow_match.screen = flow.session, "match"
         assert draw(target, flow_match).mean() > frame.mean() + 10

@@ -8,25 +8,24 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
-from game.runner import cpu_controller, run_match
 from game.sim import events as ev
 from game.sim.cpu import LEVELS, cpu_input
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig, checksum, checksum_of, load, new_game, save
 from game.sim.step import step
+from tests.scenario import play_cpu
 
 Roster = Mapping[str, FighterDef]
 ROOT = Path(__file__).resolve().parent.parent
 SYNC_TICKS = 3000
 
 CHECKSUM_SCRIPT = """
-from game.runner import cpu_controller, run_match
 from game.sim.fighters import load_roster
-from game.sim.state import checksum, new_game
+from game.sim.state import checksum
+from tests.scenario import play_cpu
 
-state = new_game(load_roster(), ("kiko", "tetsu"), seed=77)
-run_match(state, (cpu_controller("normal"), cpu_controller("hard")), max_ticks=600)
-print(state.tick, checksum(state))
+run = play_cpu(load_roster(), ("kiko", "tetsu"), ("normal", "hard"), seed=77, max_ticks=600)
+print(run.state.tick, checksum(run.state))
 """
 
 
@@ -57,12 +56,12 @@ def test_every_tick_resimulates_identically(roster: Roster) -> None:
 def test_rollback_several_ticks_replays_identically(roster: Roster) -> None:
     """Load a state saved 8 ticks back and re-run the same inputs: same checksums."""
     state = new_game(roster, ("bonbon", "tetsu"), seed=5)
-    controllers = (cpu_controller("hard"), cpu_controller("normal"))
+    hard, normal = LEVELS["hard"], LEVELS["normal"]
     history: list[tuple[tuple[int, int], str]] = []
     snaps = []
     for _ in range(1200):
         snaps.append(save(state))
-        inp = (controllers[0](state, 0), controllers[1](state, 1))
+        inp = (cpu_input(state, 0, hard), cpu_input(state, 1, normal))
         step(state, inp)
         history.append((inp, checksum(state)))
     for start in range(0, 1200 - 8, 97):
@@ -88,22 +87,25 @@ def test_checksum_is_the_same_in_every_process(roster: Roster) -> None:
         outputs.append(done.stdout.strip())
     assert len(set(outputs)) == 1, outputs
     # And the same as this process's own.
-    state = new_game(roster, ("kiko", "tetsu"), seed=77)
-    run_match(state, (cpu_controller("normal"), cpu_controller("hard")), max_ticks=600)
+    state = play_cpu(roster, ("kiko", "tetsu"), ("normal", "hard"), seed=77, max_ticks=600).state
     assert outputs[0] == f"{state.tick} {checksum(state)}"
     assert state.tick == 600
 
 
 def test_saved_snapshot_does_not_change_when_the_state_moves_on(roster: Roster) -> None:
     state = new_game(roster, ("kiko", "bonbon"), seed=9)
-    controllers = (cpu_controller("normal"), cpu_controller("normal"))
-    run_match(state, controllers, max_ticks=400)
+    level = LEVELS["normal"]
+
+    def run_to(tick: int) -> None:
+        while state.tick < tick:
+            step(state, (cpu_input(state, 0, level), cpu_input(state, 1, level)))
+
+    run_to(400)
     snap = save(state)
     text = repr(snap)
     digest = checksum_of(snap)
     assert digest == checksum(state)
-    run_match(state, controllers, max_ticks=900)
-    assert state.tick == 900
+    run_to(900)
     assert checksum(state) != digest
     assert repr(snap) == text
     assert checksum_of(snap) == digest
@@ -112,7 +114,7 @@ def test_saved_snapshot_does_not_change_when_the_state_moves_on(roster: Roster) 
     assert checksum(state) == digest
     assert state.tick == 400
     # And stepping the restored state does not reach back into the snapshot either.
-    run_match(state, controllers, max_ticks=500)
+    run_to(500)
     assert repr(snap) == text
 
 

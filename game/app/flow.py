@@ -1,19 +1,22 @@
 """The screens a player goes through, as a state machine stepped once per 60 Hz tick.
 
     title -> select -> match <-> pause
-                         |-> results -> (rematch | select | title)
+                         |-> results -> (rematch | save replay | select | title)
+    title -> replays (saved matches) -> replay -> replays
     title --(20 s idle)--> attract (CPU vs CPU, loops) --(any input)--> title
 
-`Flow.tick(pads)` takes each device's controls for the tick, moves the menus, steps the
-match (the simulation's `step`, with inputs sampled this very tick), and returns the
-match's events for presentation. It draws nothing and reads no clock, so tests drive it
-with scripted pads exactly as the window does with real ones.
+`Flow.tick(pads)` takes each device's controls for the tick, moves the menus and
+advances the match's `MatchSession` (a person's side is a controller holding what their
+device reads this very tick; the CPU's is the CPU policy), and returns the tick's events.
+It draws nothing and reads no clock (saved replays are named by the store's clock), so
+tests drive it with scripted pads exactly as the window does with real ones.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from game.app.devices import (
     NEUTRAL_PAD,
@@ -24,21 +27,24 @@ from game.app.devices import (
     newly_pressed,
     to_buttons,
 )
+from game.app.replays import ReplayStore
+from game.controllers import CpuController, HeldController
+from game.replay import Replay, ReplayError, check_fighters
+from game.session import Controller, MatchSession, replay_session
 from game.sim import rng
 from game.sim.constants import TICK_HZ
-from game.sim.cpu import LEVELS, cpu_input
+from game.sim.cpu import LEVELS
 from game.sim.events import Event
 from game.sim.fighters import FighterDef
-from game.sim.inputs import TickInput
-from game.sim.state import GameState, new_game, start_round
-from game.sim.step import step
+from game.sim.state import GameState
 
 ATTRACT_AFTER_TICKS = 20 * TICK_HZ
 UNJOINED = -2  # a person's side no device has claimed yet (2P versus, before P2 joins)
 RESULTS_AFTER_TICKS = 2 * TICK_HZ  # the match-over banner shows this long first
-TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "CONTROLS", "QUIT")
+TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "REPLAYS", "CONTROLS", "QUIT")
 PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "QUIT TO TITLE")
-RESULT_ITEMS = ("REMATCH", "CHARACTER SELECT", "TITLE")
+RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
+REPLAYS_SHOWN = 8  # lines of the replay list on screen at once
 LEVEL_NAMES = tuple(LEVELS)
 
 
@@ -60,7 +66,9 @@ class Flow:
     cursor: int = 0
     idle_ticks: int = 0
     sides: list[Side] = field(default_factory=list)
-    match: GameState | None = None
+    session: MatchSession | None = None
+    # Where SAVE REPLAY writes and REPLAYS lists; None: the game keeps no replays.
+    store: ReplayStore | None = None
     match_seed: int = 1
     over_ticks: int = 0
     previous_screen: str = ""
@@ -70,13 +78,24 @@ class Flow:
     notice_ticks: int = 0
     quit: bool = False
     attract_count: int = 0
-    replay_inputs: tuple[TickInput, ...] = ()
     unplugged: set[int] = field(default_factory=set)
+    # The REPLAYS list, and whether the replay being watched came from it (else from
+    # the command line: the window closes when it ends).
+    replay_files: list[Path] = field(default_factory=list)
+    replay_from_list: bool = False
+    replay_ticks: int = 0
+    saved_to: Path | None = None
+    _hands: list[HeldController] = field(default_factory=list)
     _before: list[Pad] = field(default_factory=list)
 
     @property
     def fighter_ids(self) -> list[str]:
         return list(self.roster)
+
+    @property
+    def match(self) -> GameState | None:
+        """The state of the match on screen, if any (read-only: the session owns it)."""
+        return self.session.state if self.session is not None else None
 
     # -- the tick -----------------------------------------------------------------------
 
@@ -106,15 +125,22 @@ class Flow:
         if seed is not None:
             self.match_seed = seed
         ids = self.fighter_ids
-        self.match = new_game(
+        self._hands = [HeldController() for _ in sides]
+        controllers: list[Controller] = [
+            CpuController(LEVEL_NAMES[side.level]) if side.cpu else hand
+            for side, hand in zip(sides, self._hands, strict=True)
+        ]
+        self.session = MatchSession(
             self.roster,
             (ids[sides[0].fighter], ids[sides[1].fighter]),
+            controllers,
             seed=self.match_seed,
         )
         self.match_seed += 1
         self.over_ticks = 0
         self.screen = "match"
         self.message = ""
+        self.saved_to = None
 
     # -- screens ------------------------------------------------------------------------
 
@@ -141,6 +167,8 @@ class Flow:
                 )
             elif choice == "WATCH":
                 self._to_select([Side(cpu=True, device=-1), Side(cpu=True, device=-1, fighter=1)])
+            elif choice == "REPLAYS":
+                self._to_replays()
             elif choice == "CONTROLS":
                 self.previous_screen, self.screen = "title", "controls"
             else:
@@ -255,7 +283,7 @@ class Flow:
                     for side in self.sides:
                         side.ready = False
                     self.message = "HERE COMES A NEW CHALLENGER!"
-                    self.match = None
+                    self.session = None
                     self.screen = "select"
                     return []
         events = self._step_match(live)
@@ -267,16 +295,13 @@ class Flow:
         return events
 
     def _step_match(self, live: list[Pad]) -> list[Event]:
-        assert self.match is not None
-        state = self.match
-        buttons = []
-        for player, side in enumerate(self.sides):
-            if side.cpu:
-                buttons.append(cpu_input(state, player, LEVELS[LEVEL_NAMES[side.level]]))
-            else:
+        """One tick of the match: each person's device, read this tick, into their hand."""
+        assert self.session is not None
+        for player, (side, hand) in enumerate(zip(self.sides, self._hands, strict=True)):
+            if not side.cpu:
                 pad = live[side.device] if 0 <= side.device < len(live) else NEUTRAL_PAD
-                buttons.append(to_buttons(pad, player))
-        return step(state, (buttons[0], buttons[1]))
+                hand.held = to_buttons(pad, player)
+        return self.session.advance()
 
     def _tick_pause(
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
@@ -306,9 +331,9 @@ class Flow:
         elif press.confirm:
             choice = PAUSE_ITEMS[self.cursor]
             if choice == "RESTART ROUND":
-                assert self.match is not None
-                if self.match.match.phase in ("intro", "fight"):
-                    start_round(self.match)
+                assert self.session is not None
+                # Logged by the session, so the replay restarts the round at this tick too.
+                self.session.command("restart_round")
                 self.screen = "match"
             elif choice == "CONTROLS":
                 self.previous_screen, self.screen = "pause", "controls"
@@ -327,6 +352,8 @@ class Flow:
                 for side in self.sides:
                     side.ready = True
                 self.start_match(self.sides)
+            elif choice == "SAVE REPLAY":
+                self._save_replay()
             elif choice == "CHARACTER SELECT":
                 for side in self.sides:
                     side.ready = False
@@ -373,33 +400,95 @@ class Flow:
                 self.start_attract()
         return events
 
-    def start_replay(self, state: GameState, inputs: Sequence[TickInput]) -> None:
-        """Watch a recorded match: its own inputs, tick by tick; any input ends it."""
-        self.match = state
-        self.replay_inputs = tuple(inputs)
+    def _save_replay(self) -> None:
+        """SAVE REPLAY: the match just played, into the store, named for who won."""
+        if self.session is None or self.store is None:
+            self.message = "REPLAYS ARE OFF"
+            return
+        if self.saved_to is not None:
+            self.message = f"SAVED AS {self.saved_to.name}"
+            return
+        view = self.session.view
+        names = (view.fighters[0].name, view.fighters[1].name)
+        try:
+            path = self.store.save(self.session.to_replay(), names, view.winner or "")
+        except ReplayError as exc:
+            self.message = f"COULD NOT SAVE: {exc}"[:90]
+            return
+        self.saved_to = path
+        self.message = f"SAVED AS {path.name}"
+
+    def _to_replays(self) -> None:
+        self.replay_files = self.store.listing() if self.store is not None else []
+        self.screen = "replays"
+        self.cursor = 0
+        self.message = "" if self.replay_files else "NO SAVED REPLAYS YET"
+
+    def _tick_replays(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        """The saved replays, newest first: up/down to choose, punch to watch, kick back."""
+        press = _first(presses)
+        if press.back:
+            self._to_title()
+            return []
+        if not self.replay_files:
+            return []
+        self.cursor = _move(self.cursor, press, len(self.replay_files))
+        if press.confirm or press.start:
+            path = self.replay_files[self.cursor]
+            assert self.store is not None
+            try:
+                replay = self.store.load(path)
+                check_fighters(path, replay, dict(self.roster))
+            except ReplayError as exc:
+                # One line naming the file and what is wrong; the list stays.
+                self.message = str(exc)[-90:]
+                return []
+            self.start_replay(replay, from_list=True)
+        return []
+
+    def start_replay(self, replay: Replay, *, from_list: bool = False) -> None:
+        """Watch a recorded match: its own inputs and commands, tick by tick; any input
+        ends it."""
+        self.session = replay_session(replay, self.roster)
+        self.replay_ticks = len(replay.inputs)
+        self.replay_from_list = from_list
         self.over_ticks = 0
+        self.message = ""
         self.screen = "replay"
 
     def _tick_replay(
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
-        assert self.match is not None
-        state = self.match
+        assert self.session is not None
+        session = self.session
         if anything:
-            self._to_title()
+            self._end_replay()
             return []
-        if state.tick < len(self.replay_inputs) and state.match.phase != "match_over":
-            return step(state, self.replay_inputs[state.tick])
+        if session.tick < self.replay_ticks and not session.over:
+            return session.advance()
         self.over_ticks += 1
         if self.over_ticks >= RESULTS_AFTER_TICKS:
-            self.quit = True  # the recording is over: back to the shell that asked for it
+            self._end_replay()
         return []
+
+    def _end_replay(self) -> None:
+        if self.replay_from_list:
+            cursor = self.cursor
+            self._to_replays()
+            self.cursor = min(cursor, max(0, len(self.replay_files) - 1))
+            self.session = None
+        elif self.screen == "replay" and self.over_ticks >= RESULTS_AFTER_TICKS:
+            self.quit = True  # the recording is over: back to the shell that asked for it
+        else:
+            self._to_title()
 
     def _to_title(self) -> None:
         self.screen = "title"
         self.cursor = 0
         self.idle_ticks = 0
-        self.match = None
+        self.session = None
         self.message = ""
 
 

@@ -5,13 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
+from game.controllers import CpuController
 from game.render.offscreen import OffscreenTarget, save_gif
 from game.render.presentation import Presentation
-from game.runner import cpu_controller
+from game.session import MatchSession
 from game.sim.constants import TICK_HZ
 from game.sim.fighters import FighterDef
-from game.sim.state import new_game
-from game.sim.step import step
 
 GIF_FPS = 20  # GIF delays are in hundredths of a second: 20 fps is exact (5/100 s)
 
@@ -28,16 +27,16 @@ def render_demo(
 ) -> int:
     """Simulate at 60 Hz, keep every third tick as a frame; return the frame count."""
     target = OffscreenTarget(roster, size)
-    state = new_game(roster, fighters, seed=seed)
+    session = MatchSession(roster, fighters, [CpuController(), CpuController()], seed=seed)
+    state = session.state
     presentation = Presentation()
-    cpu = cpu_controller("normal")
     ticks = max(1, round(seconds * TICK_HZ))
     every = TICK_HZ // GIF_FPS
     frames = []
     try:
         for tick in range(ticks):
             presentation.before_step(state)
-            events = step(state, (cpu(state, 0), cpu(state, 1)))
+            events = session.advance()
             presentation.after_step(state, events)
             if tick % every == 0:
                 frames.append(target.frame(state, presentation).quantize(colors=255))

@@ -124,3 +124,19 @@ class Shield:
     up: bool = False
     crouching: bool = False
     shake_ticks: int = 0
+
+
+# Each component's name in the state's canonical encoding (`state.checksum`): stable
+# names, so renaming or moving a class changes no checksum. Every component the world
+# holds must have one; the encoding refuses one that does not.
+STATE_NAMES: dict[type, str] = {
+    Fighter: "fighter",
+    Transform: "transform",
+    Motion: "motion",
+    Controls: "controls",
+    Action: "action",
+    Health: "health",
+    Freeze: "freeze",
+    Shock: "shock",
+    Shield: "shield",
+}

@@ -9,11 +9,13 @@ read-only data the state points at; they are not saved because they never change
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Mapping
-from dataclasses import dataclass, field
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
+from operator import attrgetter
 from typing import Any
 
 from game.sim.components import (
+    STATE_NAMES,
     Action,
     Controls,
     Fighter,
@@ -32,6 +34,7 @@ from game.sim.constants import (
     TICK_HZ,
 )
 from game.sim.ecs import Entity, World, WorldSnapshot
+from game.sim.encoding import EncodingError, write, write_name
 from game.sim.fighters import FighterDef
 from game.sim.rng import seed_state
 
@@ -87,7 +90,14 @@ class GameState:
         return self.roster[self.world.component(entity, Fighter).fighter_id]
 
 
-# (tick, rng, match fields, world)
+# The fields of GameState that `save` reads, and those that never change in a match
+# (read-only data the state points at). Every field is one or the other: checked below at
+# import and by the tests, so a new field cannot silently escape save, load and checksum.
+SAVED_FIELDS = ("tick", "rng", "match", "world")
+STATIC_FIELDS = ("roster", "config", "fighters")
+MATCH_FIELDS = tuple(f.name for f in fields(MatchState))
+
+# (tick, rng, match field values in MATCH_FIELDS order, world)
 Snapshot = tuple[int, int, tuple[Any, ...], WorldSnapshot]
 
 
@@ -145,11 +155,16 @@ def start_round(state: GameState) -> None:
     state.match.timer_ticks = state.config.round_ticks
 
 
+def restart_round(state: GameState) -> None:
+    """The pause menu's RESTART ROUND: the round in play starts again (a decided round
+    goes on to the next as usual)."""
+    if state.match.phase in ("intro", "fight"):
+        start_round(state)
+
+
 def save(state: GameState) -> Snapshot:
     """Everything that rolls back, as immutable nested tuples (cheap: a shallow read)."""
-    m = state.match
-    match_values = (m.phase, m.round, m.phase_ticks, m.timer_ticks, m.wins, m.results, m.winner)
-    return (state.tick, state.rng, match_values, state.world.snapshot())
+    return (state.tick, state.rng, _match_values(state.match), state.world.snapshot())
 
 
 def load(state: GameState, snapshot: Snapshot) -> None:
@@ -167,9 +182,60 @@ def checksum(state: GameState) -> str:
 
 
 def checksum_of(snapshot: Snapshot) -> str:
-    # repr of ints, floats (shortest round-trip), strings and tuples is exact and does not
-    # depend on the per-process hash seed; component types print as their qualified names.
-    return hashlib.blake2b(repr(snapshot).encode(), digest_size=8).hexdigest()
+    return hashlib.blake2b(encode_snapshot(snapshot), digest_size=8).hexdigest()
+
+
+def encode_snapshot(snapshot: Snapshot) -> bytes:
+    """The snapshot's canonical bytes (`game.sim.encoding`): every value with its field's
+    name, components under their stable `STATE_NAMES`, never a class's name."""
+    tick, rng, match_values, (next_entity, stores) = snapshot
+    out = bytearray()
+    write_name(out, "tick")
+    write(out, tick)
+    write_name(out, "rng")
+    write(out, rng)
+    for name, value in zip(MATCH_FIELDS, match_values, strict=True):
+        write_name(out, name)
+        write(out, value)
+    write_name(out, "entities")
+    write(out, next_entity)
+    for header, rows in sorted((_component_header(kind), rows) for kind, rows in stores):
+        out += header
+        write(out, rows)
+    return bytes(out)
+
+
+_match_values: Callable[[MatchState], tuple[Any, ...]] = attrgetter(*MATCH_FIELDS)
+_HEADERS: dict[type, bytes] = {}
+
+
+def _component_header(kind: type) -> bytes:
+    """A component's stable name and field names, encoded once."""
+    header = _HEADERS.get(kind)
+    if header is None:
+        name = STATE_NAMES.get(kind)
+        if name is None:
+            raise EncodingError(
+                f"component {kind.__name__} has no stable name in components.STATE_NAMES"
+            )
+        out = bytearray()
+        write_name(out, name)
+        write(out, tuple(f.name for f in fields(kind)))
+        header = _HEADERS[kind] = bytes(out)
+    return header
+
+
+def _check_fields() -> None:
+    declared = set(SAVED_FIELDS) | set(STATIC_FIELDS)
+    actual = {f.name for f in fields(GameState)}
+    if declared != actual:
+        raise TypeError(
+            f"GameState fields {sorted(actual ^ declared)} are neither saved nor static: "
+            "add each to SAVED_FIELDS or STATIC_FIELDS in game/sim/state.py"
+        )
+
+
+_check_fields()
 
 
 def result_rows(state: GameState) -> list[dict[str, object]]:

@@ -11,16 +11,19 @@ Fig. 4 and Fig. 11 inside it):
 6. update_shields    (221-228) the mesh shield up or down, the blocked-hit head shake
 7. apply_match_rules round intro, timer, KO, ring-out, time-over, rounds, match end
 
-Drawing (203-204) is not here: the renderer reads the state after the step.
+Commands the match session logs between ticks (restarting the round from the pause
+menu) are applied first, before the systems, so a replay or a re-simulation applies
+them at the very same tick. Drawing (203-204) is not here: the presentation reads the
+view extracted after the step.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 from game.sim.events import Event
 from game.sim.inputs import TickInput
-from game.sim.state import GameState
+from game.sim.state import GameState, restart_round
 from game.sim.systems import (
     apply_match_rules,
     detect_hits,
@@ -44,8 +47,14 @@ SYSTEMS: tuple[System, ...] = (
 )
 
 
-def step(state: GameState, tick_input: TickInput) -> list[Event]:
+# What a command does to the state, by its name in the session's log and in replays.
+COMMANDS: dict[str, Callable[[GameState], None]] = {"restart_round": restart_round}
+
+
+def step(state: GameState, tick_input: TickInput, commands: Sequence[str] = ()) -> list[Event]:
     """Advance `state` by one tick; return what happened, for the presentation."""
+    for command in commands:
+        COMMANDS[command](state)
     events: list[Event] = []
     for system in SYSTEMS:
         system(state, tick_input, events)
