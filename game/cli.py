@@ -235,7 +235,8 @@ def cmd_replay(args: argparse.Namespace) -> int:
     check_fighters(args.file, replay, roster)
     if not args.headless:
         return _window(args, "replay", replay=replay)
-    run = run_match(replay_session(replay, roster, views=False), max_ticks=len(replay.inputs))
+    session = replay_session(replay, roster, views=False)
+    run = run_match(session, max_ticks=len(replay.inputs), until_over=False)
     summary = run.summary()
     print(json.dumps(summary))
     if summary["checksum"] != replay.checksum:

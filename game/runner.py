@@ -92,12 +92,13 @@ class MatchRun:
         }
 
 
-def run_match(session: MatchSession, *, max_ticks: int) -> MatchRun:
-    """Advance until the match is over or `max_ticks` have run; the timing covers the
-    controllers' choice and the tick, as a live game pays for both."""
+def run_match(session: MatchSession, *, max_ticks: int, until_over: bool = True) -> MatchRun:
+    """Advance until the match is over (unless `until_over` is False: a replay runs every
+    tick it recorded) or `max_ticks` have run. The timing covers the controllers' choice
+    and the tick, as a live game pays for both."""
     timings: list[float] = []
     clock = time.perf_counter
-    while session.tick < max_ticks and not session.over:
+    while session.tick < max_ticks and not (until_over and session.over):
         start = clock()
         session.advance()
         timings.append(clock() - start)

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import datetime
+
 from game.app.devices import Pad
 from game.app.flow import ATTRACT_AFTER_TICKS, RESULTS_AFTER_TICKS, Flow
+from game.app.replays import ReplayStore
+from game.replay import load_replay
 from game.sim import events as ev
 from game.sim.components import Health
 from game.sim.fighters import FighterDef
@@ -224,3 +228,97 @@ def test_a_notice_shows_for_a_while_then_goes(roster: dict[str, FighterDef]) -> 
     assert flow.notice.startswith("GAMEPAD 1")
     idle(flow, 1)
     assert flow.notice == ""
+
+
+def _store(tmp_path: object) -> ReplayStore:
+    from pathlib import Path
+
+    assert isinstance(tmp_path, Path)
+    clock = iter(datetime.datetime(2026, 12, 14, 15, 30, s) for s in range(60))
+    return ReplayStore(tmp_path / "replays", now=lambda: next(clock))
+
+
+def test_a_human_match_is_saved_and_replays_to_the_same_checksum(
+    roster: dict[str, FighterDef], tmp_path: object
+) -> None:
+    """Two people play (with a round restarted from the pause menu), save the replay
+    from the results screen, and watch it from REPLAYS: the very same match."""
+    from game.sim.state import checksum
+
+    store = _store(tmp_path)
+    flow = Flow(roster, store=store)
+    press(flow, DOWN)
+    press(flow, PUNCH)  # 2P VERSUS
+    press(flow, PUNCH, device=1)  # player 2 joins
+    press(flow, PUNCH, device=0)
+    press(flow, PUNCH, device=1)
+    assert flow.screen == "match"
+    fists = [Pad(right=True), Pad(punch=True), NONE, Pad(kick=True), Pad(left=True, guard=True)]
+    for t in range(300):
+        flow.tick([fists[t % 5], fists[(t // 3) % 5]])
+    press(flow, START)
+    press(flow, DOWN)
+    press(flow, PUNCH)  # RESTART ROUND
+    assert flow.match is not None and flow.match.match.phase == "intro"
+    for t in range(12000):
+        if flow.screen == "results":
+            break
+        flow.tick([fists[(t // 2) % 5], fists[(t // 7) % 5]])
+    assert flow.screen == "results"
+    played = checksum(flow.match) if flow.match else ""
+    winner = flow.match.match.winner if flow.match else None
+    press(flow, DOWN)
+    press(flow, PUNCH)  # SAVE REPLAY
+    saved = store.listing()
+    assert len(saved) == 1 and flow.message.startswith("SAVED AS")
+    names = [roster[f].name.lower() for f in roster][:2]
+    assert saved[0].name.startswith(f"2026-12-14_1530-00_{names[0]}-vs-{names[1]}_")
+    assert saved[0].name.endswith(("-wins.replay.json", "draw.replay.json"))
+    press(flow, PUNCH)  # saving again writes no second file
+    assert len(store.listing()) == 1
+    replay = load_replay(saved[0])
+    assert replay.players == ("human", "human")
+    assert any(name == "restart_round" for _, name in replay.commands)
+
+    press(flow, DOWN)
+    press(flow, DOWN)
+    press(flow, PUNCH)  # TITLE
+    for _ in range(3):
+        press(flow, DOWN)
+    press(flow, PUNCH)  # REPLAYS
+    assert flow.screen == "replays" and flow.replay_files == saved
+    press(flow, PUNCH)  # watch it
+    assert flow.screen == "replay"
+    idle(flow, len(replay.inputs))
+    assert flow.match is not None and checksum(flow.match) == played == replay.checksum
+    assert flow.match.match.winner == winner
+    idle(flow, RESULTS_AFTER_TICKS)
+    assert flow.screen == "replays" and not flow.quit  # back to the list, not out
+
+
+def test_a_broken_saved_replay_says_so_and_the_list_stays(
+    roster: dict[str, FighterDef], tmp_path: object
+) -> None:
+    store = _store(tmp_path)
+    store.folder.mkdir(parents=True)
+    (store.folder / "2026-01-01_0000-00_a-vs-b_draw.replay.json").write_text("{", "utf-8")
+    flow = Flow(roster, store=store)
+    for _ in range(3):
+        press(flow, DOWN)
+    press(flow, PUNCH)  # REPLAYS
+    assert flow.screen == "replays" and len(flow.replay_files) == 1
+    press(flow, PUNCH)
+    assert flow.screen == "replays"
+    assert "truncated or corrupt" in flow.message
+    press(flow, KICK)
+    assert flow.screen == "title"
+
+
+def test_no_saved_replays_yet(roster: dict[str, FighterDef], tmp_path: object) -> None:
+    flow = Flow(roster, store=_store(tmp_path))
+    for _ in range(3):
+        press(flow, DOWN)
+    press(flow, PUNCH)
+    assert flow.screen == "replays" and flow.message == "NO SAVED REPLAYS YET"
+    press(flow, PUNCH)  # nothing to watch
+    assert flow.screen == "replays"

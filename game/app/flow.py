@@ -466,7 +466,9 @@ class Flow:
         if anything:
             self._end_replay()
             return []
-        if session.tick < self.replay_ticks and not session.over:
+        # Every recorded tick, the match-over ones too: the replay's checksum is the
+        # state's after all of them.
+        if session.tick < self.replay_ticks:
             return session.advance()
         self.over_ticks += 1
         if self.over_ticks >= RESULTS_AFTER_TICKS:

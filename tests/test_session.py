@@ -1,0 +1,215 @@
+"""The match session: rollback and re-simulation, the input log, commands, the event log
+that fires and cancels effects by key, and replays made from a session."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import pytest
+
+from game.controllers import CpuController, PatternController, ReplayController
+from game.replay import load_replay, save_replay
+from game.session import MatchSession, RollbackError, replay_session
+from game.sim import events as ev
+from game.sim.events import EventKey
+from game.sim.fighters import FighterDef
+from game.sim.inputs import KICK, PUNCH
+from game.sim.state import GameState, checksum
+from tests.scenario import cpu_session
+
+Roster = Mapping[str, FighterDef]
+TICKS = 1500
+
+
+@dataclass
+class Effects:
+    """A stand-in presentation: the effects alive, by the key of the event that made
+    them. Spawning one that is alive, or cancelling one that is not, is a bug."""
+
+    alive: dict[EventKey, ev.Event]
+    spawned: int = 0
+    cancelled: int = 0
+
+    def take(self, session: MatchSession) -> None:
+        fired, cancelled = session.drain_effects()
+        for event in cancelled:
+            assert event.key in self.alive, f"cancelled {event.key} that was never shown"
+            del self.alive[event.key]
+            self.cancelled += 1
+        for event in fired:
+            assert event.key not in self.alive, f"{event.key} shown twice"
+            self.alive[event.key] = event
+            self.spawned += 1
+
+
+def test_rollbacks_with_wrong_then_right_inputs_show_each_effect_once(roster: Roster) -> None:
+    """Every 10 ticks: roll back 8 and re-simulate with the same inputs; then roll back
+    8 again with altered inputs (a wrong prediction), then once more with the true ones.
+    The effects left alive are exactly those of the same match run straight through."""
+    straight = cpu_session(roster, ("kiko", "tetsu"), ("normal", "hard"), seed=21)
+    plain = Effects({})
+    while straight.tick < TICKS:
+        straight.advance()
+        plain.take(straight)
+    assert len(plain.alive) > 40  # hits, blocks, shocks, falls, rounds: a real match
+
+    session = cpu_session(roster, ("kiko", "tetsu"), ("normal", "hard"), seed=21)
+    effects = Effects({})
+    while session.tick < TICKS:
+        session.advance()
+        effects.take(session)
+        now = session.tick
+        if now % 10 or now < 8:
+            continue
+        back = now - 8
+        session.rollback_to(back)
+        session.resimulate(now)
+        before = effects.spawned
+        effects.take(session)
+        assert effects.spawned == before, "re-simulating the same inputs showed something again"
+        truth = [session.inputs[t] for t in range(back, now)]
+        for t in range(back, now):
+            session.set_input(t, 0, truth[t - back][0] ^ (PUNCH | KICK), confirmed=False)
+        session.rollback_to(back)
+        session.resimulate(now)
+        effects.take(session)
+        for t in range(back, now):
+            session.set_input(t, 0, truth[t - back][0], confirmed=False)
+        session.rollback_to(back)
+        session.resimulate(now)
+        effects.take(session)
+    assert checksum(session.state) == checksum(straight.state)
+    assert set(effects.alive) == set(plain.alive)
+    assert effects.alive == plain.alive
+    assert effects.cancelled > 0  # the wrong inputs really did change what happened
+    assert effects.spawned > len(plain.alive)
+
+
+def test_a_predicted_input_is_corrected_by_rolling_back(roster: Roster) -> None:
+    """A remote side whose input arrives late: predicted, then confirmed and re-run."""
+    pattern = PatternController(lambda tick: PUNCH if tick % 37 < 3 else 0)
+
+    @dataclass
+    class Late:
+        label: str = "remote"
+
+        def buttons(self, state: GameState, player: int) -> int | None:
+            return None  # never known in time
+
+    truth = MatchSession(roster, ("kiko", "tetsu"), [CpuController("hard"), pattern], seed=3)
+    online = MatchSession(roster, ("kiko", "tetsu"), [CpuController("hard"), Late()], seed=3)
+    for _ in range(400):
+        truth.advance()
+    delay = 4
+    while online.tick < 400:
+        online.advance()
+        arrived = online.tick - delay
+        if arrived >= 0:
+            assert not online.is_confirmed(arrived, 1)
+            if online.set_input(arrived, 1, truth.inputs[arrived][1]):
+                now = online.tick
+                online.rollback_to(arrived)
+                online.resimulate(now)
+            assert online.is_confirmed(arrived, 1)
+            assert online.confirmed_tick == arrived
+    for tick in range(online.tick - delay, online.tick):
+        online.set_input(tick, 1, truth.inputs[tick][1])
+    now = online.tick
+    online.rollback_to(now - delay)
+    online.resimulate(now)
+    assert online.inputs == truth.inputs
+    assert checksum(online.state) == checksum(truth.state)
+    assert online.confirmed_tick == now - 1
+
+
+def test_rollback_beyond_the_snapshots_is_refused(roster: Roster) -> None:
+    session = cpu_session(roster, ("kiko", "tetsu"), seed=1)
+    for _ in range(40):
+        session.advance()
+    session.rollback_to(40 - 16)  # the oldest kept
+    session.resimulate(40)
+    with pytest.raises(RollbackError, match="cannot roll back to tick 10"):
+        session.rollback_to(10)
+    with pytest.raises(RollbackError):
+        session.rollback_to(41)
+
+
+def test_a_session_replays_to_the_same_checksum(roster: Roster, tmp_path: object) -> None:
+    session = cpu_session(roster, ("bonbon", "kiko"), ("hard", "easy"), seed=8)
+    for _ in range(300):
+        session.advance()
+    assert session.state.match.phase == "fight"
+    session.command("restart_round")  # logged, so the replay restarts here too
+    for _ in range(700):
+        session.advance()
+    replay = session.to_replay()
+    assert replay.commands == ((300, "restart_round"),)
+    assert replay.players == ("cpu:hard", "cpu:easy")
+    assert len(replay.inputs) == 1000
+    again = replay_session(replay, roster)
+    while again.tick < len(replay.inputs):
+        again.advance()
+    assert checksum(again.state) == replay.checksum == checksum(session.state)
+    # Without the command the match goes differently: it really was applied.
+    ignored = MatchSession(
+        roster, replay.fighters, [ReplayController(replay.inputs)] * 2, seed=replay.seed
+    )
+    while ignored.tick < len(replay.inputs):
+        ignored.advance()
+    assert checksum(ignored.state) != replay.checksum
+
+
+def test_restart_round_resets_the_round_at_the_next_tick(roster: Roster) -> None:
+    session = cpu_session(roster, ("kiko", "tetsu"), seed=2)
+    for _ in range(300):
+        session.advance()
+    assert session.state.match.phase == "fight"
+    session.command("restart_round")
+    events = session.advance()
+    assert session.state.match.phase == "intro"
+    assert any(isinstance(e, ev.RoundStart) for e in events)
+    with pytest.raises(ValueError, match="unknown command"):
+        session.command("win_now")
+
+
+def test_replay_with_commands_survives_the_file(roster: Roster, tmp_path: object) -> None:
+    from pathlib import Path
+
+    assert isinstance(tmp_path, Path)
+    session = cpu_session(roster, ("kiko", "tetsu"), seed=6)
+    for _ in range(200):
+        session.advance()
+    session.command("restart_round")
+    session.advance()
+    path = tmp_path / "r.json"
+    save_replay(path, session.to_replay())
+    assert load_replay(path) == session.to_replay()
+
+
+def test_views_follow_the_ticks(roster: Roster) -> None:
+    session = MatchSession(roster, ("kiko", "tetsu"), [CpuController()] * 2, seed=4)
+    assert session.view.tick == 0
+    for _ in range(120):
+        session.advance()
+    assert session.view.tick == 120 and session.previous_view.tick == 119
+    headless = cpu_session(roster, ("kiko", "tetsu"), seed=4)  # views=False
+    for _ in range(5):
+        headless.advance()
+    assert headless.view.tick == 0  # nothing extracted where nothing is drawn
+
+
+def test_an_unfinished_prediction_cannot_become_a_replay(roster: Roster) -> None:
+    @dataclass
+    class Late:
+        label: str = "remote"
+
+        def buttons(self, state: GameState, player: int) -> int | None:
+            return None
+
+    session = MatchSession(roster, ("kiko", "tetsu"), [CpuController(), Late()], seed=1)
+    for _ in range(10):
+        session.advance()
+    assert session.confirmed_tick == -1
+    with pytest.raises(ValueError, match="confirmed only up to tick -1"):
+        session.to_replay()
