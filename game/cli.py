@@ -360,7 +360,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         target = OffscreenTarget(roster, size)
         options = DrawOptions(debug_volumes=args.debug_volumes)
         try:
-            image = target.frame(director.state, director.presentation, options)
+            image = target.frame(director.view, director.presentation, options)
         finally:
             target.release()
         try:

@@ -25,7 +25,7 @@ def main() -> None:
     for name, build in SCENES.items():
         director = build(roster)
         path = GOLDEN_DIR / f"{name}.png"
-        save_png(target.frame(director.state, director.presentation), path)
+        save_png(target.frame(director.view, director.presentation), path)
         print(f"wrote {path.relative_to(ROOT)}")
 
 

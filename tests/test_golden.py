@@ -23,7 +23,7 @@ def render(
 ) -> Image.Image:
     director = SCENES[scene](roster)
     image: Image.Image = target.frame(
-        director.state, director.presentation, options or DrawOptions()
+        director.view, director.presentation, options or DrawOptions()
     )
     return image
 

@@ -110,7 +110,7 @@ def test_render_matches_the_test_path(
     image = _render(capsys, tmp_path / "sf.png", "shock-front", f"{width}x{height}")
     director = SCENES["shock-front"](roster)
     with gl_context:  # the command left its own context current
-        expected = target.frame(director.state, director.presentation, DrawOptions())
+        expected = target.frame(director.view, director.presentation, DrawOptions())
     assert image.size == expected.size
     assert image.convert("RGB").tobytes() == expected.convert("RGB").tobytes()
 
@@ -126,9 +126,9 @@ def test_render_leaves_the_callers_context_current(
     renderer would then draw into the command's context, not its own."""
     director = SCENES["idle"](roster)
     with gl_context:
-        before = target.frame(director.state, director.presentation).tobytes()
+        before = target.frame(director.view, director.presentation).tobytes()
     _render(capsys, tmp_path / "other.png", "shield", "64x36")
-    after = target.frame(director.state, director.presentation).tobytes()
+    after = target.frame(director.view, director.presentation).tobytes()
     assert after == before, "the shared context drew something else after `render` ran"
 
 

@@ -14,6 +14,7 @@ from game.app.flow import Flow
 from game.app.screens import draw_screen, letterbox
 from game.render.overlay import OverlayRenderer
 from game.sim.fighters import FighterDef
+from game.sim.view import extract
 
 GOLD = np.array([255, 214, 51])
 
@@ -29,7 +30,8 @@ def test_letterbox_keeps_16_by_9_and_survives_minimising() -> None:
 def draw(target: Any, flow: Flow) -> np.ndarray:
     menus = OverlayRenderer(target.ctx, target.renderer.overlay.atlas)
     target.fbo.use()
-    draw_screen(target.renderer, menus, default_bindings(), flow, None, (0, 0, 640, 360), 1.0, 40)
+    view = extract(flow.match) if flow.match is not None else None
+    draw_screen(target.renderer, menus, default_bindings(), flow, (0, 0, 640, 360), 40, view=view)
     data = target.fbo.read(components=3, alignment=1)
     image = Image.frombytes("RGB", (640, 360), data).transpose(Image.Transpose.FLIP_TOP_BOTTOM)
     return np.asarray(image, dtype=np.int16)

@@ -18,9 +18,9 @@ from game.app.controls import Bindings
 from game.app.devices import KeyboardHalf
 from game.app.flow import Flow, Side
 from game.app.window import GameWindow, RunOptions
-from game.sim.components import Action
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_SECONDS
 from game.sim.fighters import FighterDef
+from game.sim.view import extract
 
 PRESS_EVERY_S = 0.7  # long enough for the jab to end and the fighter to be free again
 HOLD_S = 0.05
@@ -55,10 +55,12 @@ def measure_latency(
             return
         if flow.match is None:
             return
-        action = flow.match.world.component(flow.match.fighters[0], Action)
-        if action.name == "jab_punch" and presented >= pending[0]:
+        # The frame just presented showed the match as it stands (the window extracts its
+        # view after every tick that stepped it).
+        fighter = extract(flow.match).fighters[0]
+        if fighter.pose == "jab_punch" and presented >= pending[0]:
             results.append(presented - pending.pop(0))
-            ticks_after.append(action.frame - 1)
+            ticks_after.append(fighter.frame - 1)
 
     try:
         window.run(flow, probe)

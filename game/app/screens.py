@@ -1,10 +1,12 @@
 """Drawing the screens around the fight: title, character select, pause, results, controls,
-the attract overlay. Each screen is the 3D scene (a match, or a preview of the fighters)
-with the menu text laid over it through the same glyph atlas as the HUD.
+the attract overlay. Each screen is the 3D scene (the match's view, or a preview of the
+fighters) with the menu text laid over it through the same glyph atlas as the HUD. The
+match is read from its `MatchView` only; the flow gives the menus' own state.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from game.app.controls import ACTIONS, Bindings
@@ -13,8 +15,8 @@ from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import Presentation
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
-from game.sim.components import Transform
-from game.sim.state import GameState, new_game
+from game.sim.state import DRAW, new_game
+from game.sim.view import REASON_TEXT, MatchView, extract
 
 ASPECT = 16 / 9
 # Screens drawn over a match (the rest show the two fighters standing in the ring).
@@ -40,55 +42,91 @@ def draw_screen(
     menus: OverlayRenderer,
     bindings: Bindings,
     flow: Flow,
-    presentation: Presentation | None,
     box: tuple[int, int, int, int],
-    alpha: float,
     frames: int,
+    *,
+    view: MatchView | None = None,
+    previous: MatchView | None = None,
+    presentation: Presentation | None = None,
+    alpha: float = 1.0,
 ) -> None:
-    """One frame of whatever screen the flow is on, into the bound framebuffer's `box`."""
+    """One frame of whatever screen the flow is on, into the bound framebuffer's `box`.
+
+    `view` is the match's view after its last tick (None without a match), `previous` the
+    one before; a live match is drawn `alpha` of the way between them.
+    """
     x, y, w, h = box
-    if flow.screen in SCENE_SCREENS and flow.match is not None:
+    if flow.screen in SCENE_SCREENS and view is not None:
         live = flow.screen in ("match", "attract", "replay")
         # Behind a menu the fight is a dimmed backdrop: no HUD banners under the menu's text.
         options = DEFAULT_OPTIONS if live else WORLD_ONLY
         renderer.draw(
-            flow.match, (w, h), presentation, options, alpha=alpha if live else 1.0, origin=(x, y)
+            view,
+            (w, h),
+            presentation,
+            options,
+            alpha=alpha if live else 1.0,
+            origin=(x, y),
+            previous=previous if live else None,
         )
     else:
-        renderer.draw(preview_state(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
+        renderer.draw(preview(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
     blink = (frames // 30) % 2 == 0
     if flow.screen != "match" or flow.notice:
         menus.draw(
-            menu_key(flow, bindings, blink),
-            lambda batch: draw_menu(batch, flow, bindings, w, h, blink),
+            menu_key(flow, bindings, blink, view),
+            lambda batch: draw_menu(batch, flow, bindings, w, h, blink, view),
             w,
             h,
         )
 
 
-def preview_state(flow: Flow, turn_ticks: int) -> GameState:
+def preview(flow: Flow, turn_ticks: int) -> MatchView:
     """Two fighters standing in the ring, turning slowly: the title and select backdrop."""
     ids = flow.fighter_ids
     if flow.sides:
         pair = (ids[flow.sides[0].fighter], ids[flow.sides[1].fighter])
     else:
         pair = (ids[0], ids[1 % len(ids)])
-    state = new_game(flow.roster, pair)
-    if flow.screen == "select":
-        for i, entity in enumerate(state.fighters):
-            t = state.world.component(entity, Transform)
-            angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
-            t.facing_x, t.facing_z = math.cos(angle), math.sin(angle)
-    return state
+    view = extract(new_game(flow.roster, pair))
+    if flow.screen != "select":
+        return view
+    # Only the facing turns (the debug volumes, never drawn here, stay as extracted).
+    turned = []
+    for i, fighter in enumerate(view.fighters):
+        angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
+        turned.append(dataclasses.replace(fighter, facing=(math.cos(angle), math.sin(angle))))
+    return dataclasses.replace(view, fighters=(turned[0], turned[1]))
 
 
-def menu_key(flow: Flow, bindings: Bindings, blink: bool) -> tuple[object, ...]:
+def menu_key(
+    flow: Flow, bindings: Bindings, blink: bool, view: MatchView | None = None
+) -> tuple[object, ...]:
+    """Everything `draw_menu` reads: equal keys, identical menus."""
     sides = tuple((s.cpu, s.fighter, s.level, s.ready, s.device) for s in flow.sides)
-    return (flow.screen, flow.cursor, sides, flow.message, flow.notice, blink, id(bindings))
+    results = None
+    if flow.screen == "results" and view is not None:
+        results = (view.winner, view.results, view.name_of("p1"), view.name_of("p2"))
+    return (
+        flow.screen,
+        flow.cursor,
+        sides,
+        flow.message,
+        flow.notice,
+        blink,
+        id(bindings),
+        results,
+    )
 
 
 def draw_menu(
-    batch: OverlayBatch, flow: Flow, bindings: Bindings, width: int, height: int, blink: bool
+    batch: OverlayBatch,
+    flow: Flow,
+    bindings: Bindings,
+    width: int,
+    height: int,
+    blink: bool,
+    view: MatchView | None = None,
 ) -> None:
     u = height / 720.0
     screen = flow.screen
@@ -135,32 +173,8 @@ def draw_menu(
             else:
                 _items(batch, PAUSE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         elif screen == "results":
-            winner = flow.match.match.winner if flow.match else None
-            names = (
-                [flow.match.fighter_def(e).name.upper() for e in flow.match.fighters]
-                if flow.match
-                else ["", ""]
-            )
-            title = (
-                "DRAW GAME"
-                if winner in (None, "draw")
-                else (f"{names[0 if winner == 'p1' else 1]} WINS")
-            )
-            batch.text(title, width / 2, 110 * u, 96 * u, GOLD, align="center")
-            reasons = {
-                "ko": "K.O.",
-                "double_ko": "DOUBLE K.O.",
-                "ring_out": "RING OUT",
-                "time": "TIME",
-            }
-            results = flow.match.match.results if flow.match else ()
-            for i, result in enumerate(results):
-                who = (
-                    "DRAW" if result.winner == "draw" else names[0 if result.winner == "p1" else 1]
-                )
-                line = f"ROUND {result.round}: {who}  ({reasons.get(result.reason, result.reason)})"
-                batch.text(line, width / 2, (235 + 40 * i) * u, 30 * u, WHITE, align="center")
-            _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * len(results)) * u, u)
+            rounds = _results(batch, view, width, u)
+            _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
         else:
             _controls(batch, bindings, width, u)
     elif screen == "replay":
@@ -169,6 +183,22 @@ def draw_menu(
         batch.text("DEMO", width / 2, 120 * u, 80 * u, GOLD, align="center")
         if blink:
             batch.text("PRESS START", width / 2, 600 * u, 48 * u, WHITE, align="center")
+
+
+def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) -> int:
+    """Who won the match and each round, and how; returns the number of round lines."""
+    title, lines = "DRAW GAME", []
+    if view is not None:
+        if view.winner not in (None, DRAW):
+            title = f"{view.name_of(view.winner)} WINS"
+        lines = [
+            f"ROUND {r.round}: {view.name_of(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
+            for r in view.results
+        ]
+    batch.text(title, width / 2, 110 * u, 96 * u, GOLD, align="center")
+    for i, line in enumerate(lines):
+        batch.text(line, width / 2, (235 + 40 * i) * u, 30 * u, WHITE, align="center")
+    return len(lines)
 
 
 def _items(

@@ -2,8 +2,9 @@
 
 Each frame: the accumulator (`loop.FixedStep`) says how many 60 Hz ticks are due; before
 each tick the window polls glfw and reads every device, so input is sampled once per tick
-and acts in that tick. Then the frame is drawn between the last two ticks (alpha),
-letterboxed to 16:9, and the loop sleeps to its own frame cap (software GL ignores vsync).
+and acts in that tick; after a tick that stepped the match, its view is extracted. Then
+the frame is drawn between the last two views (alpha), letterboxed to 16:9, and the loop
+sleeps to its own frame cap (software GL ignores vsync).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from game.render.overlay import OverlayRenderer
 from game.render.presentation import Presentation
 from game.render.renderer import Renderer
 from game.sim.fighters import FighterDef
+from game.sim.view import MatchView, extract
 
 log = logging.getLogger(__name__)
 
@@ -148,6 +150,9 @@ class GameWindow:
         step = FixedStep()
         presentation = Presentation()
         shown_match = flow.match
+        # The match as of its last two ticks: what is drawn, between them.
+        view = extract(flow.match) if flow.match is not None else None
+        previous: MatchView | None = None
         started = last = clock()
         frame_budget = 1.0 / FRAME_CAP_HZ
         quit_after = self.options.quit_after_s
@@ -161,18 +166,30 @@ class GameWindow:
             for _ in range(due):
                 glfw.poll_events()
                 pads = self.read_pads()
-                if flow.match is not shown_match:
-                    presentation, shown_match = Presentation(), flow.match
                 tick_before = flow.match.tick if flow.match is not None else -1
-                if flow.match is not None:
-                    presentation.before_step(flow.match)
+                screen_before = flow.screen
                 events = flow.tick(pads)
                 stepped = flow.match is not None and flow.match.tick != tick_before
-                if stepped and flow.match is shown_match and flow.match is not None:
-                    presentation.after_step(flow.match, events)
+                if flow.match is not shown_match:
+                    # A new match (or none): nothing to draw from, no effects carried over.
+                    presentation, shown_match, previous = Presentation(), flow.match, None
+                    view = extract(flow.match) if flow.match is not None else None
+                elif flow.match is not None and stepped:
+                    previous, view = view, extract(flow.match)
+                    presentation.update(view, events, ())
+                elif flow.match is not None and flow.screen != screen_before:
+                    # Leaving a menu may have changed the match without a tick (restart
+                    # round): draw it as it is, with no blend across the jump.
+                    previous, view = None, extract(flow.match)
             final = quit_after is not None and clock() - started >= quit_after
             self.draw(
-                flow, presentation, step.alpha, frames, self.options.capture if final else None
+                flow,
+                presentation,
+                view,
+                previous,
+                step.alpha,
+                frames,
+                self.options.capture if final else None,
             )
             if probe is not None:
                 probe(flow, clock())
@@ -188,6 +205,8 @@ class GameWindow:
         self,
         flow: Flow,
         presentation: Presentation,
+        view: MatchView | None,
+        previous: MatchView | None,
         alpha: float,
         frames: int,
         capture: Path | None = None,
@@ -200,7 +219,16 @@ class GameWindow:
         self.ctx.viewport = (0, 0, fb_w, fb_h)
         self.ctx.clear(0.0, 0.0, 0.0, 1.0)
         draw_screen(
-            self.renderer, self.menu_overlay, self.bindings, flow, presentation, box, alpha, frames
+            self.renderer,
+            self.menu_overlay,
+            self.bindings,
+            flow,
+            box,
+            frames,
+            view=view,
+            previous=previous,
+            presentation=presentation,
+            alpha=alpha,
         )
         if capture is not None:
             self.capture(capture)

@@ -20,7 +20,7 @@ from game.render.offscreen import OffscreenTarget
 from game.render.presentation import Presentation, camera_target
 from game.render.scenes import SCENES
 from game.sim.fighters import FighterDef
-from game.sim.state import GameState
+from game.sim.view import MatchView
 
 SIZE = (1280, 720)
 WARMUP_FRAMES = 10
@@ -28,34 +28,34 @@ WARMUP_FRAMES = 10
 
 def bench_render(roster: Mapping[str, FighterDef], *, frames: int = 200) -> dict[str, float]:
     director = SCENES["shield"](roster)
-    state, presentation = director.state, director.presentation
+    view, presentation = director.view, director.presentation
     target = OffscreenTarget(roster, SIZE)
     try:
         with target.ctx:
-            return _measure(target, state, presentation, frames)
+            return _measure(target, view, presentation, frames)
     finally:
         target.release()
 
 
 def _measure(
-    target: OffscreenTarget, state: GameState, presentation: Presentation, frames: int
+    target: OffscreenTarget, view: MatchView, presentation: Presentation, frames: int
 ) -> dict[str, float]:
     ctx = target.ctx
 
     def full() -> None:
         target.fbo.use()
-        target.renderer.draw(state, SIZE, presentation)
+        target.renderer.draw(view, SIZE, presentation)
 
-    rig = camera_target(state)
+    rig = camera_target(view)
     # The very same triangles, posed, in world space: same count, same screen coverage.
-    data = target.renderer.world_triangles(state)
+    data = target.renderer.world_triangles(view)
     program = load_program(ctx, "flat")
     vao = ctx.vertex_array(
         program, [(ctx.buffer(data.tobytes()), "3f 3f", "in_position", "in_color")]
     )
-    view = glm.lookAt(glm.vec3(*rig.eye), glm.vec3(*rig.target), glm.vec3(0.0, 1.0, 0.0))
+    look = glm.lookAt(glm.vec3(*rig.eye), glm.vec3(*rig.target), glm.vec3(0.0, 1.0, 0.0))
     proj = glm.perspective(glm.radians(38.0), SIZE[0] / SIZE[1], 0.1, 60.0)
-    Uniforms(program, "shaders/flat.glsl")["u_view_proj"] = proj * view
+    Uniforms(program, "shaders/flat.glsl")["u_view_proj"] = proj * look
 
     def baseline() -> None:
         target.fbo.use()

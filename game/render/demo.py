@@ -12,6 +12,7 @@ from game.sim.constants import TICK_HZ
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
 from game.sim.step import step
+from game.sim.view import extract
 
 GIF_FPS = 20  # GIF delays are in hundredths of a second: 20 fps is exact (5/100 s)
 
@@ -36,11 +37,11 @@ def render_demo(
     frames = []
     try:
         for tick in range(ticks):
-            presentation.before_step(state)
             events = step(state, (cpu(state, 0), cpu(state, 1)))
-            presentation.after_step(state, events)
+            view = extract(state)
+            presentation.update(view, events, ())
             if tick % every == 0:
-                frames.append(target.frame(state, presentation).quantize(colors=255))
+                frames.append(target.frame(view, presentation).quantize(colors=255))
             if tick % every == 0 or tick == ticks - 1:
                 progress(tick + 1, ticks)
     finally:

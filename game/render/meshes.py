@@ -11,7 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from game.sim.constants import OUTSIDE_FLOOR_M
-from game.sim.fighters import ShieldShape, Volume
+from game.sim.fighters import ShieldShape
 
 FloatArray = npt.NDArray[np.float32]
 Vec3 = tuple[float, float, float]
@@ -177,11 +177,9 @@ def circle_lines(
             )
 
 
-def volume_lines(volume: Volume, to_world: object, color: Vec3, rows: list[list[float]]) -> None:
-    """A capsule (or sphere) as three circles at each end and four side lines."""
-    assert callable(to_world)
-    a, b = to_world(volume.a), to_world(volume.b)
-    r = volume.radius
+def volume_lines(a: Vec3, b: Vec3, r: float, color: Vec3, rows: list[list[float]]) -> None:
+    """A world-space capsule from a to b of radius r (a == b: a sphere) as three circles
+    at each end and four side lines."""
     axes = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     for end in (a, b) if a != b else (a,):
         for i in range(3):

@@ -12,7 +12,7 @@ from game.render.gl import create_offscreen_context
 from game.render.presentation import Presentation
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
 from game.sim.fighters import FighterDef
-from game.sim.state import GameState
+from game.sim.view import MatchView
 
 
 class OffscreenTarget:
@@ -41,13 +41,18 @@ class OffscreenTarget:
 
     def frame(
         self,
-        state: GameState,
+        view: MatchView,
         presentation: Presentation | None = None,
         options: DrawOptions = DEFAULT_OPTIONS,
+        alpha: float = 1.0,
+        previous: MatchView | None = None,
     ) -> Image.Image:
+        """`view` drawn (`alpha` of the way from `previous`, if given) as an RGB image."""
         with self.ctx:
             self.fbo.use()
-            self.renderer.draw(state, self.size, presentation, options)
+            self.renderer.draw(
+                view, self.size, presentation, options, alpha=alpha, previous=previous
+            )
             data = self.fbo.read(components=3, alignment=1)
         image = Image.frombytes("RGB", self.size, data)
         return image.transpose(Image.Transpose.FLIP_TOP_BOTTOM)

@@ -1,20 +1,23 @@
-"""Presentation-only state: camera, impact effects, camera shake, tick interpolation.
+"""Presentation-only state: camera, impact effects, camera shake.
 
-It reacts to the events a step returns and is never written back to the simulation, so
-rolling the simulation back and forth cannot change the fight (only how it looks).
+It reacts to events and follows `MatchView`s; it is never written back to the simulation,
+so rolling the simulation back and forth cannot change the fight (only how it looks).
+Each particle remembers the key of the event that spawned it, so an event a rollback takes
+back takes its particles with it.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from game.sim import events as ev
-from game.sim.components import Transform
-from game.sim.state import GameState
+from game.sim.events import EventKey
+from game.sim.view import MatchView
 
-CAMERA_FOLLOW = 0.12
-CAMERA_YAW_DEG = 16.0  # share of the way to the target the camera moves each tick
+CAMERA_FOLLOW = 0.12  # share of the way to the target the camera moves each tick
+CAMERA_YAW_DEG = 16.0
 SHAKE_DECAY = 0.82
 STAR_TICKS = 26
 DUST_TICKS = 34
@@ -34,6 +37,8 @@ class Particle:
     color: tuple[float, float, float]
     age: int = 0
     lifetime: int = STAR_TICKS
+    # The event that spawned it: a rollback that removes the event removes the particle.
+    key: EventKey = (0, "", 0)
 
 
 @dataclass
@@ -48,17 +53,24 @@ class Presentation:
     camera: CameraRig | None = None
     shake: float = 0.0
     ticks: int = 0
-    previous: list[Vec3] = field(default_factory=list)
 
-    def before_step(self, state: GameState) -> None:
-        """Remember where the fighters stood, to draw between this tick and the next."""
-        self.previous = [
-            (t.x, t.y, t.z) for t in (state.world.component(e, Transform) for e in state.fighters)
-        ]
+    def update(
+        self, view: MatchView, fired: Sequence[ev.Event], cancelled: Sequence[ev.Event]
+    ) -> None:
+        """One tick of presentation, after the step whose view is `view`.
 
-    def after_step(self, state: GameState, events: list[ev.Event]) -> None:
+        `fired` are the events appearing for the first time, `cancelled` those a rollback
+        removed. The match session's event log provides both, so an event re-simulated
+        after a rollback fires once; until that session lands, callers pass the tick's
+        own events as `fired` and () as `cancelled`. A cancelled event's particles go at
+        once; the camera shake it started is left to decay (a few ticks), since undoing
+        it would jerk the camera more than the shake itself does.
+        """
         self.ticks += 1
-        for e in events:
+        if cancelled:
+            gone = {e.key for e in cancelled}
+            self.particles = [p for p in self.particles if p.key not in gone]
+        for e in fired:
             self._spawn(e)
         for p in self.particles:
             p.age += 1
@@ -72,7 +84,7 @@ class Presentation:
             p.spin += p.spin_rate
         self.particles = [p for p in self.particles if p.age < p.lifetime]
         self.shake *= SHAKE_DECAY
-        target = camera_target(state)
+        target = camera_target(view)
         if self.camera is None:
             self.camera = target
         else:
@@ -87,6 +99,7 @@ class Presentation:
         return (a * math.sin(t * 1.9), a * math.cos(t * 2.7) * 0.7, 0.0)
 
     def _spawn(self, e: ev.Event) -> None:
+        key = e.key
         if isinstance(e, ev.Hit):
             count = 5 + min(4, e.damage // 4)
             for i in range(count):
@@ -105,10 +118,11 @@ class Presentation:
                         angle,
                         0.2 if i % 2 else -0.2,
                         (1.0, 0.9, 0.2),
+                        key=key,
                     )
                 )
             self.particles.append(
-                Particle(0, e.point, (0.0, 0.0, 0.0), 0.16, 0.0, 0.05, (1.0, 1.0, 0.6), 0, 10)
+                Particle(0, e.point, (0.0, 0.0, 0.0), 0.16, 0.0, 0.05, (1.0, 1.0, 0.6), 0, 10, key)
             )
             self.shake = max(self.shake, 0.012 * e.damage if e.damage >= 9 else 0.0)
             if e.knockdown:
@@ -127,6 +141,7 @@ class Presentation:
                         (0.6, 0.85, 1.0),
                         0,
                         SPARK_TICKS,
+                        key,
                     )
                 )
         elif isinstance(e, ev.Knockdown):
@@ -144,26 +159,27 @@ class Presentation:
                         (0.8, 0.74, 0.62),
                         0,
                         DUST_TICKS,
+                        key,
                     )
                 )
             self.shake = max(self.shake, 0.08)
 
 
-def camera_target(state: GameState) -> CameraRig:
+def camera_target(view: MatchView) -> CameraRig:
     """From the side, both fighters in frame: player 1 on the left of the screen."""
-    a, b = (state.world.component(e, Transform) for e in state.fighters)
-    dx, dz = b.x - a.x, b.z - a.z
+    (ax, ay, az), (bx, by, bz) = (f.position for f in view.fighters)
+    dx, dz = bx - ax, bz - az
     separation = math.hypot(dx, dz)
     if separation < 1e-6:
         dx, dz, separation = 1.0, 0.0, 1.0
     dx, dz = dx / separation, dz / separation
-    mid = ((a.x + b.x) / 2.0, 0.0, (a.z + b.z) / 2.0)
+    mid = ((ax + bx) / 2.0, 0.0, (az + bz) / 2.0)
     distance = min(7.5, max(3.6, 2.6 + separation * 1.2))
     # Off the pure side by CAMERA_YAW_DEG, so the shields (discs across the fight line)
     # are seen at an angle rather than edge-on.
     c, s = math.cos(math.radians(CAMERA_YAW_DEG)), math.sin(math.radians(CAMERA_YAW_DEG))
     side = (-dz * c - dx * s, 0.0, dx * c - dz * s)
-    height = 0.62 + max(a.y, b.y, 0.0) * 0.5
+    height = 0.62 + max(ay, by, 0.0) * 0.5
     eye = (mid[0] + side[0] * distance, height + 0.25 + distance * 0.1, mid[2] + side[2] * distance)
     return CameraRig(eye, (mid[0], height, mid[2]))
 

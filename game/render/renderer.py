@@ -1,13 +1,18 @@
 """The frame: sky, stage and shadows, both fighters on their skeletons, the mesh shields,
 impact effects, debug volumes and the text overlay, in that order.
 
-`Renderer.draw` reads a `GameState` (and presentation state) and writes pixels, nothing
-else. The head joint's matrix carries the shock scale S' in the head's own axes about its
-centre (patent step 203); a blocked blow's head shake is a small turn of the same joint.
+`Renderer.draw` reads `MatchView`s (and presentation state) and writes pixels, nothing
+else; every game rule it shows (who flashes, which shield is up, which spheres are live)
+was decided when the view was extracted. It draws between the previous tick's view and
+this one's (`alpha`): positions, facing and the head scale are blended, the pose is
+sampled between its frames. The head joint's matrix carries the shock scale S' in the
+head's own axes about its centre (patent step 203); a blocked blow's head shake is a
+small turn of the same joint.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Mapping
@@ -24,11 +29,9 @@ from game.render.hud import draw_hud, hud_key
 from game.render.model import FighterModel, FloatArray, load_model
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import CameraRig, Presentation, camera_target
-from game.sim import actions, geometry, shock
-from game.sim.components import Action, Freeze, Health, Motion, Shield, Shock, Transform
-from game.sim.fighters import FighterDef, Volume
+from game.sim.fighters import FighterDef, ShieldShape
 from game.sim.skeleton import JOINT_INDEX, JOINTS, Transform3
-from game.sim.state import GameState
+from game.sim.view import FighterView, MatchView
 
 FOV_DEG = 38.0
 LIGHT_DIR = glm.normalize(glm.vec3(-0.45, 0.85, 0.55))
@@ -37,9 +40,15 @@ SKY_TOP = (0.25, 0.45, 0.85)
 SHIELD_COLOR = (0.35, 0.8, 1.0)
 SHIELD_COVERAGE = 0.5
 SHIELD_PRIORITY_M = 0.6
-HEAD_SHAKE_DEG = 9.0
+SHIELD_FLASH = 0.6  # the shield's brightening at full view.shield.flash
+# Fighter tints: a white flash while struck in hitstop, dimmed once knocked out.
+FLASH_TINT = (1.45, 1.3, 1.3)
+KNOCKED_OUT_TINT = (0.85, 0.85, 0.9)
+NO_TINT = (1.0, 1.0, 1.0)
 MAX_JOINTS = 16
 POSE_CACHE_LIMIT = 20_000
+
+Vec3 = tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -74,7 +83,7 @@ class Renderer:
         self.overlay = OverlayRenderer(ctx)
         self._models: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
         self._pose_cache: dict[tuple[str, str, float], FloatArray] = {}
-        self._shields: dict[tuple[str, str], tuple[moderngl.VertexArray, int]] = {}
+        self._shields: dict[ShieldShape, tuple[moderngl.VertexArray, int]] = {}
         self._stage: tuple[moderngl.VertexArray, float] | None = None
         # Horizontal bands, so the gradient's bend is carried by the vertices.
         bands = np.linspace(-1.0, 1.0, 25)
@@ -133,14 +142,14 @@ class Renderer:
             self._models[fighter.id] = cached
         return cached
 
-    def world_triangles(self, state: GameState) -> FloatArray:
+    def world_triangles(self, view: MatchView) -> FloatArray:
         """The frame's 3D triangles (stage, posed fighters, raised shields) in world space:
         rows of position and colour. The render benchmark's baseline draws exactly these."""
-        parts = [meshes.stage_mesh(state.config.ring_half_size_m)[:, [0, 1, 2, 6, 7, 8]]]
-        for entity in state.fighters:
-            _, model = self.model(state.fighter_def(entity))
-            joints, scales = self.joint_matrices(state, entity, 1.0, DEFAULT_OPTIONS)
-            place = np.array(self._place(state, entity, None, 1.0).to_list(), dtype="f4")
+        parts = [meshes.stage_mesh(view.ring_half_size_m)[:, [0, 1, 2, 6, 7, 8]]]
+        for fighter in view.fighters:
+            _, model = self.model(self.roster[fighter.fighter_id])
+            joints, scales = self.joint_matrices(fighter, 1.0, DEFAULT_OPTIONS)
+            place = np.array(_place(fighter).to_list(), dtype="f4")
             rows = model.vertices[model.indices]
             index = rows[:, 9].astype(int)
             local = rows[:, 0:3] * scales[index]
@@ -149,9 +158,8 @@ class Renderer:
             posed += joints[index][:, 3, :3]
             world = posed @ place[:3, :3] + place[3, :3]
             parts.append(np.concatenate([world, rows[:, 6:9]], axis=1))
-            shield = state.world.component(entity, Shield)
-            if shield.up:
-                shape = state.fighter_def(entity).shields["crouch" if shield.crouching else "stand"]
+            if fighter.shield is not None:
+                shape = fighter.shield.shape
                 disc = meshes.shield_mesh(shape)[:, 0:3] + (
                     0.0,
                     shape.center_height_m,
@@ -161,8 +169,7 @@ class Renderer:
                 parts.append(np.concatenate([world, np.full_like(world, 0.6)], axis=1))
         return np.ascontiguousarray(np.concatenate(parts).astype("f4"))
 
-    def _stage_vao(self, state: GameState) -> tuple[moderngl.VertexArray, float]:
-        half = state.config.ring_half_size_m
+    def _stage_vao(self, half: float) -> tuple[moderngl.VertexArray, float]:
         if self._stage is None or self._stage[1] != half:
             data = meshes.stage_mesh(half)
             vbo = self.ctx.buffer(data.tobytes())
@@ -172,96 +179,90 @@ class Renderer:
             self._stage = (vao, half)
         return self._stage
 
-    def _shield_vao(self, fighter: FighterDef, stance: str) -> tuple[moderngl.VertexArray, int]:
-        key = (fighter.id, stance)
-        cached = self._shields.get(key)
+    def _shield_vao(self, shape: ShieldShape) -> tuple[moderngl.VertexArray, int]:
+        cached = self._shields.get(shape)
         if cached is None:
-            data = meshes.shield_mesh(fighter.shields[stance])
+            data = meshes.shield_mesh(shape)
             vbo = self.ctx.buffer(data.tobytes())
             vao = self.ctx.vertex_array(
                 self.shield_program, [(vbo, "3f 3f", "in_position", "in_normal")]
             )
             cached = (vao, len(data))
-            self._shields[key] = cached
+            self._shields[shape] = cached
         return cached
 
     # -- the frame -----------------------------------------------------------------------
 
     def draw(
         self,
-        state: GameState,
+        view: MatchView,
         size: tuple[int, int],
         presentation: Presentation | None = None,
         options: DrawOptions = DEFAULT_OPTIONS,
         alpha: float = 1.0,
         origin: tuple[int, int] = (0, 0),
+        previous: MatchView | None = None,
     ) -> None:
         """Draw one frame into the bound framebuffer, in the viewport at `origin` of `size`.
 
-        `alpha` in [0, 1] draws between the previous tick (0) and this one (1).
+        `alpha` in [0, 1] draws between `previous` (the view one tick earlier, 0) and
+        `view` (1). Without `previous`, or at alpha 1, `view` is drawn exactly as it is.
         """
         ctx = self.ctx
         width, height = size
         ctx.viewport = (origin[0], origin[1], width, height)
         ctx.clear(*FOG_COLOR, 1.0, depth=1.0, viewport=ctx.viewport)
+        if previous is None:
+            alpha = 1.0  # nothing to come from: the pose too shows its whole frame
+        drawn = tuple(
+            _between(previous.fighters[i] if previous else None, f, alpha)
+            for i, f in enumerate(view.fighters)
+        )
         rig = presentation.camera if presentation and presentation.camera else None
-        rig = rig or camera_target(state)
+        rig = rig or camera_target(view)
         shake = presentation.shake_offset() if presentation else (0.0, 0.0, 0.0)
         eye = glm.vec3(*rig.eye) + glm.vec3(*shake)
         target = glm.vec3(*rig.target) + glm.vec3(*shake) * 0.5
-        view = glm.lookAt(eye, target, glm.vec3(0.0, 1.0, 0.0))
+        look = glm.lookAt(eye, target, glm.vec3(0.0, 1.0, 0.0))
         proj = glm.perspective(glm.radians(FOV_DEG), width / max(1, height), 0.1, 60.0)
-        view_proj = _mul(proj, view)
+        view_proj = _mul(proj, look)
         fog = (6.0, 26.0)
 
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
         # Nearest first: the fighters, then the stage and sky only where they still show.
-        placed = [self._place(state, e, presentation, alpha) for e in state.fighters]
-        for entity, model_matrix in zip(state.fighters, placed, strict=True):
-            self._draw_fighter(state, entity, model_matrix, view_proj, eye, fog, alpha, options)
-        self._draw_stage(state, view_proj, eye, fog, presentation, alpha)
+        placed = [_place(f) for f in drawn]
+        for fighter, model_matrix in zip(drawn, placed, strict=True):
+            self._draw_fighter(fighter, model_matrix, view_proj, eye, fog, alpha, options)
+        self._draw_stage(view.ring_half_size_m, drawn, view_proj, eye, fog)
         self.sky_uniforms["u_top"] = SKY_TOP
         self.sky_uniforms["u_horizon"] = FOG_COLOR
         self.sky_uniforms["u_horizon_y"] = _horizon_y(view_proj, rig) * 2.0 - 1.0
         self.sky_vao.render(moderngl.TRIANGLES)
         if options.shields:
-            for entity, model_matrix in zip(state.fighters, placed, strict=True):
-                self._draw_shield(state, entity, model_matrix, view, proj)
+            for fighter, model_matrix in zip(drawn, placed, strict=True):
+                self._draw_shield(fighter, model_matrix, look, proj)
         if presentation is not None:
-            self._draw_effects(presentation, view_proj, view)
+            self._draw_effects(presentation, view_proj, look)
         if options.debug_volumes:
-            self._draw_debug(state, view_proj)
+            self._draw_debug(view, view_proj)
         if options.overlay:
             self.overlay.draw(
-                hud_key(state, width, height),
-                lambda batch: draw_hud(batch, state, width, height),
+                hud_key(view, width, height),
+                lambda batch: draw_hud(batch, view, width, height),
                 width,
                 height,
             )
 
-    def _place(
-        self, state: GameState, entity: int, presentation: Presentation | None, alpha: float
-    ) -> glm.mat4:
-        t = state.world.component(entity, Transform)
-        x, y, z = t.x, t.y, t.z
-        if presentation is not None and presentation.previous and alpha < 1.0:
-            px, py, pz = presentation.previous[state.fighters.index(entity)]
-            x, y, z = px + (x - px) * alpha, py + (y - py) * alpha, pz + (z - pz) * alpha
-        fx, fz = t.facing_x, t.facing_z
-        # Columns: the fighter's left, up, forward, and its place (see geometry.to_world).
-        return glm.mat4(fz, 0.0, -fx, 0.0, 0.0, 1.0, 0.0, 0.0, fx, 0.0, fz, 0.0, x, y, z, 1.0)
-
     def _draw_stage(
         self,
-        state: GameState,
+        half: float,
+        fighters: tuple[FighterView, ...],
         view_proj: glm.mat4,
         eye: glm.vec3,
         fog: tuple[float, float],
-        presentation: Presentation | None,
-        alpha: float,
     ) -> None:
-        vao, _ = self._stage_vao(state)
+        vao, _ = self._stage_vao(half)
         u = self.stage_uniforms
         u["u_view_proj"] = view_proj
         u["u_eye"] = tuple(eye)
@@ -270,12 +271,12 @@ class Renderer:
         u["u_fog_color"] = FOG_COLOR
         vao.render(moderngl.TRIANGLES)
         spots = []
-        for entity in state.fighters:
-            t = state.world.component(entity, Transform)
-            if t.y < -0.05:
+        for fighter in fighters:
+            x, y, z = fighter.position
+            if y < -0.05:
                 continue  # fallen off the ring: no ring under it to shade
-            lift = max(0.0, t.y)
-            spots.append((t.x, t.z, 0.42 * (1.0 + lift * 0.8), 0.55 / (1.0 + lift * 2.5)))
+            lift = max(0.0, y)
+            spots.append((x, z, 0.42 * (1.0 + lift * 0.8), 0.55 / (1.0 + lift * 2.5)))
         if spots:
             data = meshes.shadow_quads(spots)
             self.shadow_buffer.write(data.tobytes())
@@ -287,8 +288,7 @@ class Renderer:
 
     def _draw_fighter(
         self,
-        state: GameState,
-        entity: int,
+        fighter: FighterView,
         model_matrix: glm.mat4,
         view_proj: glm.mat4,
         eye: glm.vec3,
@@ -296,9 +296,8 @@ class Renderer:
         alpha: float,
         options: DrawOptions,
     ) -> None:
-        fighter = state.fighter_def(entity)
-        vao, _ = self.model(fighter)
-        joints = self.joint_matrices(state, entity, alpha, options)
+        vao, _ = self.model(self.roster[fighter.fighter_id])
+        joints = self.joint_matrices(fighter, alpha, options)
         u = self.fighter_uniforms
         u["u_view_proj"] = view_proj
         u["u_model"] = model_matrix
@@ -306,27 +305,30 @@ class Renderer:
         u["u_joint_scale"] = joints[1].tobytes()
         u["u_eye"] = tuple(eye)
         u["u_light_dir"] = tuple(LIGHT_DIR)
-        u["u_tint"] = _tint(state, entity)
+        u["u_tint"] = (
+            FLASH_TINT if fighter.flash else KNOCKED_OUT_TINT if fighter.knocked_out else NO_TINT
+        )
         u["u_fog_start"], u["u_fog_end"] = fog
         u["u_fog_color"] = FOG_COLOR
         vao.render(moderngl.TRIANGLES)
 
     def joint_matrices(
-        self, state: GameState, entity: int, alpha: float, options: DrawOptions
+        self, fighter: FighterView, alpha: float, options: DrawOptions
     ) -> tuple[FloatArray, FloatArray]:
-        """Column-major joint matrices and per-joint scales for the fighter shader."""
-        fighter = state.fighter_def(entity)
-        action = state.world.component(entity, Action)
-        frozen = state.world.component(entity, Freeze).hitstop_until >= state.tick
-        frame = float(action.frame) - (0.0 if frozen else 1.0 - alpha)
-        matrices = self._posed(fighter, _pose_name(action, fighter), max(0.0, frame)).copy()
+        """Column-major joint matrices and per-joint scales for the fighter shader.
+
+        The pose is sampled `1 - alpha` of a frame before the view's frame, except while
+        frozen in hitstop, when it holds still.
+        """
+        frame = float(fighter.frame) - (0.0 if fighter.frozen else 1.0 - alpha)
+        definition = self.roster[fighter.fighter_id]
+        matrices = self._posed(definition, fighter.pose, max(0.0, frame)).copy()
         scales = np.ones((MAX_JOINTS, 3), dtype="f4")
         head = JOINT_INDEX["head"]
-        shield = state.world.component(entity, Shield)
-        if shield.shake_ticks:
-            matrices[head] = matrices[head] @ _yaw(_shake_angle(fighter, shield.shake_ticks))
+        if fighter.head_shake_deg:
+            matrices[head] = matrices[head] @ _yaw(fighter.head_shake_deg)
         if options.shock_scale:
-            scales[head] = shock.scale(state.world.component(entity, Shock).s)
+            scales[head] = fighter.head_scale
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
 
@@ -346,36 +348,32 @@ class Renderer:
 
     def _draw_shield(
         self,
-        state: GameState,
-        entity: int,
+        fighter: FighterView,
         model_matrix: glm.mat4,
-        view: glm.mat4,
+        look: glm.mat4,
         proj: glm.mat4,
     ) -> None:
-        shield = state.world.component(entity, Shield)
-        if not shield.up:
+        shield = fighter.shield
+        if shield is None:
             return
-        fighter = state.fighter_def(entity)
-        stance = "crouch" if shield.crouching else "stand"
-        shape = fighter.shields[stance]
-        vao, _ = self._shield_vao(fighter, stance)
+        shape = shield.shape
+        vao, _ = self._shield_vao(shape)
         local = glm.mat4(
             1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, shape.center_height_m, shape.forward_m, 1
         )
-        total = fighter.head_shake_swings * fighter.head_shake_swing_frames
         u = self.shield_uniforms
-        u["u_view"] = view
+        u["u_view"] = look
         u["u_proj"] = proj
         u["u_model"] = _mul(model_matrix, local)
         u["u_priority_m"] = SHIELD_PRIORITY_M
         u["u_color"] = SHIELD_COLOR
         u["u_radius"] = shape.radius_m
         u["u_coverage"] = SHIELD_COVERAGE
-        u["u_flash"] = 0.6 * shield.shake_ticks / total if total else 0.0
+        u["u_flash"] = SHIELD_FLASH * shield.flash
         vao.render(moderngl.TRIANGLES)
 
     def _draw_effects(
-        self, presentation: Presentation, view_proj: glm.mat4, view: glm.mat4
+        self, presentation: Presentation, view_proj: glm.mat4, look: glm.mat4
     ) -> None:
         particles = presentation.particles[:512]
         if not particles:
@@ -390,8 +388,8 @@ class Renderer:
         self.particle_buffer.write(data.tobytes())
         u = self.effect_uniforms
         u["u_view_proj"] = view_proj
-        u["u_right"] = (view[0][0], view[1][0], view[2][0])
-        u["u_up"] = (view[0][1], view[1][1], view[2][1])
+        u["u_right"] = (look[0][0], look[1][0], look[2][0])
+        u["u_up"] = (look[0][1], look[1][1], look[2][1])
         # Stars and dust are drawn over everything, as the era's games drew them.
         self.ctx.disable(moderngl.DEPTH_TEST)
         self.ctx.enable(moderngl.BLEND)
@@ -400,34 +398,20 @@ class Renderer:
         self.ctx.disable(moderngl.BLEND)
         self.ctx.enable(moderngl.DEPTH_TEST)
 
-    def _draw_debug(self, state: GameState, view_proj: glm.mat4) -> None:
+    def _draw_debug(self, view: MatchView, view_proj: glm.mat4) -> None:
+        """The simulation's volumes as they stand this tick (not blended: they are what
+        the hit tests used)."""
         rows: list[list[float]] = []
-        for entity in state.fighters:
-            fighter = state.fighter_def(entity)
-            t = state.world.component(entity, Transform)
-            action = state.world.component(entity, Action)
-            shield = state.world.component(entity, Shield)
-            if action.kind not in actions.UNTOUCHABLE_KINDS:
-                stance = actions.stance(action, fighter, shield.crouching)
-                for volume in fighter.hurt[stance]:
-                    meshes.volume_lines(
-                        volume, lambda p, t=t: geometry.to_world(t, p), (0.2, 1.0, 0.3), rows
-                    )
-            move = fighter.moves.get(action.name)
-            if move is not None and move.kind == "attack":
-                for box in move.hitboxes:
-                    if box.first_frame <= action.frame <= box.last_frame:
-                        c = geometry.to_world(t, box.centers[action.frame - box.first_frame])
-                        meshes.volume_lines(
-                            Volume("hit", c, c, box.radius),
-                            lambda p: p,
-                            (1.0, 0.2, 0.2),
-                            rows,
-                        )
-            if shield.up:
-                shape = fighter.shields["crouch" if shield.crouching else "stand"]
-                center = geometry.shield_center(t, shape)
-                left = (t.facing_z, 0.0, -t.facing_x)
+        for fighter in view.fighters:
+            for volume in fighter.hurt:
+                meshes.volume_lines(volume.a, volume.b, volume.radius, (0.2, 1.0, 0.3), rows)
+            for center, radius in fighter.hitboxes:
+                meshes.volume_lines(center, center, radius, (1.0, 0.2, 0.2), rows)
+            if fighter.shield is not None:
+                shape = fighter.shield.shape
+                center = _to_world(fighter, (0.0, shape.center_height_m, shape.forward_m))
+                fx, fz = fighter.facing
+                left = (fz, 0.0, -fx)
                 meshes.circle_lines(
                     center, shape.radius_m, left, (0.0, 1.0, 0.0), (0.3, 0.9, 1.0), rows, 40
                 )
@@ -441,8 +425,43 @@ class Renderer:
         self.ctx.enable(moderngl.DEPTH_TEST)
 
 
-def _pose_name(action: Action, fighter: FighterDef) -> str:
-    return action.name if action.name in fighter.moves or action.name in fighter.poses else "idle"
+def _between(previous: FighterView | None, current: FighterView, alpha: float) -> FighterView:
+    """`current` as drawn `alpha` of the way from `previous`: position, facing (normalised)
+    and head scale S' blended. At alpha 1, or with nothing to come from, `current` itself,
+    untouched, so a still frame draws exactly the view (the goldens depend on it)."""
+    if previous is None or alpha >= 1.0 or previous.fighter_id != current.fighter_id:
+        return current
+    (px, pz), (cx, cz) = previous.facing, current.facing
+    fx, fz = px + (cx - px) * alpha, pz + (cz - pz) * alpha
+    length = math.hypot(fx, fz)
+    if length > 1e-6:
+        facing = (fx / length, fz / length)
+    else:  # turning right round passes through zero half way: the nearer tick's facing
+        facing = current.facing if alpha >= 0.5 else previous.facing
+    return dataclasses.replace(
+        current,
+        position=_lerp(previous.position, current.position, alpha),
+        facing=facing,
+        head_scale=_lerp(previous.head_scale, current.head_scale, alpha),
+    )
+
+
+def _place(fighter: FighterView) -> glm.mat4:
+    x, y, z = fighter.position
+    fx, fz = fighter.facing
+    # Columns: the fighter's left, up, forward, and its place (see geometry.to_world).
+    return glm.mat4(fz, 0.0, -fx, 0.0, 0.0, 1.0, 0.0, 0.0, fx, 0.0, fz, 0.0, x, y, z, 1.0)
+
+
+def _to_world(fighter: FighterView, local: Vec3) -> Vec3:
+    """Fighter-local (x its left, y up, z forward) to world: what `_place`'s matrix does."""
+    (x, y, z), (fx, fz) = fighter.position, fighter.facing
+    lx, ly, lz = local
+    return (x + lx * fz + lz * fx, y + ly, z - lx * fx + lz * fz)
+
+
+def _lerp(a: Vec3, b: Vec3, t: float) -> Vec3:
+    return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t)
 
 
 def _mat4(t: Transform3) -> FloatArray:
@@ -462,26 +481,6 @@ def _yaw(degrees: float) -> FloatArray:
     a = math.radians(degrees)
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1]], dtype="f4")
-
-
-def _shake_angle(fighter: FighterDef, ticks_left: int) -> float:
-    """Back and forth `head_shake_swings` times, fading out (step 227)."""
-    total = fighter.head_shake_swings * fighter.head_shake_swing_frames
-    elapsed = total - ticks_left
-    phase = 2.0 * math.pi * elapsed / fighter.head_shake_swing_frames
-    return HEAD_SHAKE_DEG * math.sin(phase) * (ticks_left / total)
-
-
-def _tint(state: GameState, entity: int) -> tuple[float, float, float]:
-    """A white flash while a struck fighter is frozen in hitstop."""
-    action = state.world.component(entity, Action)
-    frozen = state.world.component(entity, Freeze).hitstop_until >= state.tick
-    if frozen and action.kind in (actions.HITSTUN, actions.LAUNCHED):
-        return (1.45, 1.3, 1.3)
-    hp = state.world.component(entity, Health)
-    if hp.hp <= 0 and state.world.component(entity, Motion).grounded:
-        return (0.85, 0.85, 0.9)
-    return (1.0, 1.0, 1.0)
 
 
 def _horizon_y(view_proj: glm.mat4, rig: CameraRig) -> float:

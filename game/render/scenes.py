@@ -2,25 +2,27 @@
 
 Each scene runs the simulation from a new match through its intro with fixed inputs and
 stops on the frame worth showing (for the shock scenes, the struck head's peak squash).
-Scenes are deterministic, which is what lets their pictures be golden test images.
+Scenes are deterministic, which is what lets their pictures be golden test images. The
+scripts decide from the views they are shown, as a player would; only the director
+touches the state (stepping it).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from game.render.presentation import Presentation
 from game.sim import inputs
-from game.sim.components import Health, Shock, Transform
 from game.sim.constants import ROUND_INTRO_TICKS
 from game.sim.events import Block, Event, Hit
 from game.sim.fighters import FighterDef
 from game.sim.geometry import floor_distance
 from game.sim.inputs import TickInput
 from game.sim.shock import dominant_axis
-from game.sim.state import GameState, new_game
+from game.sim.state import GameState, load, new_game, save
 from game.sim.step import step
+from game.sim.view import MatchView, extract
 
 ATTACKER, DEFENDER = "kiko", "bonbon"
 CLOSE_M = 0.64
@@ -28,16 +30,30 @@ CLOSE_M = 0.64
 
 @dataclass
 class Director:
-    """Steps a match and its presentation together."""
+    """Steps a match and its presentation together; `view` is the match after the last
+    tick (what a scene's picture draws), `previous` the one before it."""
 
     state: GameState
     presentation: Presentation
+    view: MatchView = field(init=False)
+    previous: MatchView | None = field(init=False, default=None)
+
+    def __post_init__(self) -> None:
+        self.view = extract(self.state)
 
     def tick(self, tick_input: TickInput) -> list[Event]:
-        self.presentation.before_step(self.state)
         events = step(self.state, tick_input)
-        self.presentation.after_step(self.state, events)
+        self.previous, self.view = self.view, extract(self.state)
+        self.presentation.update(self.view, events, ())
         return events
+
+    def ahead(self, tick_input: TickInput) -> MatchView:
+        """The view one tick on, without taking that tick (the state is put back)."""
+        snapshot = save(self.state)
+        step(self.state, tick_input)
+        view = extract(self.state)
+        load(self.state, snapshot)
+        return view
 
     def hold(self, tick_input: TickInput, ticks: int) -> list[Event]:
         events: list[Event] = []
@@ -46,8 +62,8 @@ class Director:
         return events
 
     def distance(self) -> float:
-        a, b = (self.state.world.component(e, Transform) for e in self.state.fighters)
-        return floor_distance(a.x, a.z, b.x, b.z)
+        (ax, _, az), (bx, _, bz) = (f.position for f in self.view.fighters)
+        return floor_distance(ax, az, bx, bz)
 
     def close_in(self, p2: int = 0) -> None:
         """Player 1 walks in until in reach; player 2 holds `p2`."""
@@ -86,20 +102,21 @@ def _peak_shock(command: int) -> Callable[[Mapping[str, FighterDef]], Director]:
         if not hits:
             raise RuntimeError(f"scene blow {command} did not land")
         axis = dominant_axis(hits[0].head_direction)
-        shock = director.state.world.component(director.state.fighters[1], Shock)
-        last = abs(shock.s[axis])
+        last = _squash(director.view, axis)
         for _ in range(30):
-            # Look one tick ahead on a copy of the oscillator: stop before it turns back.
-            law = director.state.fighter_def(director.state.fighters[1]).law
-            ahead, _ = law.advance(shock.s, shock.u)
-            if abs(ahead[axis]) < last:
+            # Look one tick ahead: stop before the squash (or swell) turns back.
+            if _squash(director.ahead((0, 0)), axis) < last:
                 break
             director.tick((0, 0))
-            shock = director.state.world.component(director.state.fighters[1], Shock)
-            last = abs(shock.s[axis])
+            last = _squash(director.view, axis)
         return director
 
     return build
+
+
+def _squash(view: MatchView, axis: int) -> float:
+    """How far the defender's head is from round along `axis`: |S' - 1|."""
+    return abs(view.fighters[1].head_scale[axis] - 1.0)
 
 
 def shield(roster: Mapping[str, FighterDef]) -> Director:
@@ -116,16 +133,14 @@ def shield(roster: Mapping[str, FighterDef]) -> Director:
 
 def ko(roster: Mapping[str, FighterDef]) -> Director:
     director = _start(roster)
-    state = director.state
-    defender = state.fighters[1]
     # Both step in between blows, so the fight stays mid-ring and ends by K.O.
     for _ in range(3000):
-        if state.match.phase != "fight":
+        if director.view.phase != "fight":
             break
         if director.distance() > CLOSE_M:
             director.tick((inputs.FORWARD, inputs.FORWARD))
             continue
-        hp = state.world.component(defender, Health).hp
+        hp = director.view.fighters[1].health
         blow = inputs.PUNCH | inputs.KICK if hp <= 18 else inputs.FORWARD | inputs.PUNCH
         director.tick((blow, 0))
         director.hold((0, inputs.FORWARD), 24)
