@@ -1,0 +1,84 @@
+"""The renderer draws between two views: position, facing and head scale S' blended.
+
+Each check draws a blend at alpha 0.5 and the view it should equal (the midpoint, built
+by hand from values exact in binary), under one fixed camera, and demands identical
+bytes; and that the blend differs from both ends, so the check can fail.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import pytest
+from PIL import Image
+
+from game.render.presentation import CameraRig, Presentation
+from game.render.renderer import DrawOptions
+from game.sim.fighters import FighterDef
+from game.sim.state import new_game
+from game.sim.view import FighterView, MatchView, extract
+
+WORLD = DrawOptions(overlay=False)
+# One camera for every picture here: the default one follows the view's own positions.
+CAMERA = CameraRig((0.0, 1.3, 4.6), (0.0, 0.62, 0.0))
+
+
+@pytest.fixture(scope="module")
+def base(roster: dict[str, FighterDef]) -> MatchView:
+    return extract(new_game(roster, ("kiko", "bonbon"), seed=3))
+
+
+def with_p1(view: MatchView, **changes: Any) -> MatchView:
+    fighter: FighterView = dataclasses.replace(view.fighters[0], **changes)
+    return dataclasses.replace(view, fighters=(fighter, view.fighters[1]))
+
+
+def picture(
+    target: Any, view: MatchView, previous: MatchView | None = None, alpha: float = 1.0
+) -> bytes:
+    image: Image.Image = target.frame(
+        view, Presentation(camera=CAMERA), WORLD, alpha=alpha, previous=previous
+    )
+    return image.tobytes()
+
+
+def test_half_way_between_two_views_is_the_midpoint(target: Any, base: MatchView) -> None:
+    before = with_p1(base, position=(-0.75, 0.0, 0.0), head_scale=(1.0, 1.0, 1.0))
+    after = with_p1(base, position=(-0.25, 0.5, 0.0), head_scale=(1.5, 0.5, 1.25))
+    mid = with_p1(base, position=(-0.5, 0.25, 0.0), head_scale=(1.25, 0.75, 1.125))
+    # The pose is sampled half a frame back in both pictures (mid blended with itself).
+    blended = picture(target, after, before, 0.5)
+    assert blended == picture(target, mid, mid, 0.5)
+    assert blended != picture(target, after, after, 0.5)
+    assert blended != picture(target, before, before, 0.5)
+
+
+def test_head_scale_is_blended(target: Any, base: MatchView) -> None:
+    """Same place, only S' differs: the head is drawn half squashed half way."""
+    round_head = with_p1(base, head_scale=(1.0, 1.0, 1.0))
+    squashed = with_p1(base, head_scale=(1.5, 0.5, 1.5))
+    half = with_p1(base, head_scale=(1.25, 0.75, 1.25))
+    blended = picture(target, squashed, round_head, 0.5)
+    assert blended == picture(target, half, half, 0.5)
+    assert blended != picture(target, squashed, squashed, 0.5)
+
+
+def test_facing_is_a_normalised_blend(target: Any, base: MatchView) -> None:
+    east = with_p1(base, facing=(1.0, 0.0))
+    north = with_p1(base, facing=(0.0, 1.0))
+    length = math.hypot(0.5, 0.5)  # the blend's length before it is normalised
+    between = with_p1(base, facing=(0.5 / length, 0.5 / length))
+    blended = picture(target, north, east, 0.5)
+    assert blended == picture(target, between, between, 0.5)
+    assert blended != picture(target, north, north, 0.5)
+
+
+def test_alpha_one_or_no_previous_draws_the_view_itself(target: Any, base: MatchView) -> None:
+    before = with_p1(base, position=(-0.75, 0.0, 0.0))
+    exact = picture(target, base)
+    assert picture(target, base, before, 1.0) == exact
+    # With nothing to blend from, alpha changes nothing (not even the pose's frame).
+    assert picture(target, base, None, 0.3) == exact
+    assert picture(target, base, before, 0.3) != exact
