@@ -28,18 +28,16 @@ def render_demo(
     """Simulate at 60 Hz, keep every third tick as a frame; return the frame count."""
     target = OffscreenTarget(roster, size)
     session = MatchSession(roster, fighters, [CpuController(), CpuController()], seed=seed)
-    state = session.state
     presentation = Presentation()
     ticks = max(1, round(seconds * TICK_HZ))
     every = TICK_HZ // GIF_FPS
     frames = []
     try:
         for tick in range(ticks):
-            presentation.before_step(state)
-            events = session.advance()
-            presentation.after_step(state, events)
+            session.advance()
+            presentation.update(session.view, *session.drain_effects())
             if tick % every == 0:
-                frames.append(target.frame(state, presentation).quantize(colors=255))
+                frames.append(target.frame(session.view, presentation).quantize(colors=255))
             if tick % every == 0 or tick == ticks - 1:
                 progress(tick + 1, ticks)
     finally:
