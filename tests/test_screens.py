@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -14,7 +15,6 @@ from game.app.flow import Flow
 from game.app.screens import draw_screen, letterbox
 from game.render.overlay import OverlayRenderer
 from game.sim.fighters import FighterDef
-from game.sim.view import extract
 
 GOLD = np.array([255, 214, 51])
 
@@ -30,7 +30,7 @@ def test_letterbox_keeps_16_by_9_and_survives_minimising() -> None:
 def draw(target: Any, flow: Flow) -> np.ndarray:
     menus = OverlayRenderer(target.ctx, target.renderer.overlay.atlas)
     target.fbo.use()
-    view = extract(flow.match) if flow.match is not None else None
+    view = flow.session.view if flow.session is not None else None
     draw_screen(target.renderer, menus, default_bindings(), flow, (0, 0, 640, 360), 40, view=view)
     data = target.fbo.read(components=3, alignment=1)
     image = Image.frombytes("RGB", (640, 360), data).transpose(Image.Transpose.FLIP_TOP_BOTTOM)
@@ -48,7 +48,9 @@ def step(flow: Flow, pad: Pad, device: int = 0) -> None:
     flow.tick([Pad(), Pad()])
 
 
-@pytest.mark.parametrize("screen", ["title", "select", "pause", "results", "controls", "attract"])
+@pytest.mark.parametrize(
+    "screen", ["title", "select", "pause", "results", "controls", "attract", "replays"]
+)
 def test_every_screen_draws_its_menu_over_the_scene(
     target: Any, roster: dict[str, FighterDef], screen: str
 ) -> None:
@@ -57,6 +59,13 @@ def test_every_screen_draws_its_menu_over_the_scene(
         flow.start_attract()
         for _ in range(200):
             flow.tick([Pad(), Pad()])
+    elif screen == "replays":
+        flow.screen = "replays"
+        flow.replay_files = [
+            Path(f"2026-12-{day:02d}_1530-00_kiko-vs-tetsu_kiko-wins.replay.json")
+            for day in range(14, 2, -1)
+        ]
+        flow.cursor = 9
     elif screen != "title":
         step(flow, Pad(punch=True))
         if screen != "select":

@@ -20,7 +20,6 @@ from game.app.flow import Flow, Side
 from game.app.window import GameWindow, RunOptions
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_SECONDS
 from game.sim.fighters import FighterDef
-from game.sim.view import extract
 
 PRESS_EVERY_S = 0.7  # long enough for the jab to end and the fighter to be free again
 HOLD_S = 0.05
@@ -53,11 +52,11 @@ def measure_latency(
         if not pending or clock() > instants[-1] + 2.0:
             flow.quit = True
             return
-        if flow.match is None:
+        if flow.session is None:
             return
         # The frame just presented showed the match as it stands (the window extracts its
         # view after every tick that stepped it).
-        fighter = extract(flow.match).fighters[0]
+        fighter = flow.session.view.fighters[0]
         if fighter.pose == "jab_punch" and presented >= pending[0]:
             results.append(presented - pending.pop(0))
             ticks_after.append(fighter.frame - 1)

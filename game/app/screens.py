@@ -10,7 +10,16 @@ import dataclasses
 import math
 
 from game.app.controls import ACTIONS, Bindings
-from game.app.flow import LEVEL_NAMES, PAUSE_ITEMS, RESULT_ITEMS, TITLE_ITEMS, UNJOINED, Flow
+from game.app.flow import (
+    LEVEL_NAMES,
+    PAUSE_ITEMS,
+    REPLAYS_SHOWN,
+    RESULT_ITEMS,
+    TITLE_ITEMS,
+    UNJOINED,
+    Flow,
+)
+from game.app.replays import title_of
 from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import Presentation
@@ -116,6 +125,7 @@ def menu_key(
         blink,
         id(bindings),
         results,
+        tuple(flow.replay_files) if flow.screen == "replays" else (),
     )
 
 
@@ -143,11 +153,11 @@ def draw_menu(
             shadow=(0.3, 0.05, 0.0, 0.9),
         )
         batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
-        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 340 * u, u)
+        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         batch.text(
             "PUNCH: choose   KICK: back   arrows / WASD: move",
             width / 2,
-            660 * u,
+            668 * u,
             24 * u,
             GREY,
             align="center",
@@ -175,8 +185,12 @@ def draw_menu(
         elif screen == "results":
             rounds = _results(batch, view, width, u)
             _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
+            if flow.message:  # SAVE REPLAY: where it went, or why not
+                batch.text(flow.message, width / 2, 655 * u, 24 * u, GREY, align="center")
         else:
             _controls(batch, bindings, width, u)
+    elif screen == "replays":
+        _replays(batch, flow, width, u)
     elif screen == "replay":
         batch.text("REPLAY", width * 0.5, 120 * u, 64 * u, GOLD, align="center")
     elif screen == "attract":
@@ -199,6 +213,39 @@ def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) 
     for i, line in enumerate(lines):
         batch.text(line, width / 2, (235 + 40 * i) * u, 30 * u, WHITE, align="center")
     return len(lines)
+
+
+def _replays(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
+    """The saved replays, newest first, a window of them around the cursor."""
+    batch.box(0, 0, width, 720 * u, DIM)
+    batch.text("REPLAYS", width / 2, 60 * u, 72 * u, GOLD, align="center")
+    files = flow.replay_files
+    first = max(0, min(flow.cursor - REPLAYS_SHOWN // 2, len(files) - REPLAYS_SHOWN))
+    for row, path in enumerate(files[first : first + REPLAYS_SHOWN]):
+        selected = first + row == flow.cursor
+        text = title_of(path)
+        batch.text(
+            f"> {text} <" if selected else text,
+            width / 2,
+            (170 + row * 52) * u,
+            30 * u,
+            GOLD if selected else WHITE,
+            align="center",
+        )
+    if len(files) > REPLAYS_SHOWN:
+        batch.text(
+            f"{flow.cursor + 1} / {len(files)}", width / 2, 595 * u, 24 * u, GREY, align="center"
+        )
+    if flow.message:
+        batch.text(flow.message, width / 2, 625 * u, 24 * u, (1.0, 0.4, 0.3, 1.0), align="center")
+    batch.text(
+        "PUNCH: watch   KICK: back   up / down: choose",
+        width / 2,
+        668 * u,
+        24 * u,
+        GREY,
+        align="center",
+    )
 
 
 def _items(

@@ -30,7 +30,7 @@ from game.render.overlay import OverlayRenderer
 from game.render.presentation import Presentation
 from game.render.renderer import Renderer
 from game.sim.fighters import FighterDef
-from game.sim.view import MatchView, extract
+from game.sim.view import MatchView
 
 log = logging.getLogger(__name__)
 
@@ -149,10 +149,7 @@ class GameWindow:
         clock = time.perf_counter
         step = FixedStep()
         presentation = Presentation()
-        shown_match = flow.match
-        # The match as of its last two ticks: what is drawn, between them.
-        view = extract(flow.match) if flow.match is not None else None
-        previous: MatchView | None = None
+        shown = flow.session
         started = last = clock()
         frame_budget = 1.0 / FRAME_CAP_HZ
         quit_after = self.options.quit_after_s
@@ -166,21 +163,18 @@ class GameWindow:
             for _ in range(due):
                 glfw.poll_events()
                 pads = self.read_pads()
-                tick_before = flow.match.tick if flow.match is not None else -1
-                screen_before = flow.screen
-                events = flow.tick(pads)
-                stepped = flow.match is not None and flow.match.tick != tick_before
-                if flow.match is not shown_match:
-                    # A new match (or none): nothing to draw from, no effects carried over.
-                    presentation, shown_match, previous = Presentation(), flow.match, None
-                    view = extract(flow.match) if flow.match is not None else None
-                elif flow.match is not None and stepped:
-                    previous, view = view, extract(flow.match)
-                    presentation.update(view, events, ())
-                elif flow.match is not None and flow.screen != screen_before:
-                    # Leaving a menu may have changed the match without a tick (restart
-                    # round): draw it as it is, with no blend across the jump.
-                    previous, view = None, extract(flow.match)
+                tick_before = flow.session.tick if flow.session is not None else -1
+                flow.tick(pads)
+                session = flow.session
+                if session is not shown:
+                    # A new match (or none): no effects carried over from the last one.
+                    presentation, shown = Presentation(), session
+                if session is not None and session.tick != tick_before:
+                    # Effects come from the session's event log: fired once per event,
+                    # cancelled if a rollback took the event back.
+                    presentation.update(session.view, *session.drain_effects())
+            view = shown.view if shown is not None else None
+            previous = shown.previous_view if shown is not None else None
             final = quit_after is not None and clock() - started >= quit_after
             self.draw(
                 flow,

@@ -12,7 +12,9 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
+from game.controllers import HeldController
 from game.render.presentation import Presentation
+from game.session import MatchSession
 from game.sim import inputs
 from game.sim.constants import ROUND_INTRO_TICKS
 from game.sim.events import Block, Event, Hit
@@ -20,7 +22,7 @@ from game.sim.fighters import FighterDef
 from game.sim.geometry import floor_distance
 from game.sim.inputs import TickInput
 from game.sim.shock import dominant_axis
-from game.sim.state import GameState, load, new_game, save
+from game.sim.state import load, save
 from game.sim.step import step
 from game.sim.view import MatchView, extract
 
@@ -30,29 +32,30 @@ CLOSE_M = 0.64
 
 @dataclass
 class Director:
-    """Steps a match and its presentation together; `view` is the match after the last
-    tick (what a scene's picture draws), `previous` the one before it."""
+    """Plays a scene's script through a match session, with its presentation; `view`
+    is the match after the last tick (what a scene's picture draws)."""
 
-    state: GameState
-    presentation: Presentation
-    view: MatchView = field(init=False)
-    previous: MatchView | None = field(init=False, default=None)
+    session: MatchSession
+    hands: tuple[HeldController, HeldController]
+    presentation: Presentation = field(default_factory=Presentation)
 
-    def __post_init__(self) -> None:
-        self.view = extract(self.state)
+    @property
+    def view(self) -> MatchView:
+        return self.session.view
 
     def tick(self, tick_input: TickInput) -> list[Event]:
-        events = step(self.state, tick_input)
-        self.previous, self.view = self.view, extract(self.state)
-        self.presentation.update(self.view, events, ())
+        self.hands[0].held, self.hands[1].held = tick_input
+        events = self.session.advance()
+        self.presentation.update(self.session.view, *self.session.drain_effects())
         return events
 
     def ahead(self, tick_input: TickInput) -> MatchView:
         """The view one tick on, without taking that tick (the state is put back)."""
-        snapshot = save(self.state)
-        step(self.state, tick_input)
-        view = extract(self.state)
-        load(self.state, snapshot)
+        state = self.session.state
+        snapshot = save(state)
+        step(state, tick_input)
+        view = extract(state)
+        load(state, snapshot)
         return view
 
     def hold(self, tick_input: TickInput, ticks: int) -> list[Event]:
@@ -75,8 +78,8 @@ class Director:
 
 
 def _start(roster: Mapping[str, FighterDef]) -> Director:
-    state = new_game(roster, (ATTACKER, DEFENDER), seed=7)
-    director = Director(state, Presentation())
+    hands = (HeldController(), HeldController())
+    director = Director(MatchSession(roster, (ATTACKER, DEFENDER), hands, seed=7), hands)
     director.hold((0, 0), ROUND_INTRO_TICKS)
     return director
 
