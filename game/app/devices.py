@@ -45,14 +45,6 @@ class GamepadState(Protocol):
     axes: Sequence[float]
 
 
-class Device(Protocol):
-    name: str
-
-    def read(self) -> Pad | None:
-        """This tick's controls, or None if the device is gone (unplugged)."""
-        ...
-
-
 class KeyboardHalf:
     """One player's keys on the shared keyboard."""
 

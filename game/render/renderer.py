@@ -26,7 +26,7 @@ from game.render.overlay import OverlayRenderer
 from game.render.presentation import CameraRig, Presentation, camera_target
 from game.sim import actions, geometry, shock
 from game.sim.components import Action, Freeze, Health, Motion, Shield, Shock, Transform
-from game.sim.fighters import FighterDef, Volume
+from game.sim.fighters import FighterDef, Volume, shield_stance
 from game.sim.skeleton import JOINT_INDEX, JOINTS, Transform3
 from game.sim.state import GameState
 
@@ -151,7 +151,7 @@ class Renderer:
             parts.append(np.concatenate([world, rows[:, 6:9]], axis=1))
             shield = state.world.component(entity, Shield)
             if shield.up:
-                shape = state.fighter_def(entity).shields["crouch" if shield.crouching else "stand"]
+                shape = state.fighter_def(entity).shield_shape(shield.crouching)
                 disc = meshes.shield_mesh(shape)[:, 0:3] + (
                     0.0,
                     shape.center_height_m,
@@ -317,7 +317,7 @@ class Renderer:
         """Column-major joint matrices and per-joint scales for the fighter shader."""
         fighter = state.fighter_def(entity)
         action = state.world.component(entity, Action)
-        frozen = state.world.component(entity, Freeze).hitstop_until >= state.tick
+        frozen = state.world.component(entity, Freeze).in_hitstop(state.tick)
         frame = float(action.frame) - (0.0 if frozen else 1.0 - alpha)
         matrices = self._posed(fighter, _pose_name(action, fighter), max(0.0, frame)).copy()
         scales = np.ones((MAX_JOINTS, 3), dtype="f4")
@@ -356,7 +356,7 @@ class Renderer:
         if not shield.up:
             return
         fighter = state.fighter_def(entity)
-        stance = "crouch" if shield.crouching else "stand"
+        stance = shield_stance(shield.crouching)
         shape = fighter.shields[stance]
         vao, _ = self._shield_vao(fighter, stance)
         local = glm.mat4(
@@ -425,7 +425,7 @@ class Renderer:
                             rows,
                         )
             if shield.up:
-                shape = fighter.shields["crouch" if shield.crouching else "stand"]
+                shape = fighter.shield_shape(shield.crouching)
                 center = geometry.shield_center(t, shape)
                 left = (t.facing_z, 0.0, -t.facing_x)
                 meshes.circle_lines(
@@ -475,7 +475,7 @@ def _shake_angle(fighter: FighterDef, ticks_left: int) -> float:
 def _tint(state: GameState, entity: int) -> tuple[float, float, float]:
     """A white flash while a struck fighter is frozen in hitstop."""
     action = state.world.component(entity, Action)
-    frozen = state.world.component(entity, Freeze).hitstop_until >= state.tick
+    frozen = state.world.component(entity, Freeze).in_hitstop(state.tick)
     if frozen and action.kind in (actions.HITSTUN, actions.LAUNCHED):
         return (1.45, 1.3, 1.3)
     hp = state.world.component(entity, Health)

@@ -7,7 +7,7 @@ guard, jump, getup) or a built-in state the rules put it in.
 from __future__ import annotations
 
 from game.sim.components import Action
-from game.sim.fighters import FighterDef
+from game.sim.fighters import FighterDef, shield_stance
 
 # Built-in states (their kind is their name).
 IDLE = "idle"
@@ -56,7 +56,7 @@ def stance(action: Action, fighter: FighterDef, crouching_guard: bool) -> str:
     if kind in (IDLE, HITSTUN, LAND):
         return "stand"
     if kind == BLOCKSTUN:
-        return "crouch" if crouching_guard else "stand"
+        return shield_stance(crouching_guard)
     if kind == AIRBORNE:
         return "air"
     move = fighter.moves.get(action.name)

@@ -94,6 +94,10 @@ class Freeze:
     hitstop_until: int = -1
     invulnerable_until: int = -1
 
+    def in_hitstop(self, tick: int) -> bool:
+        """Whether the fighter is frozen on `tick` (the one test every system and view uses)."""
+        return self.hitstop_until >= tick
+
 
 @dataclass(slots=True)
 class Shock:

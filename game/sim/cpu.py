@@ -173,12 +173,10 @@ def _near_edge_behind(t: Transform, half: float) -> bool:
     return abs(bx) > half or abs(bz) > half
 
 
-_DIRECTION_BITS = {"": 0, "F": inputs.FORWARD, "B": inputs.BACK, "D": inputs.DOWN, "U": inputs.UP}
-
-
 def _press(move: Move, held_before: int) -> int:
     """The move's command, released for one tick if its buttons are still held."""
     assert move.command is not None
+    direction = move.command.direction_bit
     if held_before & move.command.buttons:
-        return _DIRECTION_BITS[move.command.direction]
-    return _DIRECTION_BITS[move.command.direction] | move.command.buttons
+        return direction
+    return direction | move.command.buttons

@@ -96,6 +96,11 @@ class Command:
     air: bool
 
     @property
+    def direction_bit(self) -> int:
+        """The input bit of the held direction (0 for none)."""
+        return DIRECTION_KEYS[self.direction]
+
+    @property
     def text(self) -> str:
         parts = (["AIR"] if self.air else []) + ([self.direction] if self.direction else [])
         parts += [k for k, bit in BUTTON_KEYS.items() if self.buttons & bit]
@@ -210,12 +215,18 @@ class FighterDef:
         pose = self.poses[move.pose_name if move is not None else action]
         return pose_joints(self.skeleton, pose, frame, move)
 
-    def move(self, name: str) -> Move:
-        return self.moves[name]
+    def shield_shape(self, crouching: bool) -> ShieldShape:
+        """The shield disc raised crouching or standing."""
+        return self.shields[shield_stance(crouching)]
 
     @property
     def attacks(self) -> list[Move]:
         return [m for m in self.moves.values() if m.kind == "attack"]
+
+
+def shield_stance(crouching: bool) -> str:
+    """Which of the two shield shapes (and stances) a raised guard takes."""
+    return "crouch" if crouching else "stand"
 
 
 def _per_tick(mps: float) -> float:

@@ -34,40 +34,9 @@ PUNCH = int(Buttons.PUNCH)
 KICK = int(Buttons.KICK)
 GUARD = int(Buttons.GUARD)
 START = int(Buttons.START)
-DIRECTIONS = UP | DOWN | BACK | FORWARD
 ATTACKS = PUNCH | KICK
 ALL_BUTTONS = (1 << 8) - 1
 
 # One tick's input for both players: (player 1, player 2).
 TickInput = tuple[int, int]
 NEUTRAL: TickInput = (0, 0)
-
-
-def parse_buttons(text: str) -> int:
-    """'F+P' / 'forward+punch' / 'D+G' -> bitmask; used by tests and scripted scenes."""
-    names = {
-        "U": UP,
-        "UP": UP,
-        "D": DOWN,
-        "DOWN": DOWN,
-        "B": BACK,
-        "BACK": BACK,
-        "F": FORWARD,
-        "FORWARD": FORWARD,
-        "P": PUNCH,
-        "PUNCH": PUNCH,
-        "K": KICK,
-        "KICK": KICK,
-        "G": GUARD,
-        "GUARD": GUARD,
-        "S": START,
-        "START": START,
-    }
-    mask = 0
-    for part in text.upper().replace(" ", "").split("+"):
-        if not part:
-            continue
-        if part not in names:
-            raise ValueError(f"unknown button {part!r} in {text!r}")
-        mask |= names[part]
-    return mask

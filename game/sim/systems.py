@@ -98,7 +98,7 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
     world = state.world
     fighting = state.match.phase == "fight"
     for entity in state.fighters:
-        if world.component(entity, Freeze).hitstop_until >= state.tick:
+        if world.component(entity, Freeze).in_hitstop(state.tick):
             continue
         action = world.component(entity, Action)
         fighter = state.fighter_def(entity)
@@ -220,7 +220,7 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
     world = state.world
     half = state.config.ring_half_size_m
     for entity in state.fighters:
-        if world.component(entity, Freeze).hitstop_until >= state.tick:
+        if world.component(entity, Freeze).in_hitstop(state.tick):
             continue
         t = world.component(entity, Transform)
         m = world.component(entity, Motion)
@@ -379,9 +379,7 @@ def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) ->
     world = state.world
     a, b = state.fighters
     now = state.tick
-    if world.component(a, Freeze).hitstop_until >= now:
-        return
-    if world.component(b, Freeze).hitstop_until >= now:
+    if world.component(a, Freeze).in_hitstop(now) or world.component(b, Freeze).in_hitstop(now):
         return
     # Test both directions before applying either, so simultaneous blows trade.
     contacts = [c for c in (_contact(state, a, b), _contact(state, b, a)) if c is not None]
@@ -415,7 +413,7 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
     shield = world.component(defender, Shield)
     d_fighter = state.fighter_def(defender)
     volumes = d_fighter.hurt[actions.stance(d_action, d_fighter, shield.crouching)]
-    shape = d_fighter.shields["crouch" if shield.crouching else "stand"]
+    shape = d_fighter.shield_shape(shield.crouching)
     for box in move.hitboxes:
         if not box.first_frame <= frame <= box.last_frame:
             continue
