@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from game.paths import FIGHTERS_DIR, MOVESETS_DIR
-from game.sim.fighters import REQUIRED_MOVES, FighterDef, load_fighter, load_roster
+from game.sim.fighters import REQUIRED_MOVES, FighterDef, Limb, load_fighter, load_roster
 from game.sim.tables import AssetError
 
 
@@ -256,6 +256,8 @@ def test_unknown_top_level_field(assets: Assets) -> None:
         ("shock_peak_pct = 12", "shock_peak_pct = 80", "shock_peak_pct"),
         ("lunge_m = 0.05", "lunge = 0.05", "lunge"),
         ('kind = "attack"\ncommand = "P"', 'kind = "atack"\ncommand = "P"', "kind"),
+        ('command = "P"\nlimb = "punch"', 'command = "P"\nlimb = "elbow"', "jab_punch.limb"),
+        ('command = "P"\nlimb = "punch"', 'command = "P"', "jab_punch.limb"),
         (
             "blow = [0.0, 0.0, 1.0]\nshock_peak_pct = 12",
             "blow = [0, 0, 0]\nshock_peak_pct = 12",
@@ -432,8 +434,8 @@ def test_shipped_fighters_have_the_required_moves(roster: dict[str, FighterDef])
 def test_shipped_fighters_have_every_kind_of_attack(roster: dict[str, FighterDef]) -> None:
     for fid, fighter in roster.items():
         attacks = fighter.attacks
-        assert any(m.is_punch for m in attacks), f"{fid} has no punch"
-        assert any(m.is_kick for m in attacks), f"{fid} has no kick"
+        assert any(m.limb is Limb.PUNCH for m in attacks), f"{fid} has no punch"
+        assert any(m.limb is Limb.KICK for m in attacks), f"{fid} has no kick"
         low = [m for m in attacks if m.low_m < 0.3 and not (m.command and m.command.air)]
         assert low, f"{fid} has no low attack"
         air = [m for m in attacks if m.command is not None and m.command.air]

@@ -31,7 +31,7 @@ from game.paths import FIGHTERS_DIR, ROOT
 from game.render import gl
 from game.render.gl import RenderError, create_offscreen_context, load_program
 from game.render.model import FighterModel, load_model
-from game.sim.fighters import FighterDef
+from game.sim.fighters import FighterDef, Limb
 from game.sim.skeleton import JOINT_INDEX, JOINTS, PARENT, Transform3
 
 SHIPPED = sorted(p.stem for p in FIGHTERS_DIR.glob("*.toml"))
@@ -191,7 +191,8 @@ def test_fist_is_drawn_where_the_punch_hitboxes_are(
     roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str
 ) -> None:
     fighter = roster[name]
-    boxes = [b for m in fighter.attacks if m.is_punch for b in m.hitboxes if b.joint == "fist_r"]
+    punches = [m for m in fighter.attacks if m.limb is Limb.PUNCH]
+    boxes = [b for m in punches for b in m.hitboxes if b.joint == "fist_r"]
     assert boxes, f"{name}: no punch hitbox on fist_r"
     centroid = _centroid(models[name], "fist_r")
     for box in boxes:

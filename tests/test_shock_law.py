@@ -8,7 +8,7 @@ import math
 import pytest
 
 from game.sim.constants import SCALE_MAX, SCALE_MIN, TICK_SECONDS
-from game.sim.fighters import FighterDef
+from game.sim.fighters import FighterDef, Limb
 from game.sim.shock import FIG6_SIGNS, ShockLaw, initial_velocity, scale, strength_from_peak
 from game.sim.trace import shock_trace
 
@@ -101,8 +101,8 @@ def test_rehit_continues_without_a_jump(roster: dict[str, FighterDef]) -> None:
 
 def test_kicks_shock_harder_than_punches(roster: dict[str, FighterDef]) -> None:
     for fid, fighter in roster.items():
-        punches = [m for m in fighter.attacks if "punch" in m.name]
-        kicks = [m for m in fighter.attacks if "kick" in m.name]
+        punches = [m for m in fighter.attacks if m.limb is Limb.PUNCH]
+        kicks = [m for m in fighter.attacks if m.limb is Limb.KICK]
         assert punches and kicks
         assert min(m.shock_strength for m in kicks) > max(m.shock_strength for m in punches)
         _, punch = trace(roster, fid, "jab_punch", "z", 40)

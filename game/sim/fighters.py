@@ -18,6 +18,7 @@ import dataclasses
 import hashlib
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
@@ -47,6 +48,13 @@ AXIS_NAMES = {"x": 0, "y": 1, "z": 2}
 # Direction keys of a command, most specific first.
 DIRECTION_KEYS = {"": 0, "F": inputs.FORWARD, "B": inputs.BACK, "D": inputs.DOWN, "U": inputs.UP}
 BUTTON_KEYS = {"P": inputs.PUNCH, "K": inputs.KICK, "G": inputs.GUARD}
+
+
+class Limb(StrEnum):
+    """What strikes in an attack: the patent's |V| rule makes kicks harder than punches."""
+
+    PUNCH = "punch"
+    KICK = "kick"
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,6 +123,7 @@ class Move:
     kind: str
     command: Command | None
     stance: str
+    limb: Limb | None = None  # attacks: punch or kick
     startup_frames: int = 0
     active_frames: int = 0
     recovery_frames: int = 0
@@ -159,14 +168,6 @@ class Move:
     @property
     def last_active(self) -> int:
         return self.startup_frames + self.active_frames
-
-    @property
-    def is_punch(self) -> bool:
-        return "punch" in self.name
-
-    @property
-    def is_kick(self) -> bool:
-        return "kick" in self.name
 
 
 @dataclass(frozen=True, slots=True)
@@ -302,6 +303,7 @@ def parse_move(table: Table, name: str) -> Move:
 
 
 def _parse_attack(table: Table, name: str, command: Command | None, stance: str) -> Move:
+    limb = Limb(table.string("limb", choices=tuple(Limb)))
     startup = table.integer("startup_frames", minimum=1)
     active = table.integer("active_frames", minimum=1)
     recovery = table.integer("recovery_frames", minimum=0)
@@ -335,6 +337,7 @@ def _parse_attack(table: Table, name: str, command: Command | None, stance: str)
         "attack",
         command,
         stance,
+        limb=limb,
         startup_frames=startup,
         active_frames=active,
         recovery_frames=recovery,
