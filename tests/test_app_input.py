@@ -39,6 +39,7 @@ from game.sim import inputs
 from game.sim.components import Action
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_SECONDS
 from game.sim.fighters import FighterDef
+from game.sim.kinds import ActionKind
 
 OLD_MTIME_NS = 1_000_000_000 * 1_000_000_000  # 2001-09-09: any rewrite would change it
 
@@ -537,22 +538,22 @@ def _one_player(roster: dict[str, FighterDef]) -> Flow:
 
 def test_punch_is_an_attack_on_the_tick_it_is_pressed(roster: dict[str, FighterDef]) -> None:
     flow = _one_player(roster)
-    assert _action(flow, 0).kind != "attack"
+    assert _action(flow, 0).kind is not ActionKind.ATTACK
     assert flow.match is not None
     tick = flow.match.tick
     flow.tick([Pad(punch=True)])
     assert flow.match.tick == tick + 1
     action = _action(flow, 0)
-    assert action.kind == "attack"
+    assert action.kind is ActionKind.ATTACK
     assert action.frame == 1
 
 
 def test_right_walks_player_one_forward_on_that_tick(roster: dict[str, FighterDef]) -> None:
     flow = _one_player(roster)
-    assert _action(flow, 0).kind != "walk"
+    assert _action(flow, 0).kind is not ActionKind.WALK
     flow.tick([Pad(right=True)])
     action = _action(flow, 0)
-    assert action.kind == "walk"
+    assert action.kind is ActionKind.WALK
     assert action.name == "walk_forward"
 
 
@@ -569,4 +570,4 @@ def test_left_walks_player_two_forward_on_that_tick(roster: dict[str, FighterDef
     assert _action(flow, 0).name == "walk_back"
     assert _action(flow, 1).name == "walk_forward"
     flow.tick([NEUTRAL_PAD, Pad(kick=True)])
-    assert _action(flow, 1).kind == "attack"
+    assert _action(flow, 1).kind is ActionKind.ATTACK

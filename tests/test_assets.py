@@ -86,7 +86,7 @@ def test_untouched_copy_loads(assets: Assets) -> None:
     assert fighter.id == "kiko"
     assert fighter.source == assets.fighter
     # The fighter file's override applies on top of the move set.
-    assert fighter.moves["roundhouse_kick"].damage == 15
+    assert fighter.moves["roundhouse_kick"].attack.damage == 15
 
 
 # -- missing and unreadable files -----------------------------------------------------------
@@ -392,10 +392,10 @@ def test_bad_override_names_the_fighter_file(assets: Assets, override: str, fiel
 def test_good_override_applies(assets: Assets) -> None:
     assets.edit_fighter("damage = 15", "damage = 21\nshock_peak_pct = 30")
     fighter = assets.load()
-    assert fighter.moves["roundhouse_kick"].damage == 21
+    assert fighter.moves["roundhouse_kick"].attack.damage == 21
     # Everything else still comes from the move set.
-    assert fighter.moves["roundhouse_kick"].startup_frames == 12
-    assert fighter.moves["jab_punch"].damage == 5
+    assert fighter.moves["roundhouse_kick"].attack.startup_frames == 12
+    assert fighter.moves["jab_punch"].attack.damage == 5
 
 
 # -- the shipped fighters --------------------------------------------------------------------
@@ -424,36 +424,38 @@ def test_shipped_fighters_have_the_required_moves(roster: dict[str, FighterDef])
             assert fighter.moves[name].kind == kind, f"{fid}: {name} is not a {kind}"
         for name in ("walk_forward", "walk_back", "crouch", "jump", "guard", "crouch_guard"):
             assert fighter.moves[name].command is not None, f"{fid}: {name} has no command"
-        assert fighter.moves["walk_forward"].speed_per_tick > 0
-        assert fighter.moves["walk_back"].speed_per_tick < 0
+        assert fighter.moves["walk_forward"].walk.speed_per_tick > 0
+        assert fighter.moves["walk_back"].walk.speed_per_tick < 0
         assert fighter.moves["crouch"].stance == "crouch"
         assert fighter.moves["crouch_guard"].stance == "crouch"
-        assert fighter.moves["jump"].rise_per_tick > 0
+        assert fighter.moves["jump"].jump.rise_per_tick > 0
 
 
 def test_shipped_fighters_have_every_kind_of_attack(roster: dict[str, FighterDef]) -> None:
     for fid, fighter in roster.items():
-        attacks = fighter.attacks
-        assert any(m.limb is Limb.PUNCH for m in attacks), f"{fid} has no punch"
-        assert any(m.limb is Limb.KICK for m in attacks), f"{fid} has no kick"
-        low = [m for m in attacks if m.low_m < 0.3 and not (m.command and m.command.air)]
+        moves = fighter.attacks
+        attacks = [m.attack for m in moves]
+        assert any(a.limb is Limb.PUNCH for a in attacks), f"{fid} has no punch"
+        assert any(a.limb is Limb.KICK for a in attacks), f"{fid} has no kick"
+        low = [m for m in moves if m.attack.low_m < 0.3 and not (m.command and m.command.air)]
         assert low, f"{fid} has no low attack"
-        air = [m for m in attacks if m.command is not None and m.command.air]
+        air = [m for m in moves if m.command is not None and m.command.air]
         assert air, f"{fid} has no jumping attack"
         assert all(m.stance == "air" for m in air)
-        overhead = [m for m in attacks if -m.blow[1] > max(abs(m.blow[0]), abs(m.blow[2]))]
+        overhead = [a for a in attacks if -a.blow[1] > max(abs(a.blow[0]), abs(a.blow[2]))]
         assert overhead, f"{fid} has no overhead (blow mostly -y)"
-        hook = [m for m in attacks if abs(m.blow[0]) > max(abs(m.blow[1]), abs(m.blow[2]))]
+        hook = [a for a in attacks if abs(a.blow[0]) > max(abs(a.blow[1]), abs(a.blow[2]))]
         assert hook, f"{fid} has no hook or roundhouse (blow mostly x)"
-        straight = [m for m in attacks if m.blow[2] > max(abs(m.blow[0]), abs(m.blow[1]))]
+        straight = [a for a in attacks if a.blow[2] > max(abs(a.blow[0]), abs(a.blow[1]))]
         assert straight, f"{fid} has no straight (blow mostly +z)"
-        assert any(m.knockdown for m in attacks), f"{fid} has no knockdown move"
-        for m in attacks:
-            assert m.hitboxes, f"{fid}: {m.name} has no hitbox"
-            length = sum(c * c for c in m.blow) ** 0.5
+        assert any(a.knockdown for a in attacks), f"{fid} has no knockdown move"
+        for m in moves:
+            a = m.attack
+            assert a.hitboxes, f"{fid}: {m.name} has no hitbox"
+            length = sum(c * c for c in a.blow) ** 0.5
             assert length == pytest.approx(1.0), f"{fid}: {m.name} blow is not a unit vector"
-            for box in m.hitboxes:
-                assert m.first_active <= box.first_frame <= box.last_frame <= m.last_active
+            for box in a.hitboxes:
+                assert a.first_active <= box.first_frame <= box.last_frame <= a.last_active
 
 
 def test_shipped_commands_are_unique(roster: dict[str, FighterDef]) -> None:

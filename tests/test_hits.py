@@ -6,6 +6,7 @@ from game.sim import events as ev
 from game.sim.components import Action, Shock, Transform
 from game.sim.fighters import FighterDef
 from game.sim.inputs import BACK, DOWN, FORWARD, KICK, PUNCH, UP
+from game.sim.kinds import ActionKind
 from game.sim.shock import FIG6_SIGNS, dominant_axis
 from tests.scenario import fight_state, hold, of_type
 
@@ -28,13 +29,13 @@ def land(
 
 def test_attack_is_live_only_in_its_active_frames(roster: dict[str, FighterDef]) -> None:
     state = fight_state(roster)
-    move = roster["kiko"].moves["jab_punch"]
+    jab = roster["kiko"].moves["jab_punch"].attack
     first_tick = state.tick
     events = hold(state, PUNCH, 0, 1) + hold(state, 0, 0, 20)
     hits = of_type(events, ev.Hit)
     assert len(hits) == 1
     # Frame 1 is the press tick, so the first live frame is tick + startup_frames.
-    assert hits[0].tick == first_tick + move.startup_frames
+    assert hits[0].tick == first_tick + jab.startup_frames
 
 
 def test_a_move_hits_once(roster: dict[str, FighterDef]) -> None:
@@ -97,7 +98,7 @@ def test_knockdown_lands_with_a_ground_contact_shock(roster: dict[str, FighterDe
     shocks = [e for e in of_type(events, ev.ShockEvent) if e.player == 1]
     assert [s.cause for s in shocks] == ["blow", "ground"]
     # The pancake blow: flattened along Z ([0044]).
-    c = roster["tetsu"].moves["double_palm_punch"].pancake
+    c = roster["tetsu"].moves["double_palm_punch"].attack.pancake
     assert c is not None
     assert shocks[0].s0 == (c[1], c[1], 0.0)
     # The floor strikes the back of the head of a fighter lying on its back: Z row.
@@ -111,7 +112,8 @@ def test_jump_landing_is_a_pancake_along_y(roster: dict[str, FighterDef]) -> Non
     assert [e.cause for e in landings] == ["landing"]
     c = roster["kiko"].landing_pancake_c
     assert landings[0].s0 == (c, 0.0, c)
-    assert state.world.component(state.fighters[0], Action).kind in ("idle", "land")
+    landed = state.world.component(state.fighters[0], Action).kind
+    assert landed in (ActionKind.IDLE, ActionKind.LAND)
 
 
 def test_oscillation_runs_through_hitstop(roster: dict[str, FighterDef]) -> None:

@@ -10,12 +10,12 @@ import pytest
 
 from game.runner import cpu_controller, run_match
 from game.sim import events as ev
-from game.sim.actions import CONTROLLED_KINDS
 from game.sim.components import Action, Freeze, Health, Motion, Shock, Transform
 from game.sim.constants import ROUND_INTRO_TICKS, ROUND_OVER_TICKS
 from game.sim.fighters import FighterDef
 from game.sim.geometry import floor_distance
 from game.sim.inputs import ALL_BUTTONS, FORWARD, GUARD, KICK, NEUTRAL, PUNCH, UP, TickInput
+from game.sim.kinds import RULES, ActionKind
 from game.sim.state import GameState, MatchConfig, new_game
 from game.sim.step import step
 
@@ -262,10 +262,10 @@ def test_ko_by_repeated_jabs(roster: Roster) -> None:
     assert all(a >= b for a, b in itertools.pairwise(seen))
     assert seen[-1] == 0
     # The KO'd fighter is launched, then stays down through the round-over pause.
-    assert action(state, 1).kind == "launched"
+    assert action(state, 1).kind is ActionKind.LAUNCHED
     later = run(state, NEUTRAL, ROUND_OVER_TICKS - 1)
     assert of_type(later, ev.Knockdown)
-    assert action(state, 1).kind == "down"
+    assert action(state, 1).kind is ActionKind.DOWN
     assert health(state, 1).hp == 0
 
 
@@ -423,20 +423,20 @@ def test_fighters_never_overlap_and_stay_in_the_ring(
     def check(s: GameState, events: list[ev.Event]) -> None:
         kinds = (action(s, 0).kind, action(s, 1).kind)
         d = distance(s)
-        if not {"launched", "down"} & set(kinds):
+        if not {ActionKind.LAUNCHED, ActionKind.DOWN} & set(kinds):
             assert d >= reach - 1e-9, f"tick {s.tick}: overlap {d:.4f} < {reach} ({kinds})"
         closest[0] = min(closest[0], d)
         for e in events:
             if isinstance(e, ev.RingOut):
                 knocked_out[e.player] = True
                 # Only a blow sends a fighter out: it is reeling, not walking.
-                assert kinds[e.player] not in CONTROLLED_KINDS
+                assert not RULES[kinds[e.player]].kept_in_ring
         if s.match.phase == "intro":
             knocked_out[:] = [False, False]
         for p in (0, 1):
             t = transform(s, p)
             inside = abs(t.x) <= half + 1e-9 and abs(t.z) <= half + 1e-9
-            if kinds[p] in CONTROLLED_KINDS and not knocked_out[p]:
+            if RULES[kinds[p]].kept_in_ring and not knocked_out[p]:
                 assert inside, f"tick {s.tick}: p{p + 1} {kinds[p]} outside at {t.x:.3f}"
 
     controllers = (cpu_controller(levels[0]), cpu_controller(levels[1]))
@@ -496,7 +496,7 @@ def test_round_intro_ignores_input(roster: Roster, pattern: Callable[[int], int]
         for p in (0, 1):
             assert body(idle_state, p) == body(busy_state, p), f"intro tick {t}"
     assert busy_state.match.phase == "fight"
-    assert action(busy_state, 0).kind == action(busy_state, 1).kind == "idle"
+    assert action(busy_state, 0).kind is action(busy_state, 1).kind is ActionKind.IDLE
 
 
 def test_presses_in_the_intro_do_not_come_out_when_the_fight_starts(roster: Roster) -> None:
@@ -512,7 +512,7 @@ def test_presses_in_the_intro_do_not_come_out_when_the_fight_starts(roster: Rost
         step(idle_state, NEUTRAL)
         step(busy_state, NEUTRAL)
         for p in (0, 1):
-            assert action(busy_state, p).kind == "idle", f"fight tick {t}: p{p + 1}"
+            assert action(busy_state, p).kind is ActionKind.IDLE, f"fight tick {t}: p{p + 1}"
             assert body(idle_state, p) == body(busy_state, p)
 
 
@@ -527,7 +527,7 @@ def test_hitstop_freezes_both_fighters_while_the_head_wobbles(roster: Roster, mo
     command = kiko.moves[move].command
     assert command is not None
     direction = {"": 0, "F": FORWARD}[command.direction]
-    frames = kiko.moves[move].hitstop_frames
+    frames = kiko.moves[move].attack.hitstop_frames
     assert frames >= 3
 
     events = step(state, (direction | command.buttons, 0))
@@ -554,7 +554,7 @@ def test_hitstop_freezes_both_fighters_while_the_head_wobbles(roster: Roster, mo
         return state.world.component(state.fighters[1], Shock).s
 
     held = frozen_view()
-    assert action(state, 1).kind == "hitstun"
+    assert action(state, 1).kind is ActionKind.HITSTUN
     s_seen = [head()]
     for n in range(frames):
         # Inputs during hitstop change nothing either.
@@ -577,15 +577,15 @@ def test_knockdown_fall_and_get_up(roster: Roster) -> None:
     state = fight_state(roster, ("kiko", "tetsu"))
     place(state, -0.31, 0.31)
     tetsu = roster["tetsu"]
-    getup = tetsu.moves["getup"]
-    kinds: list[tuple[int, str]] = []
+    getup = tetsu.moves["getup"].getup
+    kinds: list[tuple[int, ActionKind]] = []
     events: list[ev.Event] = []
     for t in range(300):
         buttons = PUNCH | KICK if t == 0 else 0
         got = step(state, (buttons, 0))
         events.extend(got)
         kinds.append((state.tick - 1, action(state, 1).kind))
-        if kinds[-1][1] == "idle" and any(k == "getup" for _, k in kinds):
+        if kinds[-1][1] is ActionKind.IDLE and any(k is ActionKind.GETUP for _, k in kinds):
             break
 
     hits = of_type(events, ev.Hit)
@@ -593,20 +593,26 @@ def test_knockdown_fall_and_get_up(roster: Roster) -> None:
     assert health(state, 1).hp == tetsu.health - hits[0].damage > 0
 
     # launched -> down -> getup -> idle, each once, in that order.
-    order: list[str] = []
+    order: list[ActionKind] = []
     for _, k in kinds:
         if not order or order[-1] != k:
             order.append(k)
-    assert order == ["idle", "launched", "down", "getup", "idle"]
-    first = {k: next(t for t, kk in kinds if kk == k) for k in ("launched", "down", "getup")}
-    assert first["launched"] == hits[0].tick
+    idle, launched, down, getting_up = (
+        ActionKind.IDLE,
+        ActionKind.LAUNCHED,
+        ActionKind.DOWN,
+        ActionKind.GETUP,
+    )
+    assert order == [idle, launched, down, getting_up, idle]
+    first = {k: next(t for t, kk in kinds if kk is k) for k in (launched, down, getting_up)}
+    assert first[launched] == hits[0].tick
     (knockdown,) = of_type(events, ev.Knockdown)
-    assert knockdown.player == 1 and knockdown.tick == first["down"]
+    assert knockdown.player == 1 and knockdown.tick == first[down]
     ground = [e for e in of_type(events, ev.ShockEvent) if e.cause == "ground"]
-    assert [(e.player, e.tick) for e in ground] == [(1, first["down"])]
-    assert first["getup"] - first["down"] == tetsu.down_frames
+    assert [(e.player, e.tick) for e in ground] == [(1, first[down])]
+    assert first[getting_up] - first[down] == tetsu.down_frames
     stood = kinds[-1][0]
-    assert stood - first["getup"] == getup.duration
+    assert stood - first[getting_up] == getup.frames
     assert not of_type(events, ev.RoundEnd)
 
 
@@ -617,7 +623,7 @@ def _knock_down_and_wait_for_getup(roster: Roster) -> tuple[GameState, int]:
     step(state, (PUNCH | KICK, 0))
     for _ in range(300):
         step(state, NEUTRAL)
-        if action(state, 1).kind == "getup":
+        if action(state, 1).kind is ActionKind.GETUP:
             return state, state.tick - 1
     raise AssertionError("never got up")
 
@@ -628,9 +634,9 @@ def test_invulnerable_for_exactly_invulnerable_frames_after_standing(
 ) -> None:
     """A jab whose live frames start `offset` ticks from the end of the invulnerability."""
     state, getup_tick = _knock_down_and_wait_for_getup(roster)
-    getup = roster["tetsu"].moves["getup"]
-    jab = roster["kiko"].moves["jab_punch"]
-    stand_tick = getup_tick + getup.duration  # first tick back on its feet (idle)
+    getup = roster["tetsu"].moves["getup"].getup
+    jab = roster["kiko"].moves["jab_punch"].attack
+    stand_tick = getup_tick + getup.frames  # first tick back on its feet (idle)
     vulnerable_from = stand_tick + getup.invulnerable_frames
     assert getup.invulnerable_frames > 0
     first_live = vulnerable_from + offset
@@ -639,11 +645,11 @@ def test_invulnerable_for_exactly_invulnerable_frames_after_standing(
     expected = next((t for t in live if t >= vulnerable_from), None)
 
     place(state, transform(state, 1).x - 0.62, transform(state, 1).x)
-    assert action(state, 0).kind == "idle"
+    assert action(state, 0).kind is ActionKind.IDLE
     hits: list[ev.Hit] = []
     while state.tick < first_live + jab.active_frames + 5:
         hits.extend(of_type(step(state, (PUNCH if state.tick == press_tick else 0, 0)), ev.Hit))
-    assert action(state, 1).kind in ("idle", "hitstun")
+    assert action(state, 1).kind in (ActionKind.IDLE, ActionKind.HITSTUN)
     got = [h.tick for h in hits]
     if expected is None:
         assert got == [], "a blow landed while the fighter was still invulnerable"
@@ -656,17 +662,17 @@ def test_invulnerable_for_exactly_invulnerable_frames_after_standing(
 
 def test_blows_pass_through_a_fighter_getting_up(roster: Roster) -> None:
     state, getup_tick = _knock_down_and_wait_for_getup(roster)
-    getup = roster["tetsu"].moves["getup"]
-    stand_tick = getup_tick + getup.duration
+    getup = roster["tetsu"].moves["getup"].getup
+    stand_tick = getup_tick + getup.frames
     # Bring the attacker close, then jab without pause through the get-up and after it.
     place(state, transform(state, 1).x - 0.62, transform(state, 1).x)
     hits: list[ev.Hit] = []
     blows_while_invulnerable = 0
-    for _ in range(getup.duration + getup.invulnerable_frames + 60):
+    for _ in range(getup.frames + getup.invulnerable_frames + 60):
         got = step(state, (PUNCH if state.tick % 2 == 0 else 0, 0))
         tick = state.tick - 1
         a = action(state, 0)
-        jab = roster["kiko"].moves["jab_punch"]
+        jab = roster["kiko"].moves["jab_punch"].attack
         live = a.name == "jab_punch" and jab.first_active <= a.frame <= jab.last_active
         if live and tick < stand_tick + getup.invulnerable_frames:
             blows_while_invulnerable += 1

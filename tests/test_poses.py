@@ -69,7 +69,7 @@ def test_phase_keys_follow_frame_data() -> None:
 def test_every_attack_sphere_sits_on_its_limb(roster: dict[str, FighterDef]) -> None:
     for fighter in roster.values():
         for move in fighter.attacks:
-            for box in move.hitboxes:
+            for box in move.attack.hitboxes:
                 for frame, center in zip(
                     range(box.first_frame, box.last_frame + 1), box.centers, strict=True
                 ):

@@ -191,7 +191,7 @@ def test_fist_is_drawn_where_the_punch_hitboxes_are(
     roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str
 ) -> None:
     fighter = roster[name]
-    punches = [m for m in fighter.attacks if m.limb is Limb.PUNCH]
+    punches = [m.attack for m in fighter.attacks if m.attack.limb is Limb.PUNCH]
     boxes = [b for m in punches for b in m.hitboxes if b.joint == "fist_r"]
     assert boxes, f"{name}: no punch hitbox on fist_r"
     centroid = _centroid(models[name], "fist_r")

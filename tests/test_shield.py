@@ -6,6 +6,7 @@ from game.sim import events as ev
 from game.sim.components import Action, Health, Shield, Shock
 from game.sim.fighters import FighterDef
 from game.sim.inputs import DOWN, GUARD, KICK, PUNCH
+from game.sim.kinds import ActionKind
 from game.sim.state import GameState
 from tests.scenario import fight_state, hold, of_type
 
@@ -72,10 +73,10 @@ def test_guard_pressed_while_reeling_raises_nothing(roster: dict[str, FighterDef
         hold(state, 0, GUARD, 1)
         action = state.world.component(state.fighters[1], Action)
         reeling.append((action.kind, shield(state, 1).up))
-    assert all(not up for kind, up in reeling if kind == "hitstun")
-    assert any(kind == "hitstun" for kind, _ in reeling)
+    assert all(not up for kind, up in reeling if kind is ActionKind.HITSTUN)
+    assert any(kind is ActionKind.HITSTUN for kind, _ in reeling)
     # Patent: every tick it looks again; once the reel is over, the held guard takes effect.
-    assert reeling[-1] == ("guard", True)
+    assert reeling[-1] == (ActionKind.GUARD, True)
 
 
 def test_guard_released_drops_the_shield(roster: dict[str, FighterDef]) -> None:

@@ -101,8 +101,8 @@ def test_rehit_continues_without_a_jump(roster: dict[str, FighterDef]) -> None:
 
 def test_kicks_shock_harder_than_punches(roster: dict[str, FighterDef]) -> None:
     for fid, fighter in roster.items():
-        punches = [m for m in fighter.attacks if m.limb is Limb.PUNCH]
-        kicks = [m for m in fighter.attacks if m.limb is Limb.KICK]
+        punches = [m.attack for m in fighter.attacks if m.attack.limb is Limb.PUNCH]
+        kicks = [m.attack for m in fighter.attacks if m.attack.limb is Limb.KICK]
         assert punches and kicks
         assert min(m.shock_strength for m in kicks) > max(m.shock_strength for m in punches)
         _, punch = trace(roster, fid, "jab_punch", "z", 40)
@@ -146,7 +146,7 @@ def test_each_material_has_its_period_and_decay(roster: dict[str, FighterDef]) -
 
 def test_pancake_state(roster: dict[str, FighterDef]) -> None:
     """[0044]: S0x = S0y = c > 0, S0z = 0, recovering by the material's own law."""
-    move = roster["kiko"].moves["double_palm_punch"]
+    move = roster["kiko"].moves["double_palm_punch"].attack
     assert move.pancake is not None
     params, rows = trace(roster, "kiko", "double_palm_punch", "z", 90)
     c = move.pancake[1]

@@ -27,6 +27,7 @@ from game.render.presentation import CameraRig, Presentation, camera_target
 from game.sim import actions, geometry, shock
 from game.sim.components import Action, Freeze, Health, Motion, Shield, Shock, Transform
 from game.sim.fighters import FighterDef, Volume, shield_stance
+from game.sim.kinds import RULES, ActionKind
 from game.sim.skeleton import JOINT_INDEX, JOINTS, Transform3
 from game.sim.state import GameState
 
@@ -407,15 +408,15 @@ class Renderer:
             t = state.world.component(entity, Transform)
             action = state.world.component(entity, Action)
             shield = state.world.component(entity, Shield)
-            if action.kind not in actions.UNTOUCHABLE_KINDS:
+            if not RULES[action.kind].untouchable:
                 stance = actions.stance(action, fighter, shield.crouching)
                 for volume in fighter.hurt[stance]:
                     meshes.volume_lines(
                         volume, lambda p, t=t: geometry.to_world(t, p), (0.2, 1.0, 0.3), rows
                     )
             move = fighter.moves.get(action.name)
-            if move is not None and move.kind == "attack":
-                for box in move.hitboxes:
+            if move is not None and move.kind is ActionKind.ATTACK:
+                for box in move.attack.hitboxes:
                     if box.first_frame <= action.frame <= box.last_frame:
                         c = geometry.to_world(t, box.centers[action.frame - box.first_frame])
                         meshes.volume_lines(
@@ -442,7 +443,8 @@ class Renderer:
 
 
 def _pose_name(action: Action, fighter: FighterDef) -> str:
-    return action.name if action.name in fighter.moves or action.name in fighter.poses else "idle"
+    known = action.name in fighter.moves or action.name in fighter.poses
+    return action.name if known else ActionKind.IDLE.value
 
 
 def _mat4(t: Transform3) -> FloatArray:
@@ -476,7 +478,7 @@ def _tint(state: GameState, entity: int) -> tuple[float, float, float]:
     """A white flash while a struck fighter is frozen in hitstop."""
     action = state.world.component(entity, Action)
     frozen = state.world.component(entity, Freeze).in_hitstop(state.tick)
-    if frozen and action.kind in (actions.HITSTUN, actions.LAUNCHED):
+    if frozen and action.kind in (ActionKind.HITSTUN, ActionKind.LAUNCHED):
         return (1.45, 1.3, 1.3)
     hp = state.world.component(entity, Health)
     if hp.hp <= 0 and state.world.component(entity, Motion).grounded:

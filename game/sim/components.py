@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from game.sim.kinds import ActionKind
+
 Vec3 = tuple[float, float, float]
 
 
@@ -67,9 +69,9 @@ class Action:
     move touches the opponent at most once.
     """
 
+    # The move's name or, for a built-in state, the state's (its kind's value).
     name: str = "idle"
-    # The move's kind (attack, walk, ...) or, for built-in states, the state's name.
-    kind: str = "idle"
+    kind: ActionKind = ActionKind.IDLE
     frame: int = 1
     duration: int = 0
     connected: bool = False

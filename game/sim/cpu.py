@@ -15,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from game.sim import inputs, rng
-from game.sim.actions import BLOCKSTUN, FREE_KINDS, LAND
 from game.sim.components import Action, Controls, Motion, Transform
-from game.sim.fighters import FighterDef, Move
+from game.sim.fighters import AttackData, FighterDef, Move
 from game.sim.geometry import floor_distance
+from game.sim.kinds import ATTACK, BLOCKSTUN, JUMP, LAND, RULES
 from game.sim.state import GameState
 
 PLAN_WINDOW_TICKS = 14
@@ -74,14 +74,16 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         return 0
 
     # A jump in progress: kick on the way down once close enough.
-    if my_action.kind == "jump" and not world.component(me, Motion).grounded:
+    if my_action.kind is JUMP and not world.component(me, Motion).grounded:
         air = [m for m in fighter.attacks if m.command is not None and m.command.air]
         if air and gap < 0.9 and world.component(me, Motion).vy < 0.02:
             pick = air[int(window_chance(_JUMP_ATTACK) * len(air)) % len(air)]
             return _press(pick, held_before)
         return 0
 
-    can_act = my_action.kind in FREE_KINDS or my_action.kind in (BLOCKSTUN, LAND)
+    free = RULES[my_action.kind].can_act
+    # Guard held while blocking or landing counts too: it holds or rises as they end.
+    can_act = free or my_action.kind in (BLOCKSTUN, LAND)
 
     # Defence: an attack coming that it has noticed.
     threat = _threat(their_action, opponent, gap, level)
@@ -92,7 +94,7 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         ):
             low = threat.low_m < 0.25
             return inputs.GUARD | (inputs.DOWN if low else 0)
-    if my_action.kind not in FREE_KINDS:
+    if not free:
         return 0
 
     # Punish: the opponent is stuck in recovery within reach.
@@ -126,39 +128,39 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     return 0
 
 
-def _threat(action: Action, opponent: FighterDef, gap: float, level: CpuLevel) -> Move | None:
-    if action.kind != "attack":
+def _threat(action: Action, opponent: FighterDef, gap: float, level: CpuLevel) -> AttackData | None:
+    if action.kind is not ATTACK:
         return None
-    move = opponent.moves[action.name]
-    if not level.reaction_frames <= action.frame <= move.last_active:
+    attack = opponent.moves[action.name].attack
+    if not level.reaction_frames <= action.frame <= attack.last_active:
         return None
-    return move if gap < move.reach_m + 0.35 else None
+    return attack if gap < attack.reach_m + 0.35 else None
 
 
 def _recovering(action: Action, opponent: FighterDef) -> bool:
-    if action.kind == LAND:
+    if action.kind is LAND:
         return True
-    if action.kind != "attack":
+    if action.kind is not ATTACK:
         return False
-    move = opponent.moves[action.name]
-    return action.frame > move.last_active and move.duration - action.frame > 6
+    attack = opponent.moves[action.name].attack
+    return action.frame > attack.last_active and attack.duration - action.frame > 6
 
 
 def _moves_in_range(fighter: FighterDef, gap: float, *, fastest: bool = False) -> list[Move]:
     moves = [
         m
         for m in fighter.attacks
-        if m.command is not None and not m.command.air and m.reach_m + 0.05 >= gap
+        if m.command is not None and not m.command.air and m.attack.reach_m + 0.05 >= gap
     ]
     if fastest:
-        moves.sort(key=lambda m: (m.startup_frames, m.name))
+        moves.sort(key=lambda m: (m.attack.startup_frames, m.name))
         return moves[:1]
     return moves
 
 
 def _pick(moves: list[Move], roll: float) -> Move:
     """A move at random; the slow, risky knockdown blow comes out less often."""
-    weights = [KNOCKDOWN_WEIGHT if m.knockdown else 1.0 for m in moves]
+    weights = [KNOCKDOWN_WEIGHT if m.attack.knockdown else 1.0 for m in moves]
     target = roll * sum(weights)
     for move, weight in zip(moves, weights, strict=True):
         target -= weight

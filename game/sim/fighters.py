@@ -6,6 +6,11 @@ its material (hardness in Hz, viscosity as a half-life in ms), which become the 
 omega and k. Frame counts are integers at 60 Hz; speeds are given in metres per second
 and turned into metres per tick here, once.
 
+A move is what every move has (name, kind, command, stance, pose) and its kind's payload:
+`AttackData` (frame data, damage, blow, hitboxes...), `WalkData`, `JumpData`,
+`GetupData`; crouching and guarding need none. What the rules say about each kind is in
+`kinds.py`.
+
 Local axes of a fighter (and of its head): x = the fighter's left, y = up, z = forward
 (glTF's convention, right-handed). Positions in files are in those axes, in metres,
 relative to the point between the feet.
@@ -17,6 +22,7 @@ import copy
 import dataclasses
 import hashlib
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -26,22 +32,29 @@ from game.paths import FIGHTERS_DIR, MOVESETS_DIR, POSES_DIR
 from game.sim import inputs
 from game.sim.components import Vec3
 from game.sim.constants import GROUND_FRICTION_PER_TICK, TICK_HZ
-from game.sim.poses import PhaseFrames, Pose, check_pose_names, load_pose_library, sample
+from game.sim.kinds import ATTACK, BUILT_IN_STATES, MOVE_KINDS, RULES, ActionKind, StanceRule
+from game.sim.poses import (
+    NO_PHASES,
+    PhaseFrames,
+    Pose,
+    check_pose_names,
+    load_pose_library,
+    sample,
+)
 from game.sim.shock import ShockLaw, strength_from_peak
 from game.sim.skeleton import JOINTS, Skeleton, Transform3, build_skeleton, forward_kinematics
 from game.sim.tables import AssetError, Table, load_toml
 
-MOVE_KINDS = ("attack", "walk", "crouch", "guard", "jump", "getup")
 STANCES = ("stand", "crouch", "air")
 # Moves every fighter must have, so the game can always walk, guard, jump and get up.
 REQUIRED_MOVES = {
-    "walk_forward": "walk",
-    "walk_back": "walk",
-    "crouch": "crouch",
-    "jump": "jump",
-    "guard": "guard",
-    "crouch_guard": "guard",
-    "getup": "getup",
+    "walk_forward": ActionKind.WALK,
+    "walk_back": ActionKind.WALK,
+    "crouch": ActionKind.CROUCH,
+    "jump": ActionKind.JUMP,
+    "guard": ActionKind.GUARD,
+    "crouch_guard": ActionKind.GUARD,
+    "getup": ActionKind.GETUP,
 }
 AXIS_NAMES = {"x": 0, "y": 1, "z": 2}
 
@@ -116,46 +129,32 @@ class Command:
 
 
 @dataclass(frozen=True, slots=True)
-class Move:
-    """One move's data. Fields that do not apply to its kind keep their zero values."""
+class AttackData:
+    """An attack's frame data and what its blow does."""
 
-    name: str
-    kind: str
-    command: Command | None
-    stance: str
-    limb: Limb | None = None  # attacks: punch or kick
-    startup_frames: int = 0
-    active_frames: int = 0
-    recovery_frames: int = 0
-    damage: int = 0
-    hitstun_frames: int = 0
-    blockstun_frames: int = 0
-    hitstop_frames: int = 0
-    block_hitstop_frames: int = 0
+    limb: Limb
+    startup_frames: int
+    active_frames: int
+    recovery_frames: int
+    damage: int
+    hitstun_frames: int
+    blockstun_frames: int
+    hitstop_frames: int
+    block_hitstop_frames: int
     # The blow's direction in the attacker's axes (unit), and the patent's |V| (1/s).
-    blow: Vec3 = (0.0, 0.0, 1.0)
-    shock_strength: float = 0.0
-    knockdown: bool = False
-    pushback_per_tick: float = 0.0
-    lunge_per_tick: float = 0.0
-    hitboxes: tuple[Hitbox, ...] = ()
+    blow: Vec3
+    shock_strength: float
+    knockdown: bool
+    pushback_per_tick: float
+    lunge_per_tick: float
+    hitboxes: tuple[Hitbox, ...]
     # [0044]: an optional pancake state instead of Fig. 6 (flat axis, c).
-    pancake: tuple[int, float] | None = None
-    # walk: signed speed (forward > 0); jump: rise and travel speeds.
-    speed_per_tick: float = 0.0
-    rise_per_tick: float = 0.0
-    travel_per_tick: float = 0.0
-    invulnerable_frames: int = 0
-    # The pose that animates it (and places its hitboxes): its own name unless given.
-    pose: str = ""
-    # How far in front of the attacker's feet the move reaches (lunge included).
+    pancake: tuple[int, float] | None
+    # Found when the hitboxes are placed on the limbs (see `_place_hitboxes`): how far in
+    # front of the attacker's feet the move reaches (lunge included), and the lowest
+    # point its hitboxes reach (low attacks come in under 0.3 m).
     reach_m: float = 0.0
-    # Lowest point the move's hitboxes reach: low attacks come in under 0.3 m.
     low_m: float = 0.0
-
-    @property
-    def pose_name(self) -> str:
-        return self.pose or self.name
 
     @property
     def duration(self) -> int:
@@ -168,6 +167,116 @@ class Move:
     @property
     def last_active(self) -> int:
         return self.startup_frames + self.active_frames
+
+    @property
+    def phases(self) -> PhaseFrames:
+        return PhaseFrames(self.startup_frames, self.first_active, self.last_active, self.duration)
+
+
+@dataclass(frozen=True, slots=True)
+class WalkData:
+    speed_per_tick: float  # signed: forward > 0
+
+    @property
+    def duration(self) -> int:
+        return 0
+
+    @property
+    def phases(self) -> PhaseFrames:
+        return NO_PHASES
+
+
+@dataclass(frozen=True, slots=True)
+class JumpData:
+    startup_frames: int  # crouching to spring; it takes off after them
+    landing_frames: int
+    rise_per_tick: float
+    travel_per_tick: float  # when forward or back is held at take-off
+
+    @property
+    def duration(self) -> int:
+        # Take-off and landing only: the jump itself lasts until it lands.
+        return self.startup_frames + self.landing_frames
+
+    @property
+    def phases(self) -> PhaseFrames:
+        return PhaseFrames(0, 0, 0, self.duration)
+
+
+@dataclass(frozen=True, slots=True)
+class GetupData:
+    frames: int
+    # Untouchable while getting up, then this many ticks more once standing.
+    invulnerable_frames: int
+
+    @property
+    def duration(self) -> int:
+        return self.frames
+
+    @property
+    def phases(self) -> PhaseFrames:
+        return PhaseFrames(0, 0, 0, self.frames)
+
+
+# What a move of each kind carries beyond its name, command and stance (crouch and guard:
+# nothing). Each has the frames it lasts (`duration`) and the frame numbers its pose's
+# named phases stand for (`phases`).
+Payload = AttackData | WalkData | JumpData | GetupData
+
+
+@dataclass(frozen=True, slots=True)
+class Move:
+    """One move's data: what every move has, and its kind's payload."""
+
+    name: str
+    kind: ActionKind
+    command: Command | None  # None: the rules start it (a getup)
+    stance: str
+    payload: Payload | None = None
+    # The pose that animates it (and places its hitboxes): its own name unless given.
+    pose: str = ""
+
+    @property
+    def pose_name(self) -> str:
+        return self.pose or self.name
+
+    @property
+    def duration(self) -> int:
+        """Frames the move lasts as data gives them (0 for one with no payload)."""
+        return 0 if self.payload is None else self.payload.duration
+
+    @property
+    def phases(self) -> PhaseFrames:
+        return NO_PHASES if self.payload is None else self.payload.phases
+
+    # The payload as its type, for code that has already checked the kind. (Written out
+    # rather than through one generic helper: systems read them every tick.)
+    @property
+    def attack(self) -> AttackData:
+        if isinstance(self.payload, AttackData):
+            return self.payload
+        raise self._not_a(AttackData)
+
+    @property
+    def walk(self) -> WalkData:
+        if isinstance(self.payload, WalkData):
+            return self.payload
+        raise self._not_a(WalkData)
+
+    @property
+    def jump(self) -> JumpData:
+        if isinstance(self.payload, JumpData):
+            return self.payload
+        raise self._not_a(JumpData)
+
+    @property
+    def getup(self) -> GetupData:
+        if isinstance(self.payload, GetupData):
+            return self.payload
+        raise self._not_a(GetupData)
+
+    def _not_a(self, payload_type: type) -> TypeError:
+        return TypeError(f"{self.name} is a {self.kind} move, it has no {payload_type.__name__}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -222,7 +331,7 @@ class FighterDef:
 
     @property
     def attacks(self) -> list[Move]:
-        return [m for m in self.moves.values() if m.kind == "attack"]
+        return [m for m in self.moves.values() if m.kind is ATTACK]
 
 
 def shield_stance(crouching: bool) -> str:
@@ -234,7 +343,7 @@ def _per_tick(mps: float) -> float:
     return mps / TICK_HZ
 
 
-def parse_command(table: Table, key: str, kind: str) -> Command:
+def parse_command(table: Table, key: str) -> Command:
     text = table.string(key)
     tokens = text.upper().split("+")
     air = "AIR" in tokens
@@ -247,8 +356,6 @@ def parse_command(table: Table, key: str, kind: str) -> Command:
     mask = 0
     for b in buttons:
         mask |= BUTTON_KEYS[b]
-    if kind == "attack" and not mask & inputs.ATTACKS:
-        raise table.error(key, f'an attack needs P or K in its command, got "{text}"')
     return Command(direction=directions[0] if directions else "", buttons=mask, air=air)
 
 
@@ -261,48 +368,24 @@ def _unit(table: Table, key: str) -> Vec3:
 
 
 def parse_move(table: Table, name: str) -> Move:
-    kind = table.string("kind", choices=MOVE_KINDS)
+    kind = ActionKind(table.string("kind", choices=MOVE_KINDS))
+    rules = RULES[kind]
     stance = table.string("stance", choices=STANCES, default="stand")
-    command = parse_command(table, "command", kind) if kind != "getup" else None
-    if kind == "attack":
-        move = _parse_attack(table, name, command, stance)
-    elif kind == "walk":
-        move = Move(
-            name,
-            kind,
-            command,
-            stance,
-            speed_per_tick=_per_tick(table.number("speed_mps")),
-        )
-    elif kind == "jump":
-        move = Move(
-            name,
-            kind,
-            command,
-            "air",
-            startup_frames=table.integer("startup_frames", minimum=1),
-            recovery_frames=table.integer("landing_frames", minimum=0),
-            rise_per_tick=_per_tick(table.number("rise_mps", positive=True)),
-            travel_per_tick=_per_tick(table.number("travel_mps", minimum=0.0)),
-        )
-    elif kind == "getup":
-        move = Move(
-            name,
-            kind,
-            None,
-            "crouch",
-            startup_frames=table.integer("frames", minimum=1),
-            invulnerable_frames=table.integer("invulnerable_frames", minimum=0),
-        )
-    else:  # crouch, guard: held for as long as the buttons are
-        move = Move(name, kind, command, stance)
-    if table.has("pose"):
-        move = dataclasses.replace(move, pose=table.string("pose"))
+    if rules.stance is not StanceRule.MOVE:
+        stance = rules.stance.value  # the kind fixes it (a jump is in the air)
+    command = parse_command(table, "command") if rules.command else None
+    parse_payload = PAYLOAD_PARSERS.get(kind)
+    # Kinds with no payload (crouch, guard) are held for as long as the buttons are.
+    payload = None if parse_payload is None else parse_payload(table, command)
+    pose = table.string("pose") if table.has("pose") else ""
     table.finish()
-    return move
+    return Move(name, kind, command, stance, payload, pose)
 
 
-def _parse_attack(table: Table, name: str, command: Command | None, stance: str) -> Move:
+def _parse_attack(table: Table, command: Command | None) -> AttackData:
+    if command is not None and not command.buttons & inputs.ATTACKS:
+        text = table.string("command")
+        raise table.error("command", f'an attack needs P or K in its command, got "{text}"')
     limb = Limb(table.string("limb", choices=tuple(Limb)))
     startup = table.integer("startup_frames", minimum=1)
     active = table.integer("active_frames", minimum=1)
@@ -332,11 +415,7 @@ def _parse_attack(table: Table, name: str, command: Command | None, stance: str)
         p.finish()
     hitstop = table.integer("hitstop_frames", minimum=0)
     lunge = table.number("lunge_m", minimum=0.0, default=0.0)
-    return Move(
-        name,
-        "attack",
-        command,
-        stance,
+    return AttackData(
         limb=limb,
         startup_frames=startup,
         active_frames=active,
@@ -357,6 +436,35 @@ def _parse_attack(table: Table, name: str, command: Command | None, stance: str)
         hitboxes=tuple(hitboxes),
         pancake=pancake,
     )
+
+
+def _parse_walk(table: Table, command: Command | None) -> WalkData:
+    return WalkData(speed_per_tick=_per_tick(table.number("speed_mps")))
+
+
+def _parse_jump(table: Table, command: Command | None) -> JumpData:
+    return JumpData(
+        startup_frames=table.integer("startup_frames", minimum=1),
+        landing_frames=table.integer("landing_frames", minimum=0),
+        rise_per_tick=_per_tick(table.number("rise_mps", positive=True)),
+        travel_per_tick=_per_tick(table.number("travel_mps", minimum=0.0)),
+    )
+
+
+def _parse_getup(table: Table, command: Command | None) -> GetupData:
+    return GetupData(
+        frames=table.integer("frames", minimum=1),
+        invulnerable_frames=table.integer("invulnerable_frames", minimum=0),
+    )
+
+
+# How each kind's payload is read from its move's table (crouch and guard have none).
+PAYLOAD_PARSERS: dict[ActionKind, Callable[[Table, Command | None], Payload]] = {
+    ActionKind.ATTACK: _parse_attack,
+    ActionKind.WALK: _parse_walk,
+    ActionKind.JUMP: _parse_jump,
+    ActionKind.GETUP: _parse_getup,
+}
 
 
 def _parse_skeleton(table: Table) -> Skeleton:
@@ -388,7 +496,7 @@ def _parse_skeleton(table: Table) -> Skeleton:
 # The pose (and frame) whose joints carry the hurt volumes of each stance.
 STANCE_POSES = {"stand": "idle", "crouch": "crouch", "air": "airborne"}
 # Built-in states need poses too (moves need one each, by their own name).
-BUILT_IN_POSES = ("idle", "hitstun", "blockstun", "launched", "down", "land", "airborne")
+BUILT_IN_POSES = tuple(kind.value for kind in BUILT_IN_STATES)
 
 
 def _hurt_volumes(skeleton: Skeleton, joints: dict[str, Transform3]) -> tuple[Volume, ...]:
@@ -412,36 +520,32 @@ def _midpoint(a: Vec3, b: Vec3) -> Vec3:
     return ((a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0)
 
 
-def phases_of(move: Move | None) -> PhaseFrames:
-    if move is None or move.kind != "attack":
-        return PhaseFrames(0, 0, 0, move.duration if move is not None else 0)
-    return PhaseFrames(move.startup_frames, move.first_active, move.last_active, move.duration)
-
-
 def pose_joints(
     skeleton: Skeleton, pose: Pose, frame: float, move: Move | None = None
 ) -> dict[str, Transform3]:
     """Forward kinematics of `pose` at `frame`: every joint, fighter-local."""
-    angles, hips = sample(pose, frame, phases_of(move))
+    angles, hips = sample(pose, frame, NO_PHASES if move is None else move.phases)
     return forward_kinematics(skeleton, angles, hips)
 
 
 def _place_hitboxes(move: Move, skeleton: Skeleton, pose: Pose) -> Move:
     """Put each attack sphere on its limb at every live frame (one source with the drawing)."""
+    attack = move.attack
     boxes = []
-    for box in move.hitboxes:
+    for box in attack.hitboxes:
         centers = tuple(
             pose_joints(skeleton, pose, frame, move)[box.joint].apply(box.offset)
             for frame in range(box.first_frame, box.last_frame + 1)
         )
         boxes.append(dataclasses.replace(box, centers=centers))
-    lunge = move.lunge_per_tick * (move.startup_frames + move.active_frames)
-    return dataclasses.replace(
-        move,
+    lunge = attack.lunge_per_tick * (attack.startup_frames + attack.active_frames)
+    placed = dataclasses.replace(
+        attack,
         hitboxes=tuple(boxes),
         reach_m=lunge + max(c[2] + b.radius for b in boxes for c in b.centers),
         low_m=min(c[1] - b.radius for b in boxes for c in b.centers),
     )
+    return dataclasses.replace(move, payload=placed)
 
 
 def _merge_move(base: dict[str, Any], override: dict[str, Any]) -> dict[str, Any]:
@@ -554,7 +658,7 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
     for required, kind in REQUIRED_MOVES.items():
         if required not in moves:
             raise AssetError(f"{path}: moves.{required}: missing (every fighter needs it)")
-        if moves[required].kind != kind:
+        if moves[required].kind is not kind:
             raise AssetError(f"{path}: moves.{required}.kind: expected {kind}")
 
     # The move set alone was checked; a clash now comes from this file's moves.
@@ -568,7 +672,7 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
         for stance, pose_name in STANCE_POSES.items()
     }
     for move_name, move in moves.items():
-        if move.kind == "attack":
+        if move.kind is ATTACK:
             moves[move_name] = _place_hitboxes(move, skeleton, poses[move.pose_name])
 
     law = ShockLaw.from_material(material.hardness_hz, material.half_life_ms)

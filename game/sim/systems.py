@@ -8,21 +8,6 @@ metres and velocities metres per tick.
 from __future__ import annotations
 
 from game.sim import actions, geometry, inputs
-from game.sim.actions import (
-    AIRBORNE,
-    BLOCKSTUN,
-    CONTROLLED_KINDS,
-    DOWN,
-    FREE_KINDS,
-    HITSTUN,
-    IDLE,
-    LAND,
-    LAUNCHED,
-    PASS_THROUGH_KINDS,
-    REELING_KINDS,
-    TRACKING_KINDS,
-    UNTOUCHABLE_KINDS,
-)
 from game.sim.components import (
     Action,
     Controls,
@@ -56,8 +41,21 @@ from game.sim.events import (
     RoundStart,
     ShockEvent,
 )
-from game.sim.fighters import FighterDef, Move
+from game.sim.fighters import FighterDef, JumpData, Move
 from game.sim.inputs import TickInput
+from game.sim.kinds import (
+    AIRBORNE,
+    ATTACK,
+    BLOCKSTUN,
+    DOWN,
+    HITSTUN,
+    IDLE,
+    JUMP,
+    LAND,
+    LAUNCHED,
+    RULES,
+    WALK,
+)
 from game.sim.rng import advance as advance_rng
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import DRAW, PLAYER_NAMES, GameState, RoundResult, start_round
@@ -109,25 +107,25 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
             _choose(
                 world.component(entity, Controls), action, world.component(entity, Motion), fighter
             )
-        elif action.kind in FREE_KINDS and action.kind != IDLE:
-            actions.start(action, IDLE, IDLE, 0)
+        elif RULES[action.kind].can_act and action.kind is not IDLE:
+            actions.enter(action, IDLE)
 
 
 def _end_action(state: GameState, entity: int, action: Action, fighter: FighterDef) -> None:
     kind = action.kind
-    if kind == DOWN:
+    if kind is DOWN:
         if state.world.component(entity, Health).hp <= 0:
             action.duration = 0  # a KO'd fighter stays down
             return
         actions.start_move(action, fighter, "getup")
-        getup = fighter.moves["getup"]
+        getup = fighter.moves["getup"].getup
         freeze = state.world.component(entity, Freeze)
         # Untouchable while getting up, then for invulnerable_frames ticks once standing.
-        freeze.invulnerable_until = state.tick + getup.duration + getup.invulnerable_frames - 1
-    elif kind == "attack" and not state.world.component(entity, Motion).grounded:
-        actions.start(action, AIRBORNE, AIRBORNE, 0)
+        freeze.invulnerable_until = state.tick + getup.frames + getup.invulnerable_frames - 1
+    elif kind is ATTACK and not state.world.component(entity, Motion).grounded:
+        actions.enter(action, AIRBORNE)
     else:
-        actions.start(action, IDLE, IDLE, 0)
+        actions.enter(action, IDLE)
 
 
 def _choose(controls: Controls, action: Action, motion: Motion, fighter: FighterDef) -> None:
@@ -136,13 +134,13 @@ def _choose(controls: Controls, action: Action, motion: Motion, fighter: Fighter
     kind = action.kind
     commands = fighter.commands
 
-    if buffered and kind == "jump" and not motion.grounded:
+    if buffered and kind is JUMP and not motion.grounded:
         name = _lookup(commands, True, "", buffered)
         if name is not None:
             actions.start_move(action, fighter, name)
             controls.buffered = controls.buffer_ticks = 0
         return
-    if buffered and kind == "attack" and action.frame <= 2:
+    if buffered and kind is ATTACK and action.frame <= 2:
         # P and K a tick apart still count as pressed together: the single-button move
         # that came out first turns into the P+K move.
         begun = fighter.moves[action.name].command
@@ -152,7 +150,7 @@ def _choose(controls: Controls, action: Action, motion: Motion, fighter: Fighter
                 actions.start_move(action, fighter, combo)
                 controls.buffered = controls.buffer_ticks = 0
         return
-    if kind not in FREE_KINDS:
+    if not RULES[kind].can_act:
         return
     if buffered:
         name = _lookup(commands, False, _direction_key(held), buffered)
@@ -171,12 +169,11 @@ def _choose(controls: Controls, action: Action, motion: Motion, fighter: Fighter
     elif held & inputs.BACK:
         name = "walk_back"
     else:
-        name = IDLE
+        if kind is not IDLE:
+            actions.enter(action, IDLE)  # nothing held: stand
+        return
     if name != action.name:
-        if name == IDLE:
-            actions.start(action, IDLE, IDLE, 0)
-        else:
-            actions.start_move(action, fighter, name)
+        actions.start_move(action, fighter, name)
 
 
 def _direction_key(held: int) -> str:
@@ -228,21 +225,21 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
         fighter = state.fighter_def(entity)
         kind = action.kind
 
-        if kind == "walk":
-            speed = fighter.moves[action.name].speed_per_tick
+        if kind is WALK:
+            speed = fighter.moves[action.name].walk.speed_per_tick
             m.vx, m.vz = t.facing_x * speed, t.facing_z * speed
         elif m.grounded:
             m.vx *= GROUND_FRICTION_PER_TICK
             m.vz *= GROUND_FRICTION_PER_TICK
-            if kind == "jump":
-                jump = fighter.moves[action.name]
+            if kind is JUMP:
+                jump = fighter.moves[action.name].jump
                 if action.frame > jump.startup_frames:
                     _take_off(world.component(entity, Controls).held, t, m, jump)
-            elif kind == "attack":
-                move = fighter.moves[action.name]
-                if action.frame <= move.last_active:
-                    t.x += t.facing_x * move.lunge_per_tick
-                    t.z += t.facing_z * move.lunge_per_tick
+            elif kind is ATTACK:
+                attack = fighter.moves[action.name].attack
+                if action.frame <= attack.last_active:
+                    t.x += t.facing_x * attack.lunge_per_tick
+                    t.z += t.facing_z * attack.lunge_per_tick
         if not m.grounded:
             m.vy -= GRAVITY_PER_TICK2
         t.x += m.vx
@@ -257,14 +254,14 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
             _land(state, entity, action, fighter, t, events)
         elif m.grounded and t.y > floor:
             m.grounded = False  # slid over the ring's edge: falls
-        if kind in CONTROLLED_KINDS:
+        if RULES[kind].kept_in_ring:
             _clamp_to_ring(t, half)
 
     _push_apart(state)
     _face_each_other(state)
 
 
-def _take_off(held: int, t: Transform, m: Motion, jump: Move) -> None:
+def _take_off(held: int, t: Transform, m: Motion, jump: JumpData) -> None:
     travel = 0.0
     if held & inputs.FORWARD:
         travel = jump.travel_per_tick
@@ -285,9 +282,9 @@ def _land(
 ) -> None:
     shock = state.world.component(entity, Shock)
     player = _player(state, entity)
-    if action.kind == LAUNCHED:
+    if action.kind is LAUNCHED:
         # The floor strikes the back of the head: a ground-contact shock (step 211).
-        actions.start(action, DOWN, DOWN, fighter.down_frames, action.cause)
+        actions.enter(action, DOWN, fighter.down_frames, action.cause)
         axes = geometry.head_axes(t, lying=True)
         direction = geometry.in_axes(axes, UP)
         shock.pending_v0 = initial_velocity(
@@ -295,14 +292,18 @@ def _land(
         )
         shock.pending_cause = "ground"
         events.append(Knockdown(state.tick, player, (t.x, t.y, t.z)))
-    elif action.kind in ("jump", AIRBORNE, "attack"):
-        jump = fighter.moves["jump"]
-        actions.start(action, LAND, LAND, max(1, jump.recovery_frames))
+    elif action.kind in _LANDS_ON_FEET:
+        jump = fighter.moves["jump"].jump
+        actions.enter(action, LAND, max(1, jump.landing_frames))
         if fighter.landing_pancake_c > 0.0:
             # [0044]'s pancake, flattened along Y: the head lands and squashes.
             shock.pending_s0 = pancake_s0(1, fighter.landing_pancake_c)
             shock.pending_v0 = (0.0, 0.0, 0.0)
             shock.pending_cause = "landing"
+
+
+# The kinds that come down from a jump on their feet (a launched fighter lands lying).
+_LANDS_ON_FEET = (JUMP, AIRBORNE, ATTACK)
 
 
 def _player(state: GameState, entity: int) -> int:
@@ -326,7 +327,7 @@ def _push_apart(state: GameState) -> None:
     a, b = state.fighters
     ta, tb = world.component(a, Transform), world.component(b, Transform)
     ka, kb = world.component(a, Action).kind, world.component(b, Action).kind
-    if ka in PASS_THROUGH_KINDS or kb in PASS_THROUGH_KINDS:
+    if RULES[ka].pass_through or RULES[kb].pass_through:
         return
     reach = state.fighter_def(a).push_radius_m + state.fighter_def(b).push_radius_m
     d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
@@ -343,7 +344,7 @@ def _push_apart(state: GameState) -> None:
     tb.x += nx * push
     tb.z += nz * push
     for t, kind in ((ta, ka), (tb, kb)):
-        if kind in CONTROLLED_KINDS:
+        if RULES[kind].kept_in_ring:
             _clamp_to_ring(t, half_size)
     # One of them against the rope: the other takes what is left.
     d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
@@ -364,9 +365,9 @@ def _face_each_other(state: GameState) -> None:
     if d < 1e-6:
         return
     fx, fz = dx / d, dz / d
-    if world.component(a, Action).kind in TRACKING_KINDS:
+    if RULES[world.component(a, Action).kind].tracks_opponent:
         ta.facing_x, ta.facing_z = fx, fz
-    if world.component(b, Action).kind in TRACKING_KINDS:
+    if RULES[world.component(b, Action).kind].tracks_opponent:
         tb.facing_x, tb.facing_z = -fx, -fz
 
 
@@ -390,21 +391,23 @@ def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) ->
             _apply_hit(state, attacker, defender, move, part, point, events)
 
 
+# (attacker, defender, the attack, the part struck or "shield", the point of contact)
 Contact = tuple[int, int, Move, str, Vec3]
 
 
 def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
     world = state.world
     action = world.component(attacker, Action)
-    if action.kind != "attack" or action.connected:
+    if action.kind is not ATTACK or action.connected:
         return None
     fighter = state.fighter_def(attacker)
     move = fighter.moves[action.name]
+    attack = move.attack
     frame = action.frame
-    if not move.first_active <= frame <= move.last_active:
+    if not attack.first_active <= frame <= attack.last_active:
         return None
     d_action = world.component(defender, Action)
-    if d_action.kind in UNTOUCHABLE_KINDS:
+    if RULES[d_action.kind].untouchable:
         return None
     if world.component(defender, Freeze).invulnerable_until >= state.tick:
         return None
@@ -414,7 +417,7 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
     d_fighter = state.fighter_def(defender)
     volumes = d_fighter.hurt[actions.stance(d_action, d_fighter, shield.crouching)]
     shape = d_fighter.shield_shape(shield.crouching)
-    for box in move.hitboxes:
+    for box in attack.hitboxes:
         if not box.first_frame <= frame <= box.last_frame:
             continue
         center = geometry.to_world(ta, box.centers[frame - box.first_frame])
@@ -445,10 +448,11 @@ def _apply_hit(
     events: list[Event],
 ) -> None:
     world = state.world
+    attack = move.attack
     world.component(attacker, Action).connected = True
     health = world.component(defender, Health)
-    health.hp = max(0, health.hp - move.damage)
-    _freeze(state, attacker, defender, move.hitstop_frames)
+    health.hp = max(0, health.hp - attack.damage)
+    _freeze(state, attacker, defender, attack.hitstop_frames)
 
     ta = world.component(attacker, Transform)
     td = world.component(defender, Transform)
@@ -456,37 +460,37 @@ def _apply_hit(
     action = world.component(defender, Action)
     d_fighter = state.fighter_def(defender)
     # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air.
-    knockdown = move.knockdown or health.hp <= 0 or not m.grounded
+    knockdown = attack.knockdown or health.hp <= 0 or not m.grounded
     if knockdown:
-        actions.start(action, LAUNCHED, LAUNCHED, 0, move.name)
+        actions.enter(action, LAUNCHED, 0, move.name)
         m.vx = ta.facing_x * d_fighter.launch_travel_per_tick
         m.vz = ta.facing_z * d_fighter.launch_travel_per_tick
         m.vy = d_fighter.launch_rise_per_tick
         m.grounded = False
     else:
-        actions.start(action, HITSTUN, HITSTUN, move.hitstun_frames, move.name)
-        m.vx = ta.facing_x * move.pushback_per_tick
-        m.vz = ta.facing_z * move.pushback_per_tick
+        actions.enter(action, HITSTUN, attack.hitstun_frames, move.name)
+        m.vx = ta.facing_x * attack.pushback_per_tick
+        m.vz = ta.facing_z * attack.pushback_per_tick
     world.component(defender, Shield).up = False
 
     # The blow's direction in the struck head's own axes (step 211's "which attack and
     # its 3D direction"), then Fig. 6 (step 213) through the shock system.
-    blow_world = geometry.direction_to_world(ta, move.blow)
+    blow_world = geometry.direction_to_world(ta, attack.blow)
     # (Knocked-down fighters cannot be hit, so the struck head is always upright.)
     head_dir = geometry.in_axes(geometry.head_axes(td, lying=False), blow_world)
     shock = world.component(defender, Shock)
-    if move.pancake is not None:
-        shock.pending_s0 = pancake_s0(*move.pancake)
+    if attack.pancake is not None:
+        shock.pending_s0 = pancake_s0(*attack.pancake)
         shock.pending_v0 = (0.0, 0.0, 0.0)
     else:
         shock.pending_s0 = None
         shock.pending_v0 = initial_velocity(
-            head_dir, move.shock_strength, d_fighter.material.volume_keeping
+            head_dir, attack.shock_strength, d_fighter.material.volume_keeping
         )
     shock.pending_cause = "blow"
     p_att, p_def = _player(state, attacker), _player(state, defender)
     events.append(
-        Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, move.damage, knockdown)
+        Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, attack.damage, knockdown)
     )
     if health.hp <= 0:
         events.append(KO(state.tick, p_def))
@@ -508,14 +512,15 @@ def _apply_block(
     events: list[Event],
 ) -> None:
     world = state.world
+    attack = move.attack
     world.component(attacker, Action).connected = True
-    _freeze(state, attacker, defender, move.block_hitstop_frames)
+    _freeze(state, attacker, defender, attack.block_hitstop_frames)
     ta = world.component(attacker, Transform)
     m = world.component(defender, Motion)
     action = world.component(defender, Action)
-    actions.start(action, BLOCKSTUN, BLOCKSTUN, move.blockstun_frames, move.name)
-    m.vx = ta.facing_x * move.pushback_per_tick
-    m.vz = ta.facing_z * move.pushback_per_tick
+    actions.enter(action, BLOCKSTUN, attack.blockstun_frames, move.name)
+    m.vx = ta.facing_x * attack.pushback_per_tick
+    m.vz = ta.facing_z * attack.pushback_per_tick
     # Step 227: the blow only shakes the head, a set number of times. No shock.
     d_fighter = state.fighter_def(defender)
     world.component(defender, Shield).shake_ticks = (
@@ -568,11 +573,12 @@ def update_shields(state: GameState, tick_input: TickInput, events: list[Event])
         if not held & inputs.GUARD:
             shield.up = False  # 222 -> 228
             continue
-        if action.kind in REELING_KINDS:
+        rules = RULES[action.kind]
+        if rules.reeling:
             continue  # 223: hit before guard was pressed: nothing
         # 224: raise it. Only a fighter able to guard raises it: an attack's recovery
         # is a commitment, so guard held through it takes effect when the move ends.
-        up = action.kind in ("guard", BLOCKSTUN)
+        up = rules.guarding
         shield.up = up
         if up:
             move = state.fighter_def(entity).moves.get(action.name)

@@ -12,8 +12,9 @@ from collections.abc import Mapping
 from game.sim.components import Shock, Vec3
 from game.sim.constants import TICK_SECONDS
 from game.sim.events import Event
-from game.sim.fighters import FighterDef, Move
+from game.sim.fighters import AttackData, FighterDef
 from game.sim.inputs import NEUTRAL
+from game.sim.kinds import ATTACK
 from game.sim.shock import AXES, initial_velocity, pancake_s0, scale
 from game.sim.state import new_game
 from game.sim.systems import update_shock
@@ -35,14 +36,14 @@ def shock_trace(
 ) -> dict[str, object]:
     fighter = roster[fighter_id]
     move = fighter.moves[move_name]
-    if move.kind != "attack":
+    if move.kind is not ATTACK:
         raise ValueError(f"{move_name} is not an attack")
     if from_axis not in AXES:
         raise ValueError(f"--from must be x, y or z, not {from_axis!r}")
     state = new_game(roster, (fighter_id, fighter_id))
     entity = state.fighters[1]
     shock = state.world.component(entity, Shock)
-    s0, v0 = _shock_of(move, fighter, from_axis)
+    s0, v0 = _shock_of(move.attack, fighter, from_axis)
     events: list[Event] = []
     rows: list[list[float]] = []
     for i in range(ticks):
@@ -70,11 +71,12 @@ def shock_trace(
     }
 
 
-def _shock_of(move: Move, fighter: FighterDef, from_axis: str) -> tuple[Vec3 | None, Vec3]:
-    if move.pancake is not None:
-        return pancake_s0(*move.pancake), (0.0, 0.0, 0.0)
+def _shock_of(attack: AttackData, fighter: FighterDef, from_axis: str) -> tuple[Vec3 | None, Vec3]:
+    if attack.pancake is not None:
+        return pancake_s0(*attack.pancake), (0.0, 0.0, 0.0)
     direction = AXIS_DIRECTIONS[from_axis]
-    return None, initial_velocity(direction, move.shock_strength, fighter.material.volume_keeping)
+    strength = attack.shock_strength
+    return None, initial_velocity(direction, strength, fighter.material.volume_keeping)
 
 
 def trace_list(roster: Mapping[str, FighterDef]) -> dict[str, object]:
