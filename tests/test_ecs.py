@@ -105,17 +105,54 @@ def test_query_walks_entities_in_creation_order() -> None:
         assert p is world.component(e, Position)
 
 
-def test_query2_yields_entities_with_both_in_creation_order() -> None:
+def test_query_of_two_kinds_yields_entities_with_both_in_creation_order() -> None:
     world, (a, _, c, d) = make_world()
-    rows = list(world.query2(Position, Velocity))
+    rows = list(world.query(Position, Velocity))
     assert [e for e, _, _ in rows] == [a, d]
     assert rows[0][1] is world.component(a, Position)
     assert rows[0][2] is world.component(a, Velocity)
-    assert [e for e, _, _ in world.query2(Velocity, Position)] == [a, d]
-    assert [e for e, _, _ in world.query2(Velocity, Tags)] == [c]
-    assert list(world.query2(Position, Tags)) == []
-    assert list(world.query2(Position, int)) == []
-    assert list(world.query2(int, Position)) == []
+    assert [e for e, _, _ in world.query(Velocity, Position)] == [a, d]
+    assert [e for e, _, _ in world.query(Velocity, Tags)] == [c]
+    assert list(world.query(Position, Tags)) == []
+    assert list(world.query(Position, int)) == []
+    assert list(world.query(int, Position)) == []
+
+
+def test_query_of_more_kinds_yields_entities_with_all_of_them() -> None:
+    world, (a, b, _, d) = make_world()
+    assert [e for e, _, _, _ in world.query(Position, Velocity, Name)] == [a]
+    assert [e for e, _, _ in world.query(Name, Position)] == [a, b]
+    world.add_component(d, Name("d"))
+    world.add_component(d, Tags())
+    rows = list(world.query(Position, Velocity, Name, Tags))
+    assert [e for e, *_ in rows] == [d]
+    assert rows[0][3] is world.component(d, Name)
+    assert [e for e, *_ in world.query(Tags, Name, Velocity, Position, Tags)] == [d]
+
+
+def test_query_sees_every_change_to_the_world() -> None:
+    """Rows are kept between queries: any add, replace, remove or restore must show."""
+    world, (a, b, _, d) = make_world()
+    snap = world.snapshot()
+    assert [e for e, _, _ in world.query(Position, Velocity)] == [a, d]
+    world.add_component(b, Velocity())
+    assert [e for e, _, _ in world.query(Position, Velocity)] == [a, b, d]
+    replaced = Position(7.0, 7.0)
+    world.add_component(a, replaced)
+    assert next(world.query(Position, Velocity))[1] is replaced
+    world.remove_component(d, Velocity)
+    assert [e for e, _, _ in world.query(Position, Velocity)] == [a, b]
+    world.delete_entity(a)
+    assert [e for e, _, _ in world.query(Position, Velocity)] == [b]
+    e = world.create_entity(Position(0.0, 0.0), Velocity())
+    assert [x for x, _, _ in world.query(Position, Velocity)] == [b, e]
+    world.restore(snap)
+    rows = list(world.query(Position, Velocity))
+    assert [x for x, _, _ in rows] == [a, d]
+    assert rows[0][1] is world.component(a, Position)
+    # Changing a component in place needs no new rows: they hold the stored objects.
+    world.component(a, Position).x = 3.0
+    assert next(world.query(Position))[1].x == 3.0
 
 
 def test_query_order_is_creation_order_for_components_added_later() -> None:
@@ -125,7 +162,7 @@ def test_query_order_is_creation_order_for_components_added_later() -> None:
     second = world.create_entity(Name("second"), Position(1.0, 1.0))
     world.add_component(first, Position(0.0, 0.0))  # added after `second` got one
     assert [e for e, _ in world.query(Position)] == [first, second]
-    assert [e for e, _, _ in world.query2(Position, Name)] == [first, second]
+    assert [e for e, _, _ in world.query(Position, Name)] == [first, second]
 
 
 def test_remove_component_and_delete_entity() -> None:
@@ -134,7 +171,7 @@ def test_remove_component_and_delete_entity() -> None:
     assert not world.has_component(a, Velocity)
     assert world.has_component(a, Position)
     assert [e for e, _ in world.query(Velocity)] == [c, d]
-    assert [e for e, _, _ in world.query2(Position, Velocity)] == [d]
+    assert [e for e, _, _ in world.query(Position, Velocity)] == [d]
     with pytest.raises(KeyError):
         world.remove_component(a, Velocity)
 
@@ -142,7 +179,7 @@ def test_remove_component_and_delete_entity() -> None:
     for kind in (Position, Velocity, Name, Tags):
         assert not world.has_component(d, kind)
     assert [e for e, _ in world.query(Position)] == [a, b]
-    assert list(world.query2(Position, Velocity)) == []
+    assert list(world.query(Position, Velocity)) == []
     # Deleting twice, or an entity that never had components, is harmless.
     world.delete_entity(d)
     world.delete_entity(999)
@@ -201,7 +238,7 @@ def test_restore_round_trip_gives_equal_snapshot_and_fresh_objects() -> None:
     assert world.component(b, Name) == Name("b")
     assert not world.has_component(c, Name)
     assert [e for e, _ in world.query(Position)] == [a, b, d]
-    assert [e for e, _, _ in world.query2(Position, Velocity)] == [a, d]
+    assert [e for e, _, _ in world.query(Position, Velocity)] == [a, d]
     # Fresh objects: not the ones that were in the world before.
     for (e, kind), old in before.items():
         assert world.component(e, kind) is not old
@@ -234,7 +271,7 @@ def test_restore_into_a_brand_new_world() -> None:
     assert other.component(c, Tags) == Tags(("x", "y"), 7)
     assert not other.has_component(b, Name)
     assert [e for e, _ in other.query(Velocity)] == [a, c, d]
-    assert [e for e, _, _ in other.query2(Position, Velocity)] == [a, d]
+    assert [e for e, _, _ in other.query(Position, Velocity)] == [a, d]
     # The new world works normally: new ids continue, new kinds register, snapshots work.
     e = other.create_entity(Name("e"), Position(1.0, 2.0))
     assert e == 4

@@ -26,11 +26,11 @@ def imported_modules(path: Path) -> set[str]:
 
 
 def test_no_sim_module_imports_gl_windowing_time_or_random() -> None:
-    files = sorted(SIM_DIR.glob("*.py"))
+    files = sorted(SIM_DIR.rglob("*.py"))
     assert len(files) > 5
     for path in files:
         bad = imported_modules(path) & FORBIDDEN
-        assert not bad, f"{path.name} imports {sorted(bad)}"
+        assert not bad, f"{path.relative_to(SIM_DIR)} imports {sorted(bad)}"
 
 
 def test_importing_the_sim_loads_no_gl_or_windowing_module() -> None:

@@ -1,16 +1,7 @@
 """The one entry that advances the game: `step(state, inputs)`, one 60 Hz tick.
 
-The systems run in this order and no other, the patent's per-frame flow (Fig. 2 with
-Fig. 4 and Fig. 11 inside it):
-
-1. read_input        (201) both players' stick and buttons
-2. select_moves      (202) each fighter's motion: moves, walking, guarding, jumping
-3. move_fighters     movement, landing, ring edge, fighters pushing apart
-4. detect_hits       (211) 3D hit test of attack volumes on hurt volumes and shields
-5. update_shock      (212-215) each head's damped oscillation, S' = 1 + S
-6. update_shields    (221-228) the mesh shield up or down, the blocked-hit head shake
-7. apply_match_rules round intro, timer, KO, ring-out, time-over, rounds, match end
-
+`SYSTEMS` is the order the systems run in, the patent's per-frame flow (Fig. 2 with Fig. 4
+and Fig. 11 inside it); `game.sim.systems` says what each does, with its patent step.
 Drawing (203-204) is not here: the renderer reads the state after the step.
 """
 

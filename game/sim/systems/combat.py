@@ -1,0 +1,185 @@
+"""211: hit detection, and what a blow does: a hit (damage, hitstun or a knockdown, the
+shock to come) or a block (blockstun, the head shake); hitstop for both fighters.
+"""
+
+from __future__ import annotations
+
+from game.sim import actions, geometry
+from game.sim.components import (
+    Action,
+    Fighter,
+    Freeze,
+    Health,
+    Motion,
+    Shield,
+    Shock,
+    Transform,
+    Vec3,
+)
+from game.sim.events import KO, Block, Event, Hit
+from game.sim.fighters import Move
+from game.sim.inputs import TickInput
+from game.sim.kinds import ATTACK, BLOCKSTUN, HITSTUN, LAUNCHED, RULES
+from game.sim.shock import initial_velocity, pancake_s0
+from game.sim.state import GameState
+
+
+def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
+    if state.match.phase != "fight":
+        return
+    world = state.world
+    a, b = state.fighters
+    now = state.tick
+    if world.component(a, Freeze).in_hitstop(now) or world.component(b, Freeze).in_hitstop(now):
+        return
+    # Test both directions before applying either, so simultaneous blows trade.
+    contacts = [c for c in (_contact(state, a, b), _contact(state, b, a)) if c is not None]
+    for attacker, defender, move, part, point in contacts:
+        if part == "shield":
+            _apply_block(state, attacker, defender, move, point, events)
+        else:
+            _apply_hit(state, attacker, defender, move, part, point, events)
+
+
+# (attacker, defender, the attack, the part struck or "shield", the point of contact)
+Contact = tuple[int, int, Move, str, Vec3]
+
+
+def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
+    world = state.world
+    action = world.component(attacker, Action)
+    if action.kind is not ATTACK or action.connected:
+        return None
+    fighter = state.fighter_def(attacker)
+    move = fighter.moves[action.name]
+    attack = move.attack
+    frame = action.frame
+    if not attack.first_active <= frame <= attack.last_active:
+        return None
+    d_action = world.component(defender, Action)
+    if RULES[d_action.kind].untouchable:
+        return None
+    if world.component(defender, Freeze).invulnerable_until >= state.tick:
+        return None
+    ta = world.component(attacker, Transform)
+    td = world.component(defender, Transform)
+    shield = world.component(defender, Shield)
+    d_fighter = state.fighter_def(defender)
+    volumes = d_fighter.hurt[actions.stance(d_action, d_fighter, shield.crouching)]
+    shape = d_fighter.shield_shape(shield.crouching)
+    for box in attack.hitboxes:
+        if not box.first_frame <= frame <= box.last_frame:
+            continue
+        center = geometry.to_world(ta, box.centers[frame - box.first_frame])
+        # The hit test includes the shield's volume (step 225): it stands in front.
+        if shield.up:
+            point = geometry.sphere_hits_shield(center, box.radius, td, shape)
+            if point is not None:
+                return attacker, defender, move, "shield", point
+        # The part struck is the one the sphere goes deepest into.
+        best: tuple[float, str, Vec3] | None = None
+        for volume in volumes:
+            touch = geometry.sphere_hits_volume(center, box.radius, td, volume)
+            if touch is not None and (best is None or touch[0] > best[0]):
+                best = (touch[0], volume.part, touch[1])
+        if best is not None:
+            # With the shield up a blow never shocks: a body touch is a block too.
+            return attacker, defender, move, "shield" if shield.up else best[1], best[2]
+    return None
+
+
+def _apply_hit(
+    state: GameState,
+    attacker: int,
+    defender: int,
+    move: Move,
+    part: str,
+    point: tuple[float, float, float],
+    events: list[Event],
+) -> None:
+    world = state.world
+    attack = move.attack
+    world.component(attacker, Action).connected = True
+    health = world.component(defender, Health)
+    health.hp = max(0, health.hp - attack.damage)
+    _freeze(state, attacker, defender, attack.hitstop_frames)
+
+    ta = world.component(attacker, Transform)
+    td = world.component(defender, Transform)
+    m = world.component(defender, Motion)
+    action = world.component(defender, Action)
+    d_fighter = state.fighter_def(defender)
+    # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air.
+    knockdown = attack.knockdown or health.hp <= 0 or not m.grounded
+    if knockdown:
+        actions.enter(action, LAUNCHED, 0, move.name)
+        m.vx = ta.facing_x * d_fighter.launch_travel_per_tick
+        m.vz = ta.facing_z * d_fighter.launch_travel_per_tick
+        m.vy = d_fighter.launch_rise_per_tick
+        m.grounded = False
+    else:
+        actions.enter(action, HITSTUN, attack.hitstun_frames, move.name)
+        m.vx = ta.facing_x * attack.pushback_per_tick
+        m.vz = ta.facing_z * attack.pushback_per_tick
+    world.component(defender, Shield).up = False
+
+    # The blow's direction in the struck head's own axes (step 211's "which attack and
+    # its 3D direction"), then Fig. 6 (step 213) through the shock system.
+    blow_world = geometry.direction_to_world(ta, attack.blow)
+    # (Knocked-down fighters cannot be hit, so the struck head is always upright.)
+    head_dir = geometry.in_axes(geometry.head_axes(td, lying=False), blow_world)
+    shock = world.component(defender, Shock)
+    if attack.pancake is not None:
+        shock.pending_s0 = pancake_s0(*attack.pancake)
+        shock.pending_v0 = (0.0, 0.0, 0.0)
+    else:
+        shock.pending_s0 = None
+        shock.pending_v0 = initial_velocity(
+            head_dir, attack.shock_strength, d_fighter.material.volume_keeping
+        )
+    shock.pending_cause = "blow"
+    p_att, p_def = _player(state, attacker), _player(state, defender)
+    events.append(
+        Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, attack.damage, knockdown)
+    )
+    if health.hp <= 0:
+        events.append(KO(state.tick, p_def))
+
+
+def _player(state: GameState, entity: int) -> int:
+    return state.world.component(entity, Fighter).player
+
+
+def _freeze(state: GameState, attacker: int, defender: int, frames: int) -> None:
+    """Hitstop: both fighters hold still for the next `frames` ticks."""
+    until = state.tick + frames
+    state.world.component(attacker, Freeze).hitstop_until = until
+    state.world.component(defender, Freeze).hitstop_until = until
+
+
+def _apply_block(
+    state: GameState,
+    attacker: int,
+    defender: int,
+    move: Move,
+    point: tuple[float, float, float],
+    events: list[Event],
+) -> None:
+    world = state.world
+    attack = move.attack
+    world.component(attacker, Action).connected = True
+    _freeze(state, attacker, defender, attack.block_hitstop_frames)
+    ta = world.component(attacker, Transform)
+    m = world.component(defender, Motion)
+    action = world.component(defender, Action)
+    actions.enter(action, BLOCKSTUN, attack.blockstun_frames, move.name)
+    m.vx = ta.facing_x * attack.pushback_per_tick
+    m.vz = ta.facing_z * attack.pushback_per_tick
+    # Step 227: the blow only shakes the head, a set number of times. No shock.
+    d_fighter = state.fighter_def(defender)
+    world.component(defender, Shield).shake_ticks = (
+        d_fighter.head_shake_swings * d_fighter.head_shake_swing_frames
+    )
+    events.append(
+        Block(state.tick, _player(state, attacker), _player(state, defender), move.name, point)
+    )

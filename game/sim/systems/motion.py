@@ -1,0 +1,171 @@
+"""Movement: walking, jumping, lunges, gravity and landing, the ring's edge, fighters
+pushing each other apart, and turning to face each other.
+"""
+
+from __future__ import annotations
+
+from game.sim import actions, geometry, inputs
+from game.sim.components import Action, Controls, Fighter, Freeze, Motion, Shock, Transform, Vec3
+from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, OUTSIDE_FLOOR_M, TICK_HZ
+from game.sim.events import Event, Knockdown
+from game.sim.fighters import FighterDef, JumpData
+from game.sim.inputs import TickInput
+from game.sim.kinds import AIRBORNE, ATTACK, DOWN, JUMP, LAND, LAUNCHED, RULES, WALK
+from game.sim.shock import initial_velocity, pancake_s0
+from game.sim.state import GameState
+
+GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
+# World up: the direction the floor strikes a falling fighter in (a ground contact).
+UP: Vec3 = (0.0, 1.0, 0.0)
+
+
+def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
+    world = state.world
+    half = state.config.ring_half_size_m
+    rows = world.query(Fighter, Freeze, Transform, Motion, Action)
+    for entity, who, freeze, t, m, action in rows:
+        if freeze.in_hitstop(state.tick):
+            continue
+        fighter = state.roster[who.fighter_id]
+        kind = action.kind
+
+        if kind is WALK:
+            speed = fighter.moves[action.name].walk.speed_per_tick
+            m.vx, m.vz = t.facing_x * speed, t.facing_z * speed
+        elif m.grounded:
+            m.vx *= GROUND_FRICTION_PER_TICK
+            m.vz *= GROUND_FRICTION_PER_TICK
+            if kind is JUMP:
+                jump = fighter.moves[action.name].jump
+                if action.frame > jump.startup_frames:
+                    _take_off(world.component(entity, Controls).held, t, m, jump)
+            elif kind is ATTACK:
+                attack = fighter.moves[action.name].attack
+                if action.frame <= attack.last_active:
+                    t.x += t.facing_x * attack.lunge_per_tick
+                    t.z += t.facing_z * attack.lunge_per_tick
+        if not m.grounded:
+            m.vy -= GRAVITY_PER_TICK2
+        t.x += m.vx
+        t.y += m.vy
+        t.z += m.vz
+
+        floor = 0.0 if -half <= t.x <= half and -half <= t.z <= half else OUTSIDE_FLOOR_M
+        if not m.grounded and t.y <= floor:
+            t.y = floor
+            m.vy = 0.0
+            m.grounded = True
+            _land(state, entity, who.player, action, fighter, t, events)
+        elif m.grounded and t.y > floor:
+            m.grounded = False  # slid over the ring's edge: falls
+        if RULES[kind].kept_in_ring:
+            _clamp_to_ring(t, half)
+
+    _push_apart(state)
+    _face_each_other(state)
+
+
+def _take_off(held: int, t: Transform, m: Motion, jump: JumpData) -> None:
+    travel = 0.0
+    if held & inputs.FORWARD:
+        travel = jump.travel_per_tick
+    elif held & inputs.BACK:
+        travel = -jump.travel_per_tick
+    m.vx, m.vz = t.facing_x * travel, t.facing_z * travel
+    m.vy = jump.rise_per_tick
+    m.grounded = False
+
+
+def _land(
+    state: GameState,
+    entity: int,
+    player: int,
+    action: Action,
+    fighter: FighterDef,
+    t: Transform,
+    events: list[Event],
+) -> None:
+    shock = state.world.component(entity, Shock)
+    if action.kind is LAUNCHED:
+        # The floor strikes the back of the head: a ground-contact shock (step 211).
+        actions.enter(action, DOWN, fighter.down_frames, action.cause)
+        axes = geometry.head_axes(t, lying=True)
+        direction = geometry.in_axes(axes, UP)
+        shock.pending_v0 = initial_velocity(
+            direction, fighter.fall_shock_strength, fighter.material.volume_keeping
+        )
+        shock.pending_cause = "ground"
+        events.append(Knockdown(state.tick, player, (t.x, t.y, t.z)))
+    elif action.kind in _LANDS_ON_FEET:
+        jump = fighter.moves["jump"].jump
+        actions.enter(action, LAND, max(1, jump.landing_frames))
+        if fighter.landing_pancake_c > 0.0:
+            # [0044]'s pancake, flattened along Y: the head lands and squashes.
+            shock.pending_s0 = pancake_s0(1, fighter.landing_pancake_c)
+            shock.pending_v0 = (0.0, 0.0, 0.0)
+            shock.pending_cause = "landing"
+
+
+# The kinds that come down from a jump on their feet (a launched fighter lands lying).
+_LANDS_ON_FEET = (JUMP, AIRBORNE, ATTACK)
+
+
+def _clamp_to_ring(t: Transform, half: float) -> None:
+    if t.x > half:
+        t.x = half
+    elif t.x < -half:
+        t.x = -half
+    if t.z > half:
+        t.z = half
+    elif t.z < -half:
+        t.z = -half
+
+
+def _push_apart(state: GameState) -> None:
+    """Fighters never overlap: split the overlap, or give it all to one held by the edge."""
+    world = state.world
+    a, b = state.fighters
+    ta, tb = world.component(a, Transform), world.component(b, Transform)
+    ka, kb = world.component(a, Action).kind, world.component(b, Action).kind
+    if RULES[ka].pass_through or RULES[kb].pass_through:
+        return
+    reach = state.fighter_def(a).push_radius_m + state.fighter_def(b).push_radius_m
+    d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
+    if d >= reach or abs(ta.y - tb.y) >= reach * 2.0:
+        return
+    if d > 1e-9:
+        nx, nz = (tb.x - ta.x) / d, (tb.z - ta.z) / d
+    else:
+        nx, nz = ta.facing_x, ta.facing_z
+    half_size = state.config.ring_half_size_m
+    push = (reach - d) * 0.5
+    ta.x -= nx * push
+    ta.z -= nz * push
+    tb.x += nx * push
+    tb.z += nz * push
+    for t, kind in ((ta, ka), (tb, kb)):
+        if RULES[kind].kept_in_ring:
+            _clamp_to_ring(t, half_size)
+    # One of them against the rope: the other takes what is left.
+    d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
+    if d < reach:
+        rest = reach - d
+        at_edge_a = max(abs(ta.x), abs(ta.z)) >= half_size
+        t, sign = (tb, 1.0) if at_edge_a else (ta, -1.0)
+        t.x += nx * rest * sign
+        t.z += nz * rest * sign
+
+
+def _face_each_other(state: GameState) -> None:
+    world = state.world
+    a, b = state.fighters
+    ta, tb = world.component(a, Transform), world.component(b, Transform)
+    dx, dz = tb.x - ta.x, tb.z - ta.z
+    d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
+    if d < 1e-6:
+        return
+    fx, fz = dx / d, dz / d
+    if RULES[world.component(a, Action).kind].tracks_opponent:
+        ta.facing_x, ta.facing_z = fx, fz
+    if RULES[world.component(b, Action).kind].tracks_opponent:
+        tb.facing_x, tb.facing_z = -fx, -fz

@@ -1,0 +1,134 @@
+"""202: decide each fighter's motion: a move from its command, or walking, crouching,
+guarding, jumping or standing from the held stick and guard; and actions that run out.
+"""
+
+from __future__ import annotations
+
+from game.sim import actions, inputs
+from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
+from game.sim.events import Event
+from game.sim.fighters import FighterDef
+from game.sim.inputs import TickInput
+from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES
+from game.sim.state import GameState
+
+
+def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
+    fighting = state.match.phase == "fight"
+    rows = state.world.query(Fighter, Freeze, Action, Controls, Motion)
+    for entity, who, freeze, action, controls, motion in rows:
+        if freeze.in_hitstop(state.tick):
+            continue
+        fighter = state.roster[who.fighter_id]
+        action.frame += 1
+        if action.duration and action.frame > action.duration:
+            _end_action(state, entity, action, freeze, motion, fighter)
+        if fighting:
+            _choose(controls, action, motion, fighter)
+        elif RULES[action.kind].can_act and action.kind is not IDLE:
+            actions.enter(action, IDLE)
+
+
+def _end_action(
+    state: GameState,
+    entity: int,
+    action: Action,
+    freeze: Freeze,
+    motion: Motion,
+    fighter: FighterDef,
+) -> None:
+    kind = action.kind
+    if kind is DOWN:
+        if state.world.component(entity, Health).hp <= 0:
+            action.duration = 0  # a KO'd fighter stays down
+            return
+        actions.start_move(action, fighter, "getup")
+        getup = fighter.moves["getup"].getup
+        # Untouchable while getting up, then for invulnerable_frames ticks once standing.
+        freeze.invulnerable_until = state.tick + getup.frames + getup.invulnerable_frames - 1
+    elif kind is ATTACK and not motion.grounded:
+        actions.enter(action, AIRBORNE)
+    else:
+        actions.enter(action, IDLE)
+
+
+def _choose(controls: Controls, action: Action, motion: Motion, fighter: FighterDef) -> None:
+    held = controls.held
+    buffered = controls.buffered
+    kind = action.kind
+    commands = fighter.commands
+
+    if buffered and kind is JUMP and not motion.grounded:
+        name = _lookup(commands, True, "", buffered)
+        if name is not None:
+            actions.start_move(action, fighter, name)
+            controls.buffered = controls.buffer_ticks = 0
+        return
+    if buffered and kind is ATTACK and action.frame <= 2:
+        # P and K a tick apart still count as pressed together: the single-button move
+        # that came out first turns into the P+K move.
+        begun = fighter.moves[action.name].command
+        if begun is not None and not begun.air and begun.buttons | buffered == inputs.ATTACKS:
+            combo = _lookup(commands, False, _direction_key(held), inputs.ATTACKS, exact=True)
+            if combo is not None and combo != action.name:
+                actions.start_move(action, fighter, combo)
+                controls.buffered = controls.buffer_ticks = 0
+        return
+    if not RULES[kind].can_act:
+        return
+    if buffered:
+        name = _lookup(commands, False, _direction_key(held), buffered)
+        if name is not None:
+            actions.start_move(action, fighter, name)
+            controls.buffered = controls.buffer_ticks = 0
+            return
+    if held & inputs.GUARD:
+        name = "crouch_guard" if held & inputs.DOWN else "guard"
+    elif held & inputs.UP:
+        name = "jump"
+    elif held & inputs.DOWN:
+        name = "crouch"
+    elif held & inputs.FORWARD:
+        name = "walk_forward"
+    elif held & inputs.BACK:
+        name = "walk_back"
+    else:
+        if kind is not IDLE:
+            actions.enter(action, IDLE)  # nothing held: stand
+        return
+    if name != action.name:
+        actions.start_move(action, fighter, name)
+
+
+def _direction_key(held: int) -> str:
+    if held & inputs.DOWN:
+        return "D"
+    if held & inputs.FORWARD:
+        return "F"
+    if held & inputs.BACK:
+        return "B"
+    if held & inputs.UP:
+        return "U"
+    return ""
+
+
+def _lookup(
+    commands: dict[tuple[bool, str, int], str],
+    air: bool,
+    direction: str,
+    buttons: int,
+    *,
+    exact: bool = False,
+) -> str | None:
+    """The move for these buttons: with the held direction first, then without it."""
+    buttons &= inputs.ATTACKS
+    tries = [buttons] if exact or buttons != inputs.ATTACKS else [buttons, inputs.PUNCH]
+    if not exact and buttons == inputs.ATTACKS:
+        tries.append(inputs.KICK)
+    for b in tries:
+        name = commands.get((air, direction, b))
+        if name is None and direction:
+            name = commands.get((air, "", b))
+        if name is not None:
+            return name
+    return None
