@@ -70,7 +70,7 @@ class Action:
     """
 
     # The move's name or, for a built-in state, the state's (its kind's value).
-    name: str = "idle"
+    name: str = ActionKind.IDLE.value
     kind: ActionKind = ActionKind.IDLE
     frame: int = 1
     duration: int = 0
