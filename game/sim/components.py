@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from game.sim.kinds import ActionKind
+
 Vec3 = tuple[float, float, float]
 
 
@@ -67,9 +69,9 @@ class Action:
     move touches the opponent at most once.
     """
 
-    name: str = "idle"
-    # The move's kind (attack, walk, ...) or, for built-in states, the state's name.
-    kind: str = "idle"
+    # The move's name or, for a built-in state, the state's (its kind's value).
+    name: str = ActionKind.IDLE.value
+    kind: ActionKind = ActionKind.IDLE
     frame: int = 1
     duration: int = 0
     connected: bool = False
@@ -93,6 +95,10 @@ class Freeze:
 
     hitstop_until: int = -1
     invulnerable_until: int = -1
+
+    def in_hitstop(self, tick: int) -> bool:
+        """Whether the fighter is frozen on `tick` (the one test every system and view uses)."""
+        return self.hitstop_until >= tick
 
 
 @dataclass(slots=True)

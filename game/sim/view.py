@@ -30,6 +30,7 @@ from game.sim.components import (
 )
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_HZ
 from game.sim.fighters import FighterDef, ShieldShape
+from game.sim.kinds import ATTACK, HITSTUN, LAUNCHED, RULES
 from game.sim.state import DRAW, PLAYER_NAMES, GameState, RoundResult
 
 # The blocked-blow head shake (step 227): the largest turn of the head, in degrees.
@@ -147,12 +148,12 @@ def _fighter_view(state: GameState, entity: int) -> FighterView:
     health = world.component(entity, Health)
     shield = world.component(entity, Shield)
     grounded = world.component(entity, Motion).grounded
-    frozen = freeze.hitstop_until >= state.tick
+    frozen = freeze.in_hitstop(state.tick)
     raised = None
     if shield.up:
         total = fighter.head_shake_swings * fighter.head_shake_swing_frames
         raised = ShieldView(
-            fighter.shields["crouch" if shield.crouching else "stand"],
+            fighter.shield_shape(shield.crouching),
             shield.crouching,
             shield.shake_ticks / total if total else 0.0,
         )
@@ -171,7 +172,7 @@ def _fighter_view(state: GameState, entity: int) -> FighterView:
         head_shake_deg=_shake_angle(fighter, shield.shake_ticks),
         shield=raised,
         frozen=frozen,
-        flash=frozen and action.kind in (actions.HITSTUN, actions.LAUNCHED),
+        flash=frozen and action.kind in (HITSTUN, LAUNCHED),
         knocked_out=health.hp <= 0 and grounded,
         health=health.hp,
         max_health=health.max_hp,
@@ -193,7 +194,7 @@ def _shake_angle(fighter: FighterDef, ticks_left: int) -> float:
 def _hurt(
     fighter: FighterDef, t: Transform, action: Action, shield: Shield
 ) -> tuple[VolumeView, ...]:
-    if action.kind in actions.UNTOUCHABLE_KINDS:
+    if RULES[action.kind].untouchable:
         return ()
     stance = actions.stance(action, fighter, shield.crouching)
     return tuple(
@@ -204,12 +205,12 @@ def _hurt(
 
 def _hitboxes(fighter: FighterDef, t: Transform, action: Action) -> tuple[tuple[Vec3, float], ...]:
     move = fighter.moves.get(action.name)
-    if move is None or move.kind != "attack":
+    if move is None or move.kind is not ATTACK:
         return ()
     frame = action.frame
     return tuple(
         (geometry.to_world(t, box.centers[frame - box.first_frame]), box.radius)
-        for box in move.hitboxes
+        for box in move.attack.hitboxes
         if box.first_frame <= frame <= box.last_frame
     )
 
