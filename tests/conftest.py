@@ -14,6 +14,17 @@ def roster() -> dict[str, FighterDef]:
     return load_roster()
 
 
+DISPLAY_VARIABLES = ("DISPLAY", "WAYLAND_DISPLAY")
+
+
+@pytest.fixture
+def no_display(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The test runs as on a machine without a display, whatever this one has: glfw finds
+    neither an X server nor a Wayland compositor to open a window on."""
+    for name in DISPLAY_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+
+
 @pytest.fixture(scope="session")
 def gl_context() -> Any:
     """One offscreen EGL context for every GL test; skip them all where there is none."""

@@ -209,11 +209,17 @@ def test_demo_progress_reaches_100_percent(
     assert any("100% (60/60 ticks)" in r for r in reports), reports
 
 
-def test_demo_without_headless(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+def test_demo_without_headless_and_without_a_display(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, no_display: None
+) -> None:
+    """`demo` without --headless opens the window; with no display it says so in one line
+    and points to the headless demo (the same on a machine that has a display)."""
     out = tmp_path / "d.gif"
-    code, _, err = _run(capsys, ["demo", "--seconds", "1", "--out", str(out)])
+    code, stdout, err = _run(capsys, ["demo", "--seconds", "1", "--out", str(out)])
     assert code == 2
-    assert "--headless" in _one_error_line(err)
+    assert stdout == ""
+    line = _one_error_line(err)
+    assert "no display" in line and "demo --headless" in line, line
     assert not out.exists()
 
 

@@ -126,15 +126,17 @@ def test_replay_is_repeatable(recorded: Path, capsys: pytest.CaptureFixture[str]
     assert {k: a[k] for k in RESULT_KEYS} == {k: b[k] for k in RESULT_KEYS}
 
 
-def test_replay_without_headless_is_refused(
-    recorded: Path, capsys: pytest.CaptureFixture[str]
+def test_replay_in_the_window_without_a_display_is_refused(
+    recorded: Path, capsys: pytest.CaptureFixture[str], no_display: None
 ) -> None:
+    """`replay FILE` plays in the window; with no display (on any machine: the test removes
+    it) it says so in one line and exits 2."""
     code, out, err = _run(capsys, ["replay", str(recorded)])
     assert code == 2
     assert out == ""
     lines = err.strip().splitlines()
-    assert len(lines) == 1
-    assert lines[0].startswith("chibi-shock: error:")
+    assert len(lines) == 1, err
+    assert lines[0].startswith("chibi-shock: error: no display"), lines[0]
 
 
 # -- the file format -------------------------------------------------------------------------

@@ -60,7 +60,9 @@ def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
 def start_game(display: str, tmp_path: Path, quit_after: float) -> subprocess.Popen[str]:
     """The game at 640x360 on `display`, closing after `quit_after` s and saving its last
     frame as tmp_path/frame.png; returns once its window is up (focus under the pointer)."""
-    env = {**os.environ, "DISPLAY": display, "XDG_CONFIG_HOME": str(tmp_path / "config")}
+    # Without WAYLAND_DISPLAY, so that glfw opens the window on Xvfb on any machine.
+    env = {k: v for k, v in os.environ.items() if k != "WAYLAND_DISPLAY"}
+    env.update(DISPLAY=display, XDG_CONFIG_HOME=str(tmp_path / "config"))
     game = subprocess.Popen(
         [
             sys.executable,
