@@ -1,4 +1,5 @@
-"""Shared fixtures: the shipped roster, and one offscreen GL context for the GL tests."""
+"""Shared fixtures: the fixture roster for rules tests, the shipped roster for tests of the
+shipped game, a machine without a display, and one offscreen GL context for the GL tests."""
 
 from __future__ import annotations
 
@@ -7,10 +8,19 @@ from typing import Any
 import pytest
 
 from game.sim.fighters import FighterDef, load_roster
+from tests.fixtures import load_fixture_roster
 
 
 @pytest.fixture(scope="session")
 def roster() -> dict[str, FighterDef]:
+    """The fixture roster (tests/fixtures/): the rules tests' fighters, which tuning the
+    shipped ones does not change."""
+    return load_fixture_roster()
+
+
+@pytest.fixture(scope="session")
+def shipped_roster() -> dict[str, FighterDef]:
+    """The fighters in assets/, models included: for tests about the shipped game."""
     return load_roster()
 
 
@@ -39,12 +49,13 @@ def gl_context() -> Any:
 
 
 @pytest.fixture(scope="session")
-def target(gl_context: Any, roster: dict[str, FighterDef]) -> Any:
-    """A 640x360 offscreen renderer (the goldens' size) on the shared context."""
+def target(gl_context: Any, shipped_roster: dict[str, FighterDef]) -> Any:
+    """A 640x360 offscreen renderer (the goldens' size) of the shipped fighters (their
+    models) on the shared context."""
     from game.render.offscreen import OffscreenTarget
     from tests.images import GOLDEN_SIZE
 
-    target = OffscreenTarget(roster, GOLDEN_SIZE, ctx=gl_context)
+    target = OffscreenTarget(shipped_roster, GOLDEN_SIZE, ctx=gl_context)
     yield target
     target.release()
 

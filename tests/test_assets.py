@@ -2,25 +2,30 @@
 
 Every bad file must raise exactly one `AssetError` whose message is a single line naming
 the file at fault and the field (`assets/fighters/kiko.toml: body.health: ...`), never a
-traceback from deep inside the loader.
+traceback from deep inside the loader. The files a test corrupts are copies of the fixture
+roster's (tests/fixtures/), so that the text they edit stays put when the shipped fighters
+are tuned; the tests at the end check the shipped files themselves (`shipped_roster`).
 """
 
 from __future__ import annotations
 
+import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
-from game.paths import FIGHTERS_DIR, MOVESETS_DIR
+from game.paths import FIGHTERS_DIR
 from game.sim.fighters import REQUIRED_MOVES, FighterDef, load_fighter, load_roster
 from game.sim.tables import AssetError
+from tests import fixtures
 
 
 @dataclass
 class Assets:
-    """A private copy of kiko.toml and standard.toml that a test may corrupt."""
+    """A private copy of the fixture kiko.toml and standard.toml that a test may corrupt
+    (the poses come from the fixture roster, untouched)."""
 
     fighter: Path
     moveset_dir: Path
@@ -33,7 +38,9 @@ class Assets:
         _replace_once(self.moveset, old, new)
 
     def load(self) -> FighterDef:
-        return load_fighter(self.fighter, moveset_dir=self.moveset_dir)
+        return load_fighter(
+            self.fighter, moveset_dir=self.moveset_dir, poses_dir=fixtures.POSES_DIR
+        )
 
     def error(self) -> str:
         """Load, expecting one AssetError; return its message (checked to be one line)."""
@@ -73,8 +80,8 @@ def assets(tmp_path: Path) -> Assets:
     movesets.mkdir()
     fighter = fighters / "kiko.toml"
     moveset = movesets / "standard.toml"
-    shutil.copyfile(FIGHTERS_DIR / "kiko.toml", fighter)
-    shutil.copyfile(MOVESETS_DIR / "standard.toml", moveset)
+    shutil.copyfile(fixtures.FIGHTERS_DIR / "kiko.toml", fighter)
+    shutil.copyfile(fixtures.MOVESETS_DIR / "standard.toml", moveset)
     return Assets(fighter=fighter, moveset_dir=movesets, moveset=moveset)
 
 
@@ -396,6 +403,32 @@ def test_good_override_applies(assets: Assets) -> None:
     assert fighter.moves["jab_punch"].damage == 5
 
 
+def test_roster_reads_its_move_sets_and_poses_from_the_folders_given(tmp_path: Path) -> None:
+    """`load_roster(dir, moveset_dir=..., poses_dir=...)` reads every file from the folders
+    given (the fixture roster depends on it): a changed idle pose in the copy shows."""
+    for folder in ("fighters", "movesets", "poses"):
+        shutil.copytree(fixtures.FIXTURES_DIR / folder, tmp_path / folder)
+    _replace_once(
+        tmp_path / "poses" / "standard.toml",
+        "[[idle.keys]]\nat = 0\nhips = [0.0, -0.02, 0.0]",
+        "[[idle.keys]]\nat = 0\nhips = [0.0, -0.12, 0.0]",
+    )
+    dirs = {"moveset_dir": tmp_path / "movesets", "poses_dir": tmp_path / "poses"}
+    copy = load_roster(tmp_path / "fighters", **dirs)
+    original = fixtures.load_fixture_roster()
+    assert list(copy) == list(original)
+    for fid in original:
+        assert copy[fid].source == tmp_path / "fighters" / f"{fid}.toml"
+        assert copy[fid].digest != original[fid].digest
+        lowered = copy[fid].joints("idle", 0)["hips"].translation[1]
+        assert lowered == pytest.approx(
+            original[fid].joints("idle", 0)["hips"].translation[1] - 0.1
+        )
+    # Without the poses folder, the move set's poses are looked for there, and missed.
+    with pytest.raises(AssetError, match=re.escape(str(tmp_path / "standard.toml"))):
+        load_roster(tmp_path / "fighters", moveset_dir=tmp_path / "movesets", poses_dir=tmp_path)
+
+
 # -- the shipped fighters --------------------------------------------------------------------
 
 
@@ -409,14 +442,25 @@ def test_shipped_roster_loads() -> None:
         assert fighter.source == FIGHTERS_DIR / f"{fid}.toml"
 
 
-def test_roster_fixture_matches_load_roster(roster: dict[str, FighterDef]) -> None:
+def test_shipped_roster_fixture_matches_load_roster(
+    shipped_roster: dict[str, FighterDef],
+) -> None:
     fresh = load_roster()
-    assert list(roster) == list(fresh)
-    assert [f.digest for f in roster.values()] == [f.digest for f in fresh.values()]
+    assert list(shipped_roster) == list(fresh)
+    assert [f.digest for f in shipped_roster.values()] == [f.digest for f in fresh.values()]
+    assert all(f.source.parent == FIGHTERS_DIR for f in shipped_roster.values())
 
 
-def test_shipped_fighters_have_the_required_moves(roster: dict[str, FighterDef]) -> None:
+def test_roster_fixture_is_the_fixture_roster(roster: dict[str, FighterDef]) -> None:
+    """Rules tests play the frozen copies in tests/fixtures/, with the shipped ids."""
+    assert list(roster) == ["bonbon", "kiko", "tetsu"]
     for fid, fighter in roster.items():
+        assert fighter.id == fid
+        assert fighter.source == fixtures.FIGHTERS_DIR / f"{fid}.toml"
+
+
+def test_shipped_fighters_have_the_required_moves(shipped_roster: dict[str, FighterDef]) -> None:
+    for fid, fighter in shipped_roster.items():
         for name, kind in REQUIRED_MOVES.items():
             assert name in fighter.moves, f"{fid} lacks {name}"
             assert fighter.moves[name].kind == kind, f"{fid}: {name} is not a {kind}"
@@ -429,8 +473,8 @@ def test_shipped_fighters_have_the_required_moves(roster: dict[str, FighterDef])
         assert fighter.moves["jump"].rise_per_tick > 0
 
 
-def test_shipped_fighters_have_every_kind_of_attack(roster: dict[str, FighterDef]) -> None:
-    for fid, fighter in roster.items():
+def test_shipped_fighters_have_every_kind_of_attack(shipped_roster: dict[str, FighterDef]) -> None:
+    for fid, fighter in shipped_roster.items():
         attacks = fighter.attacks
         assert any(m.is_punch for m in attacks), f"{fid} has no punch"
         assert any(m.is_kick for m in attacks), f"{fid} has no kick"
@@ -454,27 +498,27 @@ def test_shipped_fighters_have_every_kind_of_attack(roster: dict[str, FighterDef
                 assert m.first_active <= box.first_frame <= box.last_frame <= m.last_active
 
 
-def test_shipped_commands_are_unique(roster: dict[str, FighterDef]) -> None:
-    for fid, fighter in roster.items():
+def test_shipped_commands_are_unique(shipped_roster: dict[str, FighterDef]) -> None:
+    for fid, fighter in shipped_roster.items():
         with_command = [m for m in fighter.moves.values() if m.command is not None]
         keys = {(m.command.air, m.command.direction, m.command.buttons) for m in with_command}
         assert len(keys) == len(with_command), f"{fid} has two moves on one command"
         assert len(fighter.commands) == len(with_command)
 
 
-def test_shipped_materials_differ(roster: dict[str, FighterDef]) -> None:
-    materials = [f.material for f in roster.values()]
+def test_shipped_materials_differ(shipped_roster: dict[str, FighterDef]) -> None:
+    materials = [f.material for f in shipped_roster.values()]
     hardness = [m.hardness_hz for m in materials]
     assert len(set(hardness)) == len(hardness), f"two fighters share a hardness: {hardness}"
     assert len({m.name for m in materials}) == len(materials)
     # The shock law follows the material: harder heads ring faster.
-    by_hardness = sorted(roster.values(), key=lambda f: f.material.hardness_hz)
+    by_hardness = sorted(shipped_roster.values(), key=lambda f: f.material.hardness_hz)
     omegas = [f.law.omega for f in by_hardness]
     assert omegas == sorted(omegas)
     assert len(set(omegas)) == len(omegas)
 
 
-def test_shipped_digests_differ(roster: dict[str, FighterDef]) -> None:
-    digests = [f.digest for f in roster.values()]
+def test_shipped_digests_differ(shipped_roster: dict[str, FighterDef]) -> None:
+    digests = [f.digest for f in shipped_roster.values()]
     assert len(set(digests)) == len(digests)
     assert all(len(d) == 16 for d in digests)

@@ -189,18 +189,19 @@ def test_sim_fighters_choice_matters(capsys: pytest.CaptureFixture[str]) -> None
 
 
 def test_shock_trace_list(
-    capsys: pytest.CaptureFixture[str], roster: dict[str, FighterDef]
+    capsys: pytest.CaptureFixture[str], shipped_roster: dict[str, FighterDef]
 ) -> None:
+    """The command loads the shipped fighters itself: it lists every one of them."""
     result = _json(capsys, ["shock-trace", "--list", "--json"])
     assert set(result) == {"fighters"}
     fighters = result["fighters"]
-    assert set(fighters) == set(roster)
+    assert set(fighters) == set(shipped_roster)
     for fid, moves in fighters.items():
         assert isinstance(moves, list)
         assert all(isinstance(m, str) for m in moves)
         assert any("punch" in m for m in moves), fid
         assert any("kick" in m for m in moves), fid
-        assert moves == [m.name for m in roster[fid].attacks]
+        assert moves == [m.name for m in shipped_roster[fid].attacks]
 
 
 def test_shock_trace_one_blow(capsys: pytest.CaptureFixture[str]) -> None:

@@ -19,9 +19,12 @@ from tests.images import GOLDEN_DIR, SHARE_TOLERANCE, differing_share, matches, 
 
 
 def render(
-    target: Any, roster: dict[str, FighterDef], scene: str, options: DrawOptions | None = None
+    target: Any,
+    shipped_roster: dict[str, FighterDef],
+    scene: str,
+    options: DrawOptions | None = None,
 ) -> Image.Image:
-    director = SCENES[scene](roster)
+    director = SCENES[scene](shipped_roster)
     image: Image.Image = target.frame(
         director.state, director.presentation, options or DrawOptions()
     )
@@ -29,9 +32,11 @@ def render(
 
 
 @pytest.mark.parametrize("scene", list(SCENES))
-def test_scene_matches_its_golden(target: Any, roster: dict[str, FighterDef], scene: str) -> None:
+def test_scene_matches_its_golden(
+    target: Any, shipped_roster: dict[str, FighterDef], scene: str
+) -> None:
     golden = Image.open(GOLDEN_DIR / f"{scene}.png")
-    actual = render(target, roster, scene)
+    actual = render(target, shipped_roster, scene)
     if not matches(actual, golden):
         diff = write_failure(scene, actual, golden)
         share, _ = differing_share(actual, golden)
@@ -40,37 +45,39 @@ def test_scene_matches_its_golden(target: Any, roster: dict[str, FighterDef], sc
         )
 
 
-def test_rendering_is_deterministic(target: Any, roster: dict[str, FighterDef]) -> None:
-    a = render(target, roster, "shock-front")
-    b = render(target, roster, "shock-front")
+def test_rendering_is_deterministic(target: Any, shipped_roster: dict[str, FighterDef]) -> None:
+    a = render(target, shipped_roster, "shock-front")
+    b = render(target, shipped_roster, "shock-front")
     assert a.tobytes() == b.tobytes()
 
 
 def test_tolerance_catches_a_head_that_does_not_squash(
-    target: Any, roster: dict[str, FighterDef]
+    target: Any, shipped_roster: dict[str, FighterDef]
 ) -> None:
     golden = Image.open(GOLDEN_DIR / "shock-top.png")
-    flat = render(target, roster, "shock-top", DrawOptions(shock_scale=False))
+    flat = render(target, shipped_roster, "shock-top", DrawOptions(shock_scale=False))
     share, _ = differing_share(flat, golden)
     assert share > SHARE_TOLERANCE * 5, share
 
 
-def test_tolerance_catches_a_missing_shield(target: Any, roster: dict[str, FighterDef]) -> None:
+def test_tolerance_catches_a_missing_shield(
+    target: Any, shipped_roster: dict[str, FighterDef]
+) -> None:
     golden = Image.open(GOLDEN_DIR / "shield.png")
-    bare = render(target, roster, "shield", DrawOptions(shields=False))
+    bare = render(target, shipped_roster, "shield", DrawOptions(shields=False))
     share, _ = differing_share(bare, golden)
     assert share > SHARE_TOLERANCE * 5, share
 
 
 def test_shield_is_screen_door_dithered_not_blended(
-    target: Any, roster: dict[str, FighterDef]
+    target: Any, shipped_roster: dict[str, FighterDef]
 ) -> None:
     """Where the shield covers the defender, about half the pixels are the defender's own."""
     import numpy as np
 
-    with_shield = np.asarray(render(target, roster, "shield"), dtype=np.int16)
+    with_shield = np.asarray(render(target, shipped_roster, "shield"), dtype=np.int16)
     without = np.asarray(
-        render(target, roster, "shield", DrawOptions(shields=False)), dtype=np.int16
+        render(target, shipped_roster, "shield", DrawOptions(shields=False)), dtype=np.int16
     )
     changed = np.abs(with_shield - without).max(axis=2) > 0
     ys, xs = np.nonzero(changed)

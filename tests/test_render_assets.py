@@ -60,8 +60,8 @@ def _quiet_trimesh(caplog: pytest.LogCaptureFixture) -> Iterator[None]:
 
 
 @pytest.fixture(scope="module")
-def models(roster: dict[str, FighterDef]) -> dict[str, FighterModel]:
-    return {name: load_model(fighter) for name, fighter in roster.items()}
+def models(shipped_roster: dict[str, FighterDef]) -> dict[str, FighterModel]:
+    return {name: load_model(fighter) for name, fighter in shipped_roster.items()}
 
 
 def build_glb(
@@ -114,9 +114,9 @@ def _error_of(fighter: FighterDef, path: Path) -> str:
 # -- the shipped models ----------------------------------------------------------------
 
 
-def test_every_shipped_fighter_has_a_model(roster: dict[str, FighterDef]) -> None:
-    assert sorted(roster) == SHIPPED
-    for fighter in roster.values():
+def test_every_shipped_fighter_has_a_model(shipped_roster: dict[str, FighterDef]) -> None:
+    assert sorted(shipped_roster) == SHIPPED
+    for fighter in shipped_roster.values():
         assert fighter.model_file.is_file(), fighter.model_file
 
 
@@ -145,12 +145,15 @@ def test_shipped_model_loads(models: dict[str, FighterModel], name: str) -> None
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_shipped_model_is_built_from_the_current_skeleton(
-    roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str, tmp_path: Path
+    shipped_roster: dict[str, FighterDef],
+    models: dict[str, FighterModel],
+    name: str,
+    tmp_path: Path,
 ) -> None:
     """Rebuilt from today's [skeleton], the model loads to the same vertices as shipped."""
     path = tmp_path / f"{name}.glb"
-    path.write_bytes(build_glb(roster[name]))
-    rebuilt = load_model(_with_model(roster[name], path))
+    path.write_bytes(build_glb(shipped_roster[name]))
+    rebuilt = load_model(_with_model(shipped_roster[name], path))
     assert rebuilt.triangle_count == models[name].triangle_count
     assert np.allclose(rebuilt.vertices, models[name].vertices, atol=1e-5), (
         f"{name}.glb is stale: run scripts/build_fighters.py"
@@ -171,9 +174,9 @@ def _centroid(model: FighterModel, joint: str) -> npt.NDArray[Any]:
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_head_is_drawn_where_the_head_hurt_sphere_is(
-    roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str
+    shipped_roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str
 ) -> None:
-    fighter = roster[name]
+    fighter = shipped_roster[name]
     head_sphere = next(v for v in fighter.hurt["stand"] if v.part == "head")
     assert head_sphere.a == head_sphere.b, "the head hurt volume is a sphere"
     assert head_sphere.radius == pytest.approx(fighter.skeleton.head_radius_m)
@@ -188,9 +191,9 @@ def test_head_is_drawn_where_the_head_hurt_sphere_is(
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_fist_is_drawn_where_the_punch_hitboxes_are(
-    roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str
+    shipped_roster: dict[str, FighterDef], models: dict[str, FighterModel], name: str
 ) -> None:
-    fighter = roster[name]
+    fighter = shipped_roster[name]
     boxes = [b for m in fighter.attacks if m.is_punch for b in m.hitboxes if b.joint == "fist_r"]
     assert boxes, f"{name}: no punch hitbox on fist_r"
     centroid = _centroid(models[name], "fist_r")
@@ -202,8 +205,8 @@ def test_fist_is_drawn_where_the_punch_hitboxes_are(
 # -- broken model files ------------------------------------------------------------------
 
 
-def test_missing_model_file(roster: dict[str, FighterDef], tmp_path: Path) -> None:
-    message = _error_of(roster["kiko"], tmp_path / "x.glb")
+def test_missing_model_file(shipped_roster: dict[str, FighterDef], tmp_path: Path) -> None:
+    message = _error_of(shipped_roster["kiko"], tmp_path / "x.glb")
     assert "not found" in message
 
 
@@ -216,43 +219,45 @@ def test_missing_model_file(roster: dict[str, FighterDef], tmp_path: Path) -> No
     ],
 )
 def test_file_that_is_not_gltf(
-    roster: dict[str, FighterDef], tmp_path: Path, content: bytes
+    shipped_roster: dict[str, FighterDef], tmp_path: Path, content: bytes
 ) -> None:
     path = tmp_path / "x.glb"
     path.write_bytes(content)
-    message = _error_of(roster["kiko"], path)
+    message = _error_of(shipped_roster["kiko"], path)
     assert "glTF" in message
 
 
-def test_truncated_glb(roster: dict[str, FighterDef], tmp_path: Path) -> None:
+def test_truncated_glb(shipped_roster: dict[str, FighterDef], tmp_path: Path) -> None:
     data = (FIGHTERS_DIR / "kiko.glb").read_bytes()
     path = tmp_path / "x.glb"
     path.write_bytes(data[: len(data) // 2])
-    message = _error_of(roster["kiko"], path)
+    message = _error_of(shipped_roster["kiko"], path)
     assert "glTF" in message
 
 
-def test_rebuilt_model_loads(roster: dict[str, FighterDef], tmp_path: Path) -> None:
+def test_rebuilt_model_loads(shipped_roster: dict[str, FighterDef], tmp_path: Path) -> None:
     """The control for the broken models below: unchanged, the rebuild loads."""
     path = tmp_path / "x.glb"
-    path.write_bytes(build_glb(roster["kiko"]))
-    assert load_model(_with_model(roster["kiko"], path)).triangle_count > 0
+    path.write_bytes(build_glb(shipped_roster["kiko"]))
+    assert load_model(_with_model(shipped_roster["kiko"], path)).triangle_count > 0
 
 
 @pytest.mark.parametrize("joint", ["fist_l", "head", "foot_r"])
 def test_model_missing_a_joint_node(
-    roster: dict[str, FighterDef], tmp_path: Path, joint: str
+    shipped_roster: dict[str, FighterDef], tmp_path: Path, joint: str
 ) -> None:
     path = tmp_path / "x.glb"
-    path.write_bytes(build_glb(roster["kiko"], drop=joint))
-    message = _error_of(roster["kiko"], path)
+    path.write_bytes(build_glb(shipped_roster["kiko"], drop=joint))
+    message = _error_of(shipped_roster["kiko"], path)
     assert f"'{joint}'" in message and "missing" in message
 
 
-def test_joint_under_the_wrong_parent(roster: dict[str, FighterDef], tmp_path: Path) -> None:
+def test_joint_under_the_wrong_parent(
+    shipped_roster: dict[str, FighterDef], tmp_path: Path
+) -> None:
     path = tmp_path / "x.glb"
-    path.write_bytes(build_glb(roster["kiko"], reparent=("head", "hips")))
-    message = _error_of(roster["kiko"], path)
+    path.write_bytes(build_glb(shipped_roster["kiko"], reparent=("head", "hips")))
+    message = _error_of(shipped_roster["kiko"], path)
     assert "'head'" in message and "'torso'" in message and "'hips'" in message
 
 
@@ -262,9 +267,11 @@ def test_joint_under_the_wrong_parent(roster: dict[str, FighterDef], tmp_path: P
     ids=["lower_arm_r-x", "head-y"],
 )
 def test_rest_offset_disagrees_with_the_skeleton(
-    roster: dict[str, FighterDef], tmp_path: Path, nudge: tuple[str, tuple[float, float, float]]
+    shipped_roster: dict[str, FighterDef],
+    tmp_path: Path,
+    nudge: tuple[str, tuple[float, float, float]],
 ) -> None:
-    fighter = roster["kiko"]
+    fighter = shipped_roster["kiko"]
     path = tmp_path / "x.glb"
     path.write_bytes(build_glb(fighter, nudge=nudge))
     message = _error_of(fighter, path)
@@ -272,10 +279,10 @@ def test_rest_offset_disagrees_with_the_skeleton(
     assert fighter.source.name in message and "[skeleton]" in message
 
 
-def test_mesh_under_no_joint(roster: dict[str, FighterDef], tmp_path: Path) -> None:
+def test_mesh_under_no_joint(shipped_roster: dict[str, FighterDef], tmp_path: Path) -> None:
     path = tmp_path / "x.glb"
-    path.write_bytes(build_glb(roster["kiko"], stray_mesh=True))
-    message = _error_of(roster["kiko"], path)
+    path.write_bytes(build_glb(shipped_roster["kiko"], stray_mesh=True))
+    message = _error_of(shipped_roster["kiko"], path)
     assert "'stray_ball'" in message
 
 

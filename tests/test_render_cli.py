@@ -102,13 +102,13 @@ def test_render_matches_the_test_path(
     tmp_path: Path,
     gl_context: Any,
     target: Any,
-    roster: dict[str, FighterDef],
+    shipped_roster: dict[str, FighterDef],
 ) -> None:
     """The CLI and the golden tests' `target` draw the very same picture."""
     width, height = GOLDEN_SIZE
     assert (width, height) == (640, 360)
     image = _render(capsys, tmp_path / "sf.png", "shock-front", f"{width}x{height}")
-    director = SCENES["shock-front"](roster)
+    director = SCENES["shock-front"](shipped_roster)
     with gl_context:  # the command left its own context current
         expected = target.frame(director.state, director.presentation, DrawOptions())
     assert image.size == expected.size
@@ -120,11 +120,11 @@ def test_render_leaves_the_callers_context_current(
     tmp_path: Path,
     gl_context: Any,
     target: Any,
-    roster: dict[str, FighterDef],
+    shipped_roster: dict[str, FighterDef],
 ) -> None:
     """An in-process `render` must not leave its own context current behind it: a caller's
     renderer would then draw into the command's context, not its own."""
-    director = SCENES["idle"](roster)
+    director = SCENES["idle"](shipped_roster)
     with gl_context:
         before = target.frame(director.state, director.presentation).tobytes()
     _render(capsys, tmp_path / "other.png", "shield", "64x36")

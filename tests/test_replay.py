@@ -166,17 +166,19 @@ def test_replay_file_is_documented_json(recorded: Path) -> None:
     assert set(data["config"]) <= documented
 
 
-def test_replay_digests_match_the_roster(recorded: Path, roster: dict[str, FighterDef]) -> None:
+def test_replay_digests_match_the_roster(
+    recorded: Path, shipped_roster: dict[str, FighterDef]
+) -> None:
     data = json.loads(recorded.read_text(encoding="utf-8"))
-    assert data["fighter_digests"] == [roster[f].digest for f in data["fighters"]]
+    assert data["fighter_digests"] == [shipped_roster[f].digest for f in data["fighters"]]
 
 
-def _sample_replay(roster: dict[str, FighterDef], ticks: int = 10) -> Replay:
+def _sample_replay(shipped_roster: dict[str, FighterDef], ticks: int = 10) -> Replay:
     inputs = tuple((i % 256, (i * 7) % 256) for i in range(ticks))
     return Replay(
         seed=5,
         fighters=("kiko", "tetsu"),
-        fighter_digests=(roster["kiko"].digest, roster["tetsu"].digest),
+        fighter_digests=(shipped_roster["kiko"].digest, shipped_roster["tetsu"].digest),
         config=MatchConfig(round_seconds=20, rounds_to_win=3),
         players=("human", "cpu:easy"),
         inputs=inputs,
@@ -185,29 +187,33 @@ def _sample_replay(roster: dict[str, FighterDef], ticks: int = 10) -> Replay:
 
 
 def test_save_then_load_gives_the_same_replay(
-    tmp_path: Path, roster: dict[str, FighterDef]
+    tmp_path: Path, shipped_roster: dict[str, FighterDef]
 ) -> None:
-    replay = _sample_replay(roster, ticks=300)
+    replay = _sample_replay(shipped_roster, ticks=300)
     path = tmp_path / "sample.json"
     save_replay(path, replay)
     assert load_replay(path) == replay
 
 
-def test_save_leaves_no_temporary_file(tmp_path: Path, roster: dict[str, FighterDef]) -> None:
+def test_save_leaves_no_temporary_file(
+    tmp_path: Path, shipped_roster: dict[str, FighterDef]
+) -> None:
     path = tmp_path / "sample.json"
-    save_replay(path, _sample_replay(roster))
+    save_replay(path, _sample_replay(shipped_roster))
     assert os.listdir(tmp_path) == ["sample.json"]
     # Overwriting replaces the file whole, again without leftovers.
-    longer = _sample_replay(roster, ticks=50)
+    longer = _sample_replay(shipped_roster, ticks=50)
     save_replay(path, longer)
     assert os.listdir(tmp_path) == ["sample.json"]
     assert load_replay(path) == longer
 
 
-def test_save_into_missing_directory_raises(tmp_path: Path, roster: dict[str, FighterDef]) -> None:
+def test_save_into_missing_directory_raises(
+    tmp_path: Path, shipped_roster: dict[str, FighterDef]
+) -> None:
     path = tmp_path / "no" / "such" / "dir" / "sample.json"
     with pytest.raises(ReplayError) as info:
-        save_replay(path, _sample_replay(roster))
+        save_replay(path, _sample_replay(shipped_roster))
     msg = str(info.value)
     assert str(path) in msg
     assert "\n" not in msg
@@ -215,23 +221,23 @@ def test_save_into_missing_directory_raises(tmp_path: Path, roster: dict[str, Fi
 
 
 def test_failed_save_removes_its_temporary_file(
-    tmp_path: Path, roster: dict[str, FighterDef]
+    tmp_path: Path, shipped_roster: dict[str, FighterDef]
 ) -> None:
     # The target is a directory: the final rename fails after the temp file was written.
     target = tmp_path / "taken"
     target.mkdir()
     with pytest.raises(ReplayError) as info:
-        save_replay(target, _sample_replay(roster))
+        save_replay(target, _sample_replay(shipped_roster))
     assert str(target) in str(info.value)
     assert os.listdir(tmp_path) == ["taken"]
     assert os.listdir(target) == []
 
 
 def test_failed_save_keeps_the_old_file(
-    tmp_path: Path, roster: dict[str, FighterDef], monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, shipped_roster: dict[str, FighterDef], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     path = tmp_path / "sample.json"
-    save_replay(path, _sample_replay(roster))
+    save_replay(path, _sample_replay(shipped_roster))
     before = path.read_bytes()
 
     def failing_replace(src: object, dst: object) -> None:
@@ -239,7 +245,7 @@ def test_failed_save_keeps_the_old_file(
 
     monkeypatch.setattr(game.replay.os, "replace", failing_replace)
     with pytest.raises(ReplayError) as info:
-        save_replay(path, _sample_replay(roster, ticks=40))
+        save_replay(path, _sample_replay(shipped_roster, ticks=40))
     assert str(path) in str(info.value)
     assert path.read_bytes() == before
     assert os.listdir(tmp_path) == ["sample.json"]

@@ -48,9 +48,9 @@ def step(flow: Flow, pad: Pad, device: int = 0) -> None:
 
 @pytest.mark.parametrize("screen", ["title", "select", "pause", "results", "controls", "attract"])
 def test_every_screen_draws_its_menu_over_the_scene(
-    target: Any, roster: dict[str, FighterDef], screen: str
+    target: Any, shipped_roster: dict[str, FighterDef], screen: str
 ) -> None:
-    flow = Flow(roster)
+    flow = Flow(shipped_roster)
     if screen == "attract":
         flow.start_attract()
         for _ in range(200):
@@ -68,6 +68,6 @@ def test_every_screen_draws_its_menu_over_the_scene(
     assert gold_share(frame, slice(0, 160)) > 0.004, screen
     if screen in ("pause", "results", "controls"):
         # Behind a menu the match is dimmed.
-        flow_match = Flow(roster)
+        flow_match = Flow(shipped_roster)
         flow_match.match, flow_match.screen = flow.match, "match"
         assert draw(target, flow_match).mean() > frame.mean() + 10

@@ -21,10 +21,10 @@ SYNC_TICKS = 3000
 
 CHECKSUM_SCRIPT = """
 from game.runner import cpu_controller, run_match
-from game.sim.fighters import load_roster
 from game.sim.state import checksum, new_game
+from tests.fixtures import load_fixture_roster
 
-state = new_game(load_roster(), ("kiko", "tetsu"), seed=77)
+state = new_game(load_fixture_roster(), ("kiko", "tetsu"), seed=77)
 run_match(state, (cpu_controller("normal"), cpu_controller("hard")), max_ticks=600)
 print(state.tick, checksum(state))
 """

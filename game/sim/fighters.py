@@ -476,11 +476,13 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
     return commands
 
 
-def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
+def load_fighter(
+    path: Path, *, moveset_dir: Path = MOVESETS_DIR, poses_dir: Path = POSES_DIR
+) -> FighterDef:
     """Read and check one fighter file (and its move set); raise AssetError if unusable."""
     top = Table(path, "", load_toml(path))
     name = top.string("name")
-    moveset = load_moveset(top.string("moveset"), moveset_dir=moveset_dir)
+    moveset = load_moveset(top.string("moveset"), moveset_dir=moveset_dir, poses_dir=poses_dir)
     moveset_path, base_moves, poses = moveset.path, moveset.raw_moves, moveset.poses
     model = top.string("model", default=f"{path.stem}.glb")
 
@@ -587,9 +589,15 @@ def load_fighter(path: Path, *, moveset_dir: Path = MOVESETS_DIR) -> FighterDef:
     )
 
 
-def load_roster(fighters_dir: Path = FIGHTERS_DIR) -> dict[str, FighterDef]:
-    """Every fighter in `assets/fighters/`, by id (file stem), in name order."""
+def load_roster(
+    fighters_dir: Path = FIGHTERS_DIR,
+    *,
+    moveset_dir: Path = MOVESETS_DIR,
+    poses_dir: Path = POSES_DIR,
+) -> dict[str, FighterDef]:
+    """Every fighter in `assets/fighters/` (or another folder, with its move sets and poses,
+    as the tests' fixture roster), by id (file stem), in name order."""
     paths = sorted(fighters_dir.glob("*.toml"))
     if not paths:
         raise AssetError(f"{fighters_dir}: no fighter files (*.toml)")
-    return {p.stem: load_fighter(p) for p in paths}
+    return {p.stem: load_fighter(p, moveset_dir=moveset_dir, poses_dir=poses_dir) for p in paths}
