@@ -1,10 +1,19 @@
-"""The CPU fighter: full matches end properly, both sides fight, it is deterministic and pure."""
+"""The CPU fighter: full matches end properly, both sides fight, it is deterministic and pure.
+
+Only what must hold whatever the tuning is asserted here. How often one level or fighter
+beats another, how rounds tend to end and how many hits and blocks a match holds are
+balance, measured by `scripts/balance.py` (tables), not asserted on today's numbers.
+"""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import pytest
 
@@ -17,6 +26,7 @@ from game.sim.state import GameState, checksum, new_game, save
 from game.sim.step import step
 
 Roster = Mapping[str, FighterDef]
+ROOT = Path(__file__).resolve().parent.parent
 FIGHTERS = ("bonbon", "kiko", "tetsu")
 MATCHUPS = [(a, b) for a in FIGHTERS for b in FIGHTERS]  # all 9, mirrors included
 REASONS = {"ko", "double_ko", "ring_out", "time"}
@@ -69,7 +79,6 @@ def test_every_match_ends(matches: list[Played]) -> None:
 
 
 def test_every_round_ends_by_a_rule(matches: list[Played]) -> None:
-    reasons: Counter[str] = Counter()
     for m in matches:
         results = m.run.state.match.results
         need = m.run.state.config.rounds_to_win
@@ -84,29 +93,22 @@ def test_every_round_ends_by_a_rule(matches: list[Played]) -> None:
                 assert r.winner == "draw"
             if r.reason == "ko":
                 assert r.winner != "draw"
-        reasons.update(r.reason for r in results)
-    # The CPUs fight to a finish: most rounds end by a knockout, not by the clock.
-    assert reasons["ko"] + reasons["ring_out"] + reasons["double_ko"] > reasons["time"]
 
 
-def test_both_sides_land_hits(matches: list[Played]) -> None:
-    both = [m for m in matches if min(m.run.stats.hits) > 0]
-    assert len(both) >= 15, [(m.seed, m.run.stats.hits) for m in matches]
+def test_both_sides_land_hits_and_block(matches: list[Played]) -> None:
+    """Over 20 whole matches each side's CPU attacks and guards at least once: a CPU that
+    never lands a blow or never raises its shield is broken, not badly tuned."""
+    for player in (0, 1):
+        assert sum(m.run.stats.hits[player] for m in matches) > 0, f"p{player + 1} never hit"
+        assert sum(m.run.stats.blocks[player] for m in matches) > 0, f"p{player + 1} never blocked"
 
 
-def test_blocks_happen(matches: list[Played]) -> None:
-    totals = [sum(m.run.stats.blocks) for m in matches]
-    assert sum(totals) > 0
-    assert sum(1 for t in totals if t > 0) > len(matches) // 2, totals
-
-
-def test_many_different_moves_land(matches: list[Played], roster: Roster) -> None:
+def test_only_attacks_land(matches: list[Played], roster: Roster) -> None:
     landed: Counter[str] = Counter()
     for m in matches:
         landed.update(m.hit_moves)
     attacks = {mv.name for f in roster.values() for mv in f.attacks}
-    assert set(landed) <= attacks
-    assert len(landed) >= 6, landed
+    assert landed and set(landed) <= attacks, landed
 
 
 def test_match_records_add_up(matches: list[Played]) -> None:
@@ -134,20 +136,6 @@ def test_different_seeds_give_different_matches(roster: Roster) -> None:
     inputs = {tuple(r.run.inputs) for r in runs}
     assert len(inputs) == len(runs)
     assert len({r.run.state.tick for r in runs}) > 1
-
-
-def test_hard_beats_easy(roster: Roster) -> None:
-    hard_wins = 0
-    outcomes = []
-    for i in range(10):
-        fighters = MATCHUPS[(3 * i + 1) % len(MATCHUPS)]
-        hard_side = i % 2  # hard plays p1 in even matches, p2 in odd ones
-        levels = ("easy", "hard") if hard_side else ("hard", "easy")
-        m = play(roster, fighters, 500 + i, levels)
-        winner = m.run.state.match.winner
-        outcomes.append((fighters, levels, winner))
-        hard_wins += winner == ("p1", "p2")[hard_side]
-    assert hard_wins >= 7, outcomes
 
 
 def test_levels_are_ordered() -> None:
@@ -191,3 +179,37 @@ def test_cpu_is_idle_outside_the_fight(roster: Roster) -> None:
         assert cpu_input(state, 0, LEVELS["hard"]) == 0
         assert cpu_input(state, 1, LEVELS["hard"]) == 0
         step(state, (0, 0))
+
+
+def _balance(*args: str) -> str:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "balance.py"), *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_balance_script_prints_its_tables() -> None:
+    """scripts/balance.py (where balance is measured) still runs: every table, every cell."""
+    small = ("--matches", "1", "--levels", "easy,hard", "--fighters", "kiko,tetsu")
+    out = _balance(*small)
+    assert out.startswith("18 CPU-vs-CPU matches")
+    for title in ("win rates per CPU level pair", "row fighter's win rate against the column"):
+        assert f"== {title}" in out
+    for title in ("how rounds end", "per match, both sides together", "hits by move"):
+        assert f"== {title}" in out
+    assert "easy-hard" in out and "straight_punch" in out
+    games = json.loads(_balance(*small, "--json"))
+    # 3 level pairs x 3 fighter pairs x both side assignments, all finished.
+    assert len(games) == 18
+    assert {tuple(g["levels"]) for g in games} == {
+        ("easy", "easy"),
+        ("easy", "hard"),
+        ("hard", "easy"),
+        ("hard", "hard"),
+    }
+    assert all(g["winner"] in (0, 1, None) and g["reasons"] for g in games)
