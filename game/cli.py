@@ -104,6 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.add_argument("--json", action="store_true", help="print JSON")
     bench.add_argument("--ticks", type=int, default=3000, help="ticks per measured match")
+    bench.add_argument(
+        "--frames", type=int, default=200, help="measured frames of --render (after warm-up)"
+    )
     bench.set_defaults(func=cmd_bench)
 
     render = sub.add_parser("render", help="render a named scene offscreen to a PNG")
@@ -280,7 +283,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.render:
         from game.render.bench import bench_render  # GL only when asked for
 
-        result.update(_gl(lambda: bench_render(roster)))
+        frames = _positive(args.frames, "--frames")
+        result.update(_gl(lambda: bench_render(roster, frames=frames)))
     if args.latency:
         result.update(_latency(roster))
     if args.json:

@@ -243,12 +243,21 @@ def test_demo_bad_arguments(
     assert not out.exists()
 
 
-def test_bench_render_json(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, err = _run(capsys, ["bench", "--render", "--json"])
+def test_bench_render_smoke(capsys: pytest.CaptureFixture[str]) -> None:
+    """`bench --render` runs and reports its JSON; 3 frames, since timing it is not a test
+    (run `python -m game bench --render` for the numbers)."""
+    code, out, err = _run(capsys, ["bench", "--render", "--json", "--frames", "3"])
     assert code == 0, err
     result = json.loads(out)
-    for key in ("frame_ms", "baseline_ms", "triangles"):
-        value = result[key]
+    assert set(result) == {"frame_ms", "baseline_ms", "triangles"}
+    for key, value in result.items():
         assert isinstance(value, int | float) and not isinstance(value, bool), (key, value)
         assert value > 0, (key, value)
     assert result["triangles"] == int(result["triangles"])
+
+
+def test_bench_render_frames_must_be_positive(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = _run(capsys, ["bench", "--render", "--json", "--frames", "0"])
+    assert code == 2
+    assert out == ""
+    assert "--frames" in _one_error_line(err)
