@@ -2,7 +2,9 @@
 
 Tolerance (tests/images.py): a pixel differs when a channel is off by more than 16/255;
 at most 0.2% of the pixels may differ. On failure the actual image and a diff image are
-written to tests/output/. Regenerate with `.venv/bin/python scripts/update_goldens.py`.
+written to tests/output/. The shock scenes are drawn without the HUD and effects, so that
+their goldens show the struck head (tests/images.py, `draw_golden`). Regenerate with
+`.venv/bin/python scripts/update_goldens.py`.
 """
 
 from __future__ import annotations
@@ -12,23 +14,23 @@ from typing import Any
 import pytest
 from PIL import Image
 
-from game.render.renderer import DrawOptions
 from game.render.scenes import SCENES
 from game.sim.fighters import FighterDef
-from tests.images import GOLDEN_DIR, SHARE_TOLERANCE, differing_share, matches, write_failure
+from tests.images import (
+    GOLDEN_DIR,
+    HEAD_SCENES,
+    SHARE_TOLERANCE,
+    differing_share,
+    draw_golden,
+    matches,
+    write_failure,
+)
 
 
 def render(
-    target: Any,
-    shipped_roster: dict[str, FighterDef],
-    scene: str,
-    options: DrawOptions | None = None,
+    target: Any, shipped_roster: dict[str, FighterDef], scene: str, **changes: bool
 ) -> Image.Image:
-    director = SCENES[scene](shipped_roster)
-    image: Image.Image = target.frame(
-        director.state, director.presentation, options or DrawOptions()
-    )
-    return image
+    return draw_golden(target, shipped_roster, scene, **changes)
 
 
 @pytest.mark.parametrize("scene", list(SCENES))
@@ -51,20 +53,34 @@ def test_rendering_is_deterministic(target: Any, shipped_roster: dict[str, Fight
     assert a.tobytes() == b.tobytes()
 
 
+@pytest.mark.parametrize("scene", HEAD_SCENES)
 def test_tolerance_catches_a_head_that_does_not_squash(
-    target: Any, shipped_roster: dict[str, FighterDef]
+    target: Any, shipped_roster: dict[str, FighterDef], scene: str
 ) -> None:
-    golden = Image.open(GOLDEN_DIR / "shock-top.png")
-    flat = render(target, shipped_roster, "shock-top", DrawOptions(shock_scale=False))
+    golden = Image.open(GOLDEN_DIR / f"{scene}.png")
+    flat = render(target, shipped_roster, scene, shock_scale=False)
     share, _ = differing_share(flat, golden)
     assert share > SHARE_TOLERANCE * 5, share
+
+
+def test_head_scenes_show_no_hud_or_effects(
+    target: Any, shipped_roster: dict[str, FighterDef]
+) -> None:
+    """The shock goldens are drawn bare: with the HUD and the impact stars, the very same
+    moment would not match them."""
+    for scene in HEAD_SCENES:
+        director = SCENES[scene](shipped_roster)
+        assert director.presentation.particles, f"{scene}: no stars to leave out"
+        full = target.frame(director.state, director.presentation)
+        share, _ = differing_share(full, Image.open(GOLDEN_DIR / f"{scene}.png"))
+        assert share > SHARE_TOLERANCE * 5, (scene, share)
 
 
 def test_tolerance_catches_a_missing_shield(
     target: Any, shipped_roster: dict[str, FighterDef]
 ) -> None:
     golden = Image.open(GOLDEN_DIR / "shield.png")
-    bare = render(target, shipped_roster, "shield", DrawOptions(shields=False))
+    bare = render(target, shipped_roster, "shield", shields=False)
     share, _ = differing_share(bare, golden)
     assert share > SHARE_TOLERANCE * 5, share
 
@@ -76,9 +92,7 @@ def test_shield_is_screen_door_dithered_not_blended(
     import numpy as np
 
     with_shield = np.asarray(render(target, shipped_roster, "shield"), dtype=np.int16)
-    without = np.asarray(
-        render(target, shipped_roster, "shield", DrawOptions(shields=False)), dtype=np.int16
-    )
+    without = np.asarray(render(target, shipped_roster, "shield", shields=False), dtype=np.int16)
     changed = np.abs(with_shield - without).max(axis=2) > 0
     ys, xs = np.nonzero(changed)
     assert len(xs) > 500  # the shield is there

@@ -104,7 +104,8 @@ def test_render_matches_the_test_path(
     target: Any,
     shipped_roster: dict[str, FighterDef],
 ) -> None:
-    """The CLI and the golden tests' `target` draw the very same picture."""
+    """The CLI and the tests' shared `target` draw the very same full frame (HUD and
+    effects included: the CLI draws the scene as the game shows it)."""
     width, height = GOLDEN_SIZE
     assert (width, height) == (640, 360)
     image = _render(capsys, tmp_path / "sf.png", "shock-front", f"{width}x{height}")
