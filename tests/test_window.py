@@ -7,6 +7,7 @@ skips, saying why, where they cannot be had.
 from __future__ import annotations
 
 import os
+import select
 import shutil
 import subprocess
 import sys
@@ -28,20 +29,31 @@ pytestmark = pytest.mark.skipif(
 
 @pytest.fixture
 def display() -> object:
-    number = 80 + os.getpid() % 100
+    """A fresh Xvfb server. It picks a free display number itself and writes it to a pipe
+    once it accepts connections (-displayfd), so tests running side by side on one
+    machine (or a display left behind) never collide, and no socket file is guessed at."""
+    read_end, write_end = os.pipe()
     server = subprocess.Popen(
-        ["Xvfb", f":{number}", "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
+        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
+        pass_fds=(write_end,),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    socket = Path(f"/tmp/.X11-unix/X{number}")
+    os.close(write_end)
+    number = b""
     deadline = time.monotonic() + 10
-    while not socket.exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    if not socket.exists():
+    while not number.endswith(b"\n") and time.monotonic() < deadline:
+        ready, _, _ = select.select([read_end], [], [], max(0.0, deadline - time.monotonic()))
+        chunk = os.read(read_end, 16) if ready else b""
+        if not chunk:
+            break
+        number += chunk
+    os.close(read_end)
+    if not number.strip().isdigit():
         server.kill()
+        server.wait(timeout=10)
         pytest.skip("Xvfb did not start")
-    yield f":{number}"
+    yield f":{number.strip().decode()}"
     server.terminate()
     server.wait(timeout=10)
 
