@@ -102,13 +102,14 @@ def test_render_matches_the_test_path(
     tmp_path: Path,
     gl_context: Any,
     target: Any,
-    roster: dict[str, FighterDef],
+    shipped_roster: dict[str, FighterDef],
 ) -> None:
-    """The CLI and the golden tests' `target` draw the very same picture."""
+    """The CLI and the tests' shared `target` draw the very same full frame (HUD and
+    effects included: the CLI draws the scene as the game shows it)."""
     width, height = GOLDEN_SIZE
     assert (width, height) == (640, 360)
     image = _render(capsys, tmp_path / "sf.png", "shock-front", f"{width}x{height}")
-    director = SCENES["shock-front"](roster)
+    director = SCENES["shock-front"](shipped_roster)
     with gl_context:  # the command left its own context current
         expected = target.frame(director.view, director.presentation, DrawOptions())
     assert image.size == expected.size
@@ -120,11 +121,11 @@ def test_render_leaves_the_callers_context_current(
     tmp_path: Path,
     gl_context: Any,
     target: Any,
-    roster: dict[str, FighterDef],
+    shipped_roster: dict[str, FighterDef],
 ) -> None:
     """An in-process `render` must not leave its own context current behind it: a caller's
     renderer would then draw into the command's context, not its own."""
-    director = SCENES["idle"](roster)
+    director = SCENES["idle"](shipped_roster)
     with gl_context:
         before = target.frame(director.view, director.presentation).tobytes()
     _render(capsys, tmp_path / "other.png", "shield", "64x36")
@@ -209,11 +210,17 @@ def test_demo_progress_reaches_100_percent(
     assert any("100% (60/60 ticks)" in r for r in reports), reports
 
 
-def test_demo_without_headless(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+def test_demo_without_headless_and_without_a_display(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, no_display: None
+) -> None:
+    """`demo` without --headless opens the window; with no display it says so in one line
+    and points to the headless demo (the same on a machine that has a display)."""
     out = tmp_path / "d.gif"
-    code, _, err = _run(capsys, ["demo", "--seconds", "1", "--out", str(out)])
+    code, stdout, err = _run(capsys, ["demo", "--seconds", "1", "--out", str(out)])
     assert code == 2
-    assert "--headless" in _one_error_line(err)
+    assert stdout == ""
+    line = _one_error_line(err)
+    assert "no display" in line and "demo --headless" in line, line
     assert not out.exists()
 
 
@@ -237,12 +244,21 @@ def test_demo_bad_arguments(
     assert not out.exists()
 
 
-def test_bench_render_json(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, err = _run(capsys, ["bench", "--render", "--json"])
+def test_bench_render_smoke(capsys: pytest.CaptureFixture[str]) -> None:
+    """`bench --render` runs and reports its JSON; 3 frames, since timing it is not a test
+    (run `python -m game bench --render` for the numbers)."""
+    code, out, err = _run(capsys, ["bench", "--render", "--json", "--frames", "3"])
     assert code == 0, err
     result = json.loads(out)
-    for key in ("frame_ms", "baseline_ms", "triangles"):
-        value = result[key]
+    assert set(result) == {"frame_ms", "baseline_ms", "triangles"}
+    for key, value in result.items():
         assert isinstance(value, int | float) and not isinstance(value, bool), (key, value)
         assert value > 0, (key, value)
     assert result["triangles"] == int(result["triangles"])
+
+
+def test_bench_render_frames_must_be_positive(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = _run(capsys, ["bench", "--render", "--json", "--frames", "0"])
+    assert code == 2
+    assert out == ""
+    assert "--frames" in _one_error_line(err)

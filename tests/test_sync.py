@@ -20,11 +20,11 @@ ROOT = Path(__file__).resolve().parent.parent
 SYNC_TICKS = 3000
 
 CHECKSUM_SCRIPT = """
-from game.sim.fighters import load_roster
 from game.sim.state import checksum
+from tests.fixtures import load_fixture_roster
 from tests.scenario import play_cpu
 
-run = play_cpu(load_roster(), ("kiko", "tetsu"), ("normal", "hard"), seed=77, max_ticks=600)
+run = play_cpu(load_fixture_roster(), ("kiko", "tetsu"), ("normal", "hard"), seed=77, max_ticks=600)
 print(run.state.tick, checksum(run.state))
 """
 
