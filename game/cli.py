@@ -189,8 +189,8 @@ def _controller(spec: str, flag: str) -> Controller:
 def _load_roster() -> dict[str, FighterDef]:
     """The shipped fighters; then the heap they made is frozen out of the cycle
     collector's reach. Everything loaded so far lives for the whole run, and without
-    this a full collection walks all of it (poses, meshes, the modules) in the middle
-    of some tick: the worst rollback measured several ms that way."""
+    this a full collection walks all of it (poses, the modules; 7-11 ms once the
+    renderer is loaded too) in the middle of some tick."""
     roster = load_roster()
     gc.collect()
     gc.freeze()

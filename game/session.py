@@ -253,6 +253,16 @@ class MatchSession:
         while self.state.tick < until:
             self.advance()
 
+    def peek(self, tick_input: TickInput) -> MatchView:
+        """The view one tick on with these inputs, without taking the tick: the state is
+        put back and nothing is logged (a scripted scene looking for the frame to stop
+        on)."""
+        snapshot = save(self.state)
+        step(self.state, tick_input)
+        view = extract(self.state)
+        load(self.state, snapshot)
+        return view
+
     def drain_effects(self) -> tuple[list[Event], list[Event]]:
         """Events presentation has not been told of yet (fire), and those a rollback
         took back (cancel their effects)."""

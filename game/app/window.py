@@ -9,6 +9,7 @@ sleeps to its own frame cap (software GL ignores vsync).
 
 from __future__ import annotations
 
+import gc
 import logging
 import time
 from collections.abc import Callable, Mapping
@@ -136,6 +137,14 @@ class GameWindow:
     def run(self, flow: Flow, probe: Callable[[Flow, float], None] | None = None) -> int:
         """Play until the window closes or the flow quits. `probe(flow, t)` is told the
         time each frame was presented (the latency benchmark listens there)."""
+        # Every model now rather than at a match's first frame (no hitch there); then
+        # everything the window holds for the whole run is frozen out of the cycle
+        # collector's reach: a full collection of it costs 7-11 ms, longer than a frame,
+        # and would otherwise land in the middle of some tick.
+        for fighter in self.roster.values():
+            self.renderer.model(fighter)
+        gc.collect()
+        gc.freeze()
 
         def joystick(jid: int, event: int) -> None:
             # A pad plugged in can join: Start against the CPU, PUNCH in the select screen,

@@ -22,9 +22,7 @@ from game.sim.fighters import FighterDef
 from game.sim.geometry import floor_distance
 from game.sim.inputs import TickInput
 from game.sim.shock import dominant_axis
-from game.sim.state import load, save
-from game.sim.step import step
-from game.sim.view import MatchView, extract
+from game.sim.view import MatchView
 
 ATTACKER, DEFENDER = "kiko", "bonbon"
 CLOSE_M = 0.64
@@ -50,13 +48,8 @@ class Director:
         return events
 
     def ahead(self, tick_input: TickInput) -> MatchView:
-        """The view one tick on, without taking that tick (the state is put back)."""
-        state = self.session.state
-        snapshot = save(state)
-        step(state, tick_input)
-        view = extract(state)
-        load(state, snapshot)
-        return view
+        """The view one tick on, without taking that tick."""
+        return self.session.peek(tick_input)
 
     def hold(self, tick_input: TickInput, ticks: int) -> list[Event]:
         events: list[Event] = []
