@@ -91,9 +91,9 @@ def bench_sim(roster: Mapping[str, FighterDef], *, ticks: int = 3000) -> dict[st
     load_s = _repeat(lambda: load(state, snapshot))
     checksum_s = _repeat(lambda: checksum(state))
     return {
-        "fight_tick_us": _spread(fight_tick, 1e6),
-        "rollback_ms": _spread(rollback, 1e3),
-        "cpu_decision_us": _spread(decisions, 1e6),
+        "fight_tick_us": spread(fight_tick, 1e6),
+        "rollback_ms": spread(rollback, 1e3),
+        "cpu_decision_us": spread(decisions, 1e6),
         "save_us": round(save_s * 1e6, 2),
         "load_us": round(load_s * 1e6, 2),
         "checksum_us": round(checksum_s * 1e6, 2),
@@ -103,7 +103,7 @@ def bench_sim(roster: Mapping[str, FighterDef], *, ticks: int = 3000) -> dict[st
     }
 
 
-def _spread(seconds: list[float], unit: float) -> dict[str, float]:
+def spread(seconds: list[float], unit: float) -> dict[str, float]:
     ordered = sorted(seconds)
     p99 = ordered[min(len(ordered) - 1, int(len(ordered) * 0.99))]
     return {

@@ -325,7 +325,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.render:
         fps = 1000.0 / result["frame_ms"]
         print(
-            f"full frame: {result['frame_ms']:.2f} ms at 1280x720 ({fps:.0f} fps), "
+            f"full frame: {result['frame_ms']:.2f} ms at 1280x720 ({fps:.0f} fps; p99 "
+            f"{result['frame_p99_ms']:.2f} ms, worst {result['frame_max_ms']:.2f} ms), "
             f"{int(result['triangles'])} triangles"
         )
         print(

@@ -250,7 +250,14 @@ def test_bench_render_smoke(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = _run(capsys, ["bench", "--render", "--json", "--frames", "3"])
     assert code == 0, err
     result = json.loads(out)
-    assert set(result) == {"frame_ms", "baseline_ms", "triangles"}
+    assert set(result) == {
+        "frame_ms",
+        "frame_p99_ms",
+        "frame_max_ms",
+        "baseline_ms",
+        "triangles",
+    }
+    assert result["frame_ms"] <= result["frame_p99_ms"] <= result["frame_max_ms"]
     for key, value in result.items():
         assert isinstance(value, int | float) and not isinstance(value, bool), (key, value)
         assert value > 0, (key, value)

@@ -8,13 +8,13 @@ scene must pay for rasterising it.
 
 from __future__ import annotations
 
-import statistics
 import time
 from collections.abc import Callable, Mapping
 
 import moderngl
 from pyglm import glm
 
+from game.bench import spread
 from game.render.gl import Uniforms, load_program
 from game.render.offscreen import OffscreenTarget
 from game.render.presentation import Presentation, camera_target
@@ -64,18 +64,22 @@ def _measure(
         ctx.enable(moderngl.DEPTH_TEST)
         vao.render(moderngl.TRIANGLES)
 
-    full_ms, baseline_ms = _interleaved_medians(ctx, full, baseline, frames)
+    full_s, baseline_s = _interleaved(ctx, full, baseline, frames)
+    frame = spread(full_s, 1e3)
     return {
-        "frame_ms": round(full_ms, 3),
-        "baseline_ms": round(baseline_ms, 3),
+        "frame_ms": frame["p50"],
+        "frame_p99_ms": frame["p99"],
+        "frame_max_ms": frame["max"],
+        "baseline_ms": spread(baseline_s, 1e3)["p50"],
         "triangles": float(len(data) // 3),
     }
 
 
-def _interleaved_medians(
+def _interleaved(
     ctx: moderngl.Context, a: Callable[[], None], b: Callable[[], None], frames: int
-) -> tuple[float, float]:
-    """Median ms of each, measured in alternation so drift in the machine hits both alike."""
+) -> tuple[list[float], list[float]]:
+    """Seconds per frame of each, measured in alternation so drift in the machine hits
+    both alike."""
     times: tuple[list[float], list[float]] = ([], [])
     for i in range(WARMUP_FRAMES + frames):
         for which, draw in enumerate((a, b)):
@@ -84,4 +88,4 @@ def _interleaved_medians(
             ctx.finish()
             if i >= WARMUP_FRAMES:
                 times[which].append(time.perf_counter() - start)
-    return statistics.median(times[0]) * 1e3, statistics.median(times[1]) * 1e3
+    return times
