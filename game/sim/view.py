@@ -71,7 +71,11 @@ class FighterView:
     player: int
     fighter_id: str
     name: str
-    # The pose to draw (a move's or a built-in state's name) and its frame (1 = first tick).
+    # What the fighter is doing: the action's name (a move, or a built-in state) and its
+    # kind's value ("attack", "hitstun", ...); the pose drawn for it, and the action's
+    # frame (1 = its first tick).
+    action: str
+    kind: str
     pose: str
     frame: int
     position: Vec3
@@ -161,6 +165,8 @@ def _fighter_view(state: GameState, entity: int) -> FighterView:
         player=world.component(entity, Fighter).player,
         fighter_id=fighter.id,
         name=fighter.name,
+        action=action.name,
+        kind=action.kind.value,
         pose=action.name
         if action.name in fighter.moves or action.name in fighter.poses
         else "idle",
