@@ -5,11 +5,12 @@ shields). First the matches are played once, timing each CPU decision on its own
 their recorded inputs are played again through a match session, timing:
 
 - a fight tick: `MatchSession.advance()` during the fight phase only (not the round intro
-  or round-over pauses, which do little): save, step and the event log, as every tick of
-  the game pays them;
+  or round-over pauses, which do little): save, step, the event log and the view, as
+  every tick of the game in the window pays them;
 - a rollback as a GGPO client pays it when a late input arrives: load the snapshot of 8
-  ticks ago, then 8 x (save + step), taken every 8 fight ticks;
-- save, load and checksum of one state on their own.
+  ticks ago, then 8 x (save + step), and the views of the last two ticks (the ones drawn
+  between), taken every 8 fight ticks;
+- save, load, checksum and view extraction of one state on their own.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from game.runner import run_match
 from game.session import MatchSession
 from game.sim.fighters import FighterDef
 from game.sim.state import GameState, checksum, load, save
+from game.sim.view import extract
 
 ROLLBACK_TICKS = 8
 MATCHUPS = (("bonbon", "tetsu"), ("kiko", "bonbon"), ("tetsu", "kiko"))
@@ -68,7 +70,6 @@ def bench_sim(roster: Mapping[str, FighterDef], *, ticks: int = 3000) -> dict[st
             fighters,
             [ReplayController(recorded), ReplayController(recorded)],
             seed=seed,
-            views=False,
         )
         fought = 0
         while session.tick < len(recorded):
@@ -90,6 +91,7 @@ def bench_sim(roster: Mapping[str, FighterDef], *, ticks: int = 3000) -> dict[st
     save_s = _repeat(lambda: save(state))
     load_s = _repeat(lambda: load(state, snapshot))
     checksum_s = _repeat(lambda: checksum(state))
+    view_s = _repeat(lambda: extract(state))
     return {
         "fight_tick_us": spread(fight_tick, 1e6),
         "rollback_ms": spread(rollback, 1e3),
@@ -97,6 +99,7 @@ def bench_sim(roster: Mapping[str, FighterDef], *, ticks: int = 3000) -> dict[st
         "save_us": round(save_s * 1e6, 2),
         "load_us": round(load_s * 1e6, 2),
         "checksum_us": round(checksum_s * 1e6, 2),
+        "view_us": round(view_s * 1e6, 2),
         "fight_ticks": len(fight_tick),
         "rollbacks": len(rollback),
         "gc_frozen": gc.get_freeze_count() > 0,

@@ -300,11 +300,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
         )
         print(
             f"fight tick: p50 {tick['p50']:.1f} us, p99 {tick['p99']:.1f} us, "
-            f"worst {tick['max']:.1f} us ({result['fight_ticks']} ticks: save + step + events)"
+            f"worst {tick['max']:.1f} us ({result['fight_ticks']} ticks: save + step + "
+            "events + view)"
         )
         print(
             f"rollback:   p50 {rollback['p50']:.3f} ms, p99 {rollback['p99']:.3f} ms, "
-            f"worst {rollback['max']:.3f} ms (load + 8 x (save + step), "
+            f"worst {rollback['max']:.3f} ms (load + 8 x (save + step) + 2 views, "
             f"{result['rollbacks']} rollbacks)"
         )
         print(
@@ -313,7 +314,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         )
         print(
             f"state:      save {result['save_us']:.1f} us, load {result['load_us']:.1f} us, "
-            f"checksum {result['checksum_us']:.1f} us"
+            f"checksum {result['checksum_us']:.1f} us, view {result['view_us']:.1f} us"
         )
     if args.latency:
         print(

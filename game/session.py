@@ -17,8 +17,9 @@ GGPO's contract, in these terms:
   key appears; one that a rollback removes is cancelled; one re-simulated again with the
   same key fires nothing. `drain_effects()` hands presentation what is new.
 
-The session reads no clock and draws nothing: it lives beside `game.sim`, not in it,
-only because it also writes replays.
+The session reads no clock and draws nothing. It lives beside `game.sim`, not in it,
+because it is where the simulation meets the rest of the game: controllers (devices,
+the CPU, recordings) and replays.
 """
 
 from __future__ import annotations
@@ -61,33 +62,52 @@ class RollbackError(ValueError):
 
 @dataclass
 class EventLog:
-    """Every event of the match by tick, and which of them presentation has been told.
+    """Every event of the match by tick, and what presentation has been told of them.
 
     `live` holds the events whose effects were fired and not cancelled. A rollback moves
     the events of the ticks it undoes into `doubt`; re-simulating a tick takes back
-    those it produces again (no second effect) and cancels those it no longer does.
+    those it produces again unchanged (no second effect), and cancels those it no longer
+    produces, or produces differently (then the new one fires). What is not drained yet
+    is settled before it is told: an effect fired and cancelled between two drains is
+    never told at all, one cancelled and fired again unchanged is left alone.
     """
 
     by_tick: dict[int, tuple[Event, ...]] = field(default_factory=dict)
     live: dict[EventKey, Event] = field(default_factory=dict)
     doubt: dict[EventKey, Event] = field(default_factory=dict)
-    fired: list[Event] = field(default_factory=list)
-    cancelled: list[Event] = field(default_factory=list)
+    _fired: dict[EventKey, Event] = field(default_factory=dict)
+    _cancelled: dict[EventKey, Event] = field(default_factory=dict)
 
     def record(self, tick: int, events: Sequence[Event]) -> None:
         if events:
             self.by_tick[tick] = tuple(events)
         for event in events:
             key = event.key
-            if self.doubt.pop(key, None) is not None:
-                self.live[key] = event  # happened again after the rollback: nothing new
-            elif key not in self.live:
-                self.live[key] = event
-                self.fired.append(event)
+            before = self.doubt.pop(key, None)
+            if before is not None and before == event:
+                self.live[key] = event  # happened again, just the same: nothing new
+                continue
+            if before is not None:
+                self._cancel(before)  # happened again, but otherwise: show the new one
+            self.live[key] = event
+            self._fire(event)
         # Whatever the rollback undid at this tick and did not happen again is gone.
         for key in [k for k in self.doubt if k[0] <= tick]:
-            self.cancelled.append(self.doubt.pop(key))
             self.live.pop(key, None)
+            self._cancel(self.doubt.pop(key))
+
+    def _fire(self, event: Event) -> None:
+        key = event.key
+        if self._cancelled.get(key) == event:
+            del self._cancelled[key]  # taken back and given again before anyone saw
+        else:
+            self._fired[key] = event
+
+    def _cancel(self, event: Event) -> None:
+        key = event.key
+        if self._fired.pop(key, None) is None:
+            self._cancelled[key] = event  # presentation was told: tell it to undo
+        # else: fired and cancelled between two drains, so never told at all
 
     def undo_from(self, tick: int) -> None:
         for t in [t for t in self.by_tick if t >= tick]:
@@ -100,8 +120,10 @@ class EventLog:
             del self.live[key]
 
     def drain(self) -> tuple[list[Event], list[Event]]:
-        fired, cancelled = self.fired, self.cancelled
-        self.fired, self.cancelled = [], []
+        """(fire, cancel) since the last drain. Presentation cancels first, then fires:
+        a key in both is an event replaced by a different one."""
+        fired, cancelled = list(self._fired.values()), list(self._cancelled.values())
+        self._fired, self._cancelled = {}, {}
         return fired, cancelled
 
     def all_events(self) -> list[Event]:
@@ -132,10 +154,13 @@ class MatchSession:
         self.controllers = list(controllers)
         self.events = EventLog()
         self._ring: list[tuple[int, Snapshot] | None] = [None] * max(1, snapshot_ticks)
-        # The input log: `_inputs[t]` is what ran (or runs) at tick t; player p's inputs
-        # are confirmed for ticks below `_confirmed[p]`, predicted from there on.
+        # The input log: `_inputs[t]` is what ran (or runs) at tick t, and `_known[t][p]`
+        # whether player p's input there is confirmed (given by its controller or set
+        # confirmed) or predicted. `_confirmed_through` is the first tick not confirmed
+        # for both.
         self._inputs: list[TickInput] = []
-        self._confirmed = [0, 0]
+        self._known: list[list[bool]] = []
+        self._confirmed_through = 0
         self._commands: dict[int, tuple[str, ...]] = {
             t: tuple(c) for t, c in (commands or {}).items()
         }
@@ -158,15 +183,18 @@ class MatchSession:
 
     @property
     def confirmed_tick(self) -> int:
-        """The last tick whose inputs are confirmed for both players (-1: none yet)."""
-        return min(*self._confirmed, len(self._inputs)) - 1
+        """The last tick up to which every input is confirmed for both players (-1: none)."""
+        known = self._known
+        while self._confirmed_through < len(known) and all(known[self._confirmed_through]):
+            self._confirmed_through += 1
+        return self._confirmed_through - 1
 
     @property
     def inputs(self) -> tuple[TickInput, ...]:
         return tuple(self._inputs)
 
     def is_confirmed(self, tick: int, player: int) -> bool:
-        return tick < self._confirmed[player]
+        return 0 <= tick < len(self._known) and self._known[tick][player]
 
     def commands(self) -> dict[int, tuple[str, ...]]:
         return dict(self._commands)
@@ -181,6 +209,9 @@ class MatchSession:
 
     def advance(self) -> list[Event]:
         """Run one tick (or, after a rollback, re-simulate the next one from the log)."""
+        return self._advance(view=True)
+
+    def _advance(self, *, view: bool) -> list[Event]:
         state = self.state
         tick = state.tick
         if tick < len(self._inputs):
@@ -194,64 +225,81 @@ class MatchSession:
         events = step(state, tick_input, self._commands.get(tick, ()))
         self.events.record(tick, events)
         self.events.forget_before(tick - len(self._ring))
-        if self._views:
+        if self._views and view:
             self.previous_view, self.view = self.view, extract(state)
         return events
 
     def _gather(self, state: GameState, tick: int) -> TickInput:
         pair = [0, 0]
+        known = [True, True]
         for player in PLAYERS:
             buttons = self.controllers[player].buttons(state, player)
             if buttons is None:
                 # Predict: the player's last input holds (GGPO's prediction).
                 pair[player] = self._inputs[-1][player] if self._inputs else 0
+                known[player] = False
             else:
                 pair[player] = buttons
-                if self._confirmed[player] == tick:
-                    self._confirmed[player] = tick + 1
         self._inputs.append((pair[0], pair[1]))
+        self._known.append(known)
         return self._inputs[-1]
 
     def set_input(self, tick: int, player: int, buttons: int, *, confirmed: bool = True) -> bool:
-        """Correct a logged input; True if it differs from what ran (roll back to `tick`).
+        """Give a player's input for a tick already run: a late input confirmed, or (with
+        `confirmed=False`) a new prediction. True if any logged input changed: roll back
+        to `tick` and re-simulate.
 
-        A confirmed input makes the prediction of the ticks after it this input too, as
-        a remote peer's inputs arrive in order.
+        A confirmed input becomes the prediction of the predicted ticks after it, up to
+        the next confirmed one (the player's last input holds). A confirmed input cannot
+        be changed: a different one for it is refused.
         """
         if not 0 <= tick < len(self._inputs):
             raise ValueError(f"tick {tick} has not run (log holds 0..{len(self._inputs) - 1})")
-        changed = self._inputs[tick][player] != buttons
-        self._put(tick, player, buttons)
+        if self._known[tick][player]:
+            if self._inputs[tick][player] != buttons:
+                raise ValueError(
+                    f"p{player + 1}'s input at tick {tick} is confirmed as "
+                    f"{self._inputs[tick][player]}; it cannot become {buttons}"
+                )
+            return False
+        changed = self._put(tick, player, buttons)
         if confirmed:
-            if tick == self._confirmed[player]:
-                self._confirmed[player] = tick + 1
+            self._known[tick][player] = True
             for later in range(tick + 1, len(self._inputs)):
-                if later >= self._confirmed[player]:
-                    self._put(later, player, buttons)
+                if self._known[later][player]:
+                    break
+                changed = self._put(later, player, buttons) or changed
         return changed
 
-    def _put(self, tick: int, player: int, buttons: int) -> None:
+    def _put(self, tick: int, player: int, buttons: int) -> bool:
         pair = list(self._inputs[tick])
+        if pair[player] == buttons:
+            return False
         pair[player] = buttons
         self._inputs[tick] = (pair[0], pair[1])
+        return True
 
     def rollback_to(self, tick: int) -> None:
-        """Load the state of `tick`; `advance()` then re-simulates from the input log."""
-        slot = self._ring[tick % len(self._ring)]
-        if slot is None or slot[0] != tick or tick > self.state.tick:
-            oldest = max(0, self.state.tick - len(self._ring))
-            raise RollbackError(
-                f"cannot roll back to tick {tick}: snapshots hold ticks {oldest}..{self.state.tick}"
-            )
-        if tick == self.state.tick:
+        """Load the state of `tick`; `advance()` then re-simulates from the input log.
+        Rolling back to the current tick does nothing."""
+        now = self.state.tick
+        if tick == now:
             return
+        slot = self._ring[tick % len(self._ring)] if tick >= 0 else None
+        if slot is None or slot[0] != tick or tick > now:
+            oldest = max(0, now - len(self._ring))
+            raise RollbackError(
+                f"cannot roll back to tick {tick}: the snapshots hold ticks {oldest}..{now - 1} "
+                f"(and {now} is the current tick)"
+            )
         load(self.state, slot[1])
         self.events.undo_from(tick)
 
     def resimulate(self, until: int) -> None:
-        """After a rollback: advance through the log back up to tick `until`."""
+        """After a rollback: advance through the log back up to tick `until`. Views are
+        extracted only for the last two ticks, the ones presentation draws between."""
         while self.state.tick < until:
-            self.advance()
+            self._advance(view=self.state.tick >= until - 2)
 
     def peek(self, tick_input: TickInput) -> MatchView:
         """The view one tick on with these inputs, without taking the tick: the state is

@@ -335,6 +335,6 @@ def test_bench_sim_json(capsys: pytest.CaptureFixture[str]) -> None:
         assert set(spread) == {"p50", "p99", "max"}, key
         assert all(_is_number(v) for v in spread.values()), key
         assert 0 < spread["p50"] <= spread["p99"] <= spread["max"], key
-    for key in ("save_us", "load_us", "checksum_us"):
+    for key in ("save_us", "load_us", "checksum_us", "view_us"):
         assert _is_number(result[key]) and result[key] > 0, key
     assert result["fight_ticks"] > 0 and result["rollbacks"] > 0

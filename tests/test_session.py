@@ -10,7 +10,7 @@ import pytest
 
 from game.controllers import CpuController, PatternController, ReplayController
 from game.replay import load_replay, save_replay
-from game.session import MatchSession, RollbackError, replay_session
+from game.session import EventLog, MatchSession, RollbackError, replay_session
 from game.sim import events as ev
 from game.sim.events import EventKey
 from game.sim.fighters import FighterDef
@@ -43,60 +43,71 @@ class Effects:
             self.spawned += 1
 
 
-def test_rollbacks_with_wrong_then_right_inputs_show_each_effect_once(roster: Roster) -> None:
-    """Every 10 ticks: roll back 8 and re-simulate with the same inputs; then roll back
-    8 again with altered inputs (a wrong prediction), then once more with the true ones.
-    The effects left alive are exactly those of the same match run straight through."""
+@dataclass
+class Late:
+    """A remote player whose inputs never arrive in time: the session predicts them."""
+
+    label: str = "remote"
+
+    def buttons(self, state: GameState, player: int) -> int | None:
+        return None
+
+
+@pytest.mark.parametrize("drain", ["every re-simulation", "once a frame"])
+def test_rollbacks_with_wrong_then_right_inputs_show_each_effect_once(
+    roster: Roster, drain: str
+) -> None:
+    """A CPU match, replayed with player 2 as a remote whose inputs arrive 10 ticks
+    late. Every 10 ticks: roll back 8 and re-simulate with the same inputs; then with a
+    wrong prediction for those 8; then the true inputs of the last 10 arrive and it rolls
+    back again. The effects left alive are exactly those of the match run straight
+    through, and none was shown twice or cancelled without having been shown."""
     straight = cpu_session(roster, ("kiko", "tetsu"), ("normal", "hard"), seed=21)
     plain = Effects({})
     while straight.tick < TICKS:
         straight.advance()
         plain.take(straight)
     assert len(plain.alive) > 40  # hits, blocks, shocks, falls, rounds: a real match
+    truth = straight.inputs
 
-    session = cpu_session(roster, ("kiko", "tetsu"), ("normal", "hard"), seed=21)
+    session = MatchSession(
+        roster, ("kiko", "tetsu"), [ReplayController(truth), Late()], seed=21, views=False
+    )
     effects = Effects({})
+    each = drain == "every re-simulation"
     while session.tick < TICKS:
         session.advance()
         effects.take(session)
         now = session.tick
-        if now % 10 or now < 8:
+        if now % 10:
             continue
-        back = now - 8
-        session.rollback_to(back)
+        session.rollback_to(now - 8)
         session.resimulate(now)
-        before = effects.spawned
-        effects.take(session)
-        assert effects.spawned == before, "re-simulating the same inputs showed something again"
-        truth = [session.inputs[t] for t in range(back, now)]
-        for t in range(back, now):
-            session.set_input(t, 0, truth[t - back][0] ^ (PUNCH | KICK), confirmed=False)
-        session.rollback_to(back)
+        fired, cancelled = session.drain_effects() if each else ([], [])
+        assert not fired and not cancelled, "re-simulating the same inputs showed something"
+        for t in range(now - 8, now):
+            session.set_input(t, 1, truth[t][1] ^ (PUNCH | KICK), confirmed=False)
+        session.rollback_to(now - 8)
+        session.resimulate(now)
+        if each:
+            effects.take(session)
+        for t in range(now - 10, now):
+            session.set_input(t, 1, truth[t][1])
+        assert session.confirmed_tick == now - 1
+        session.rollback_to(now - 10)
         session.resimulate(now)
         effects.take(session)
-        for t in range(back, now):
-            session.set_input(t, 0, truth[t - back][0], confirmed=False)
-        session.rollback_to(back)
-        session.resimulate(now)
-        effects.take(session)
+    assert session.inputs == truth
     assert checksum(session.state) == checksum(straight.state)
-    assert set(effects.alive) == set(plain.alive)
     assert effects.alive == plain.alive
-    assert effects.cancelled > 0  # the wrong inputs really did change what happened
-    assert effects.spawned > len(plain.alive)
+    if each:
+        assert effects.cancelled > 0  # the wrong inputs really did change what happened
+        assert effects.spawned > len(plain.alive)
 
 
 def test_a_predicted_input_is_corrected_by_rolling_back(roster: Roster) -> None:
     """A remote side whose input arrives late: predicted, then confirmed and re-run."""
     pattern = PatternController(lambda tick: PUNCH if tick % 37 < 3 else 0)
-
-    @dataclass
-    class Late:
-        label: str = "remote"
-
-        def buttons(self, state: GameState, player: int) -> int | None:
-            return None  # never known in time
-
     truth = MatchSession(roster, ("kiko", "tetsu"), [CpuController("hard"), pattern], seed=3)
     online = MatchSession(roster, ("kiko", "tetsu"), [CpuController("hard"), Late()], seed=3)
     for _ in range(400):
@@ -200,16 +211,89 @@ def test_views_follow_the_ticks(roster: Roster) -> None:
 
 
 def test_an_unfinished_prediction_cannot_become_a_replay(roster: Roster) -> None:
-    @dataclass
-    class Late:
-        label: str = "remote"
-
-        def buttons(self, state: GameState, player: int) -> int | None:
-            return None
-
     session = MatchSession(roster, ("kiko", "tetsu"), [CpuController(), Late()], seed=1)
     for _ in range(10):
         session.advance()
     assert session.confirmed_tick == -1
     with pytest.raises(ValueError, match="confirmed only up to tick -1"):
         session.to_replay()
+
+
+def test_a_confirmed_input_cannot_change_and_a_late_one_fills_only_predictions(
+    roster: Roster,
+) -> None:
+    """A controller that misses one tick: only that tick is predicted. Its late input
+    fills that tick (and no confirmed one after it); a confirmed input is never
+    rewritten."""
+
+    @dataclass
+    class Flaky:
+        label: str = "remote"
+
+        def buttons(self, state: GameState, player: int) -> int | None:
+            if state.tick == 150:
+                return None
+            return PUNCH if state.tick % 4 == 1 else 0
+
+    session = MatchSession(roster, ("kiko", "tetsu"), [CpuController(), Flaky()], seed=5)
+    for _ in range(160):
+        session.advance()
+    assert not session.is_confirmed(150, 1) and session.is_confirmed(151, 1)
+    assert session.confirmed_tick == 149
+    logged = session.inputs
+    assert logged[150][1] == logged[149][1] == PUNCH  # predicted: the last input holds
+    assert session.set_input(150, 1, 0) is True  # the prediction was wrong: roll back
+    after = session.inputs
+    assert after[150][1] == 0
+    assert after[:150] == logged[:150] and after[151:] == logged[151:]  # nothing else
+    assert session.confirmed_tick == 159
+    assert session.set_input(153, 1, PUNCH) is False  # confirmed, the same: fine
+    with pytest.raises(ValueError, match="confirmed as 16; it cannot become 0"):
+        session.set_input(153, 1, 0)
+    session.to_replay()  # every input is confirmed
+
+
+def test_rollback_to_the_current_tick_does_nothing(roster: Roster) -> None:
+    session = cpu_session(roster, ("kiko", "tetsu"), seed=1)
+    for _ in range(40):
+        session.advance()
+    before = checksum(session.state)
+    session.rollback_to(40)
+    assert checksum(session.state) == before and session.tick == 40
+    with pytest.raises(RollbackError, match=r"snapshots hold ticks 24\.\.39"):
+        session.rollback_to(23)
+
+
+def _hit(tick: int, x: float) -> ev.Hit:
+    return ev.Hit(tick, 0, 1, "jab_punch", "head", (x, 0.9, 0.0), (0.0, 0.0, -1.0), 8, False)
+
+
+def test_the_event_log_settles_what_presentation_is_told() -> None:
+    log = EventLog()
+    log.record(10, [_hit(10, 0.5)])
+    assert log.drain() == ([_hit(10, 0.5)], [])
+    # Re-simulated the same: nothing to tell.
+    log.undo_from(10)
+    log.record(10, [_hit(10, 0.5)])
+    assert log.drain() == ([], [])
+    # Re-simulated with the blow landing elsewhere: the old effect goes, the new one comes.
+    log.undo_from(10)
+    log.record(10, [_hit(10, 0.6)])
+    assert log.drain() == ([_hit(10, 0.6)], [_hit(10, 0.5)])
+    log.undo_from(10)
+    log.record(10, [])
+    assert log.drain() == ([], [_hit(10, 0.6)])
+    # Fired and cancelled between two drains: never told at all.
+    log.record(11, [_hit(11, 0.5)])
+    log.undo_from(11)
+    log.record(11, [])
+    assert log.drain() == ([], [])
+    # Cancelled and fired again, unchanged, between two drains: left alone.
+    log.record(12, [_hit(12, 0.5)])
+    log.drain()
+    log.undo_from(12)
+    log.record(12, [])
+    log.undo_from(12)
+    log.record(12, [_hit(12, 0.5)])
+    assert log.drain() == ([], [])
+    assert log.live[_hit(12, 0.5).key] == _hit(12, 0.5)

@@ -159,6 +159,9 @@ class GameWindow:
         step = FixedStep()
         presentation = Presentation()
         shown = flow.session
+        # Whether the match on screen ran in the last tick: drawing between its last two
+        # views only makes sense while it does (paused, or a replay at its end, it holds).
+        running = False
         started = last = clock()
         frame_budget = 1.0 / FRAME_CAP_HZ
         quit_after = self.options.quit_after_s
@@ -178,12 +181,13 @@ class GameWindow:
                 if session is not shown:
                     # A new match (or none): no effects carried over from the last one.
                     presentation, shown = Presentation(), session
-                if session is not None and session.tick != tick_before:
+                running = session is not None and session.tick != tick_before
+                if session is not None and running:
                     # Effects come from the session's event log: fired once per event,
                     # cancelled if a rollback took the event back.
                     presentation.update(session.view, *session.drain_effects())
             view = shown.view if shown is not None else None
-            previous = shown.previous_view if shown is not None else None
+            previous = shown.previous_view if shown is not None and running else None
             final = quit_after is not None and clock() - started >= quit_after
             self.draw(
                 flow,

@@ -60,11 +60,11 @@ class Presentation:
         """One tick of presentation, after the step whose view is `view`.
 
         `fired` are the events appearing for the first time, `cancelled` those a rollback
-        removed. The match session's event log provides both, so an event re-simulated
-        after a rollback fires once; until that session lands, callers pass the tick's
-        own events as `fired` and () as `cancelled`. A cancelled event's particles go at
-        once; the camera shake it started is left to decay (a few ticks), since undoing
-        it would jerk the camera more than the shake itself does.
+        removed (`MatchSession.drain_effects()`), so an event re-simulated after a
+        rollback fires once. Cancelling comes first: a key in both is an event a
+        rollback replaced by a different one. A cancelled event's particles go at once;
+        the camera shake it started is left to decay (a few ticks), since undoing it
+        would jerk the camera more than the shake itself does.
         """
         self.ticks += 1
         if cancelled:

@@ -404,8 +404,10 @@ class Renderer:
         rows: list[list[float]] = []
         for fighter in view.fighters:
             for volume in fighter.hurt:
-                meshes.volume_lines(volume.a, volume.b, volume.radius, (0.2, 1.0, 0.3), rows)
-            for center, radius in fighter.hitboxes:
+                a, b = _to_world(fighter, volume.a), _to_world(fighter, volume.b)
+                meshes.volume_lines(a, b, volume.radius, (0.2, 1.0, 0.3), rows)
+            for local, radius in fighter.hitboxes:
+                center = _to_world(fighter, local)
                 meshes.volume_lines(center, center, radius, (1.0, 0.2, 0.2), rows)
             if fighter.shield is not None:
                 shape = fighter.shield.shape

@@ -1,14 +1,16 @@
-"""Starting actions, and the stance an action is in.
+"""Starting actions, the stance an action is in, and what can strike or be struck.
 
 An action is one of the fighter's moves or a built-in state (see `kinds.py` for the
-kinds and what the rules say about each).
+kinds and what the rules say about each). `live_hitboxes` and `hurt_volumes` are the
+one statement of which attack spheres and hurt volumes take part in this tick's hit
+test: the combat system tests them, the debug view draws them.
 """
 
 from __future__ import annotations
 
-from game.sim.components import Action
-from game.sim.fighters import FighterDef, shield_stance
-from game.sim.kinds import RULES, ActionKind, StanceRule
+from game.sim.components import Action, Freeze, Shield, Vec3
+from game.sim.fighters import FighterDef, Hitbox, Volume, shield_stance
+from game.sim.kinds import ATTACK, RULES, ActionKind, StanceRule
 
 
 def _start(action: Action, name: str, kind: ActionKind, duration: int, cause: str) -> None:
@@ -45,3 +47,29 @@ def stance(action: Action, fighter: FighterDef, crouching_guard: bool) -> str:
         return shield_stance(crouching_guard)
     fixed: str = rule.value  # (annotated: mypy types a narrowed enum's value as Any)
     return fixed
+
+
+def live_hitboxes(action: Action, fighter: FighterDef) -> list[tuple[Hitbox, Vec3]]:
+    """The attack spheres that can strike this tick, each with its fighter-local centre:
+    an attack in its active frames that has not yet hit or been blocked."""
+    if action.kind is not ATTACK or action.connected:
+        return []
+    attack = fighter.moves[action.name].attack
+    frame = action.frame
+    if not attack.first_active <= frame <= attack.last_active:
+        return []
+    return [
+        (box, box.centers[frame - box.first_frame])
+        for box in attack.hitboxes
+        if box.first_frame <= frame <= box.last_frame
+    ]
+
+
+def hurt_volumes(
+    action: Action, freeze: Freeze, shield: Shield, fighter: FighterDef, tick: int
+) -> tuple[Volume, ...]:
+    """The fighter-local volumes a blow can strike this tick: none while untouchable
+    (knocked down, getting up) or invulnerable, else the stance's."""
+    if RULES[action.kind].untouchable or freeze.invulnerable_until >= tick:
+        return ()
+    return fighter.hurt[stance(action, fighter, shield.crouching)]

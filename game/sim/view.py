@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from game.sim import actions, geometry, shock
+from game.sim import actions, shock
 from game.sim.components import (
     Action,
     Fighter,
@@ -29,8 +29,8 @@ from game.sim.components import (
     Vec3,
 )
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_HZ
-from game.sim.fighters import FighterDef, ShieldShape
-from game.sim.kinds import ATTACK, HITSTUN, LAUNCHED, RULES
+from game.sim.fighters import FighterDef, ShieldShape, Volume
+from game.sim.kinds import HITSTUN, LAUNCHED
 from game.sim.state import DRAW, PLAYER_NAMES, GameState, RoundResult
 
 # The blocked-blow head shake (step 227): the largest turn of the head, in degrees.
@@ -44,16 +44,6 @@ REASON_TEXT = {"ko": "K.O.", "double_ko": "DOUBLE K.O.", "ring_out": "RING OUT",
 # Banner tones: the HUD picks the colour for each.
 WHITE, GOLD, RED = "white", "gold", "red"
 REASON_TONE = {"ko": RED, "double_ko": RED, "ring_out": GOLD, "time": WHITE}
-
-
-@dataclass(frozen=True, slots=True)
-class VolumeView:
-    """A hurt capsule (a == b: a sphere) in world space."""
-
-    part: str
-    a: Vec3
-    b: Vec3
-    radius: float
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,9 +84,10 @@ class FighterView:
     knocked_out: bool
     health: int
     max_health: int
-    # Debug view: the hurt volumes that can be hit now and the live attack spheres.
-    hurt: tuple[VolumeView, ...]
-    hitboxes: tuple[tuple[Vec3, float], ...]
+    # Debug view: what this tick's hit test uses (`actions.hurt_volumes` and
+    # `actions.live_hitboxes`), fighter-local: place them with position and facing.
+    hurt: tuple[Volume, ...]
+    hitboxes: tuple[tuple[Vec3, float], ...]  # (centre, radius)
 
 
 @dataclass(frozen=True, slots=True)
@@ -182,8 +173,10 @@ def _fighter_view(state: GameState, entity: int) -> FighterView:
         knocked_out=health.hp <= 0 and grounded,
         health=health.hp,
         max_health=health.max_hp,
-        hurt=_hurt(fighter, t, action, shield),
-        hitboxes=_hitboxes(fighter, t, action),
+        hurt=actions.hurt_volumes(action, freeze, shield, fighter, state.tick),
+        hitboxes=tuple(
+            (center, box.radius) for box, center in actions.live_hitboxes(action, fighter)
+        ),
     )
 
 
@@ -195,30 +188,6 @@ def _shake_angle(fighter: FighterDef, ticks_left: int) -> float:
     elapsed = total - ticks_left
     phase = 2.0 * math.pi * elapsed / fighter.head_shake_swing_frames
     return HEAD_SHAKE_DEG * math.sin(phase) * (ticks_left / total)
-
-
-def _hurt(
-    fighter: FighterDef, t: Transform, action: Action, shield: Shield
-) -> tuple[VolumeView, ...]:
-    if RULES[action.kind].untouchable:
-        return ()
-    stance = actions.stance(action, fighter, shield.crouching)
-    return tuple(
-        VolumeView(v.part, geometry.to_world(t, v.a), geometry.to_world(t, v.b), v.radius)
-        for v in fighter.hurt[stance]
-    )
-
-
-def _hitboxes(fighter: FighterDef, t: Transform, action: Action) -> tuple[tuple[Vec3, float], ...]:
-    move = fighter.moves.get(action.name)
-    if move is None or move.kind is not ATTACK:
-        return ()
-    frame = action.frame
-    return tuple(
-        (geometry.to_world(t, box.centers[frame - box.first_frame]), box.radius)
-        for box in move.attack.hitboxes
-        if box.first_frame <= frame <= box.last_frame
-    )
 
 
 def _banner(state: GameState, left: str, right: str) -> tuple[str, str]:

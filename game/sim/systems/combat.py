@@ -19,7 +19,7 @@ from game.sim.components import (
 from game.sim.events import KO, Block, Event, Hit
 from game.sim.fighters import Move
 from game.sim.inputs import TickInput
-from game.sim.kinds import ATTACK, BLOCKSTUN, HITSTUN, LAUNCHED, RULES
+from game.sim.kinds import BLOCKSTUN, HITSTUN, LAUNCHED
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
@@ -48,29 +48,27 @@ Contact = tuple[int, int, Move, str, Vec3]
 def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
     world = state.world
     action = world.component(attacker, Action)
-    if action.kind is not ATTACK or action.connected:
-        return None
     fighter = state.fighter_def(attacker)
-    move = fighter.moves[action.name]
-    attack = move.attack
-    frame = action.frame
-    if not attack.first_active <= frame <= attack.last_active:
+    boxes = actions.live_hitboxes(action, fighter)
+    if not boxes:
         return None
-    d_action = world.component(defender, Action)
-    if RULES[d_action.kind].untouchable:
-        return None
-    if world.component(defender, Freeze).invulnerable_until >= state.tick:
-        return None
-    ta = world.component(attacker, Transform)
-    td = world.component(defender, Transform)
     shield = world.component(defender, Shield)
     d_fighter = state.fighter_def(defender)
-    volumes = d_fighter.hurt[actions.stance(d_action, d_fighter, shield.crouching)]
+    volumes = actions.hurt_volumes(
+        world.component(defender, Action),
+        world.component(defender, Freeze),
+        shield,
+        d_fighter,
+        state.tick,
+    )
+    if not volumes:
+        return None
+    move = fighter.moves[action.name]
+    ta = world.component(attacker, Transform)
+    td = world.component(defender, Transform)
     shape = d_fighter.shield_shape(shield.crouching)
-    for box in attack.hitboxes:
-        if not box.first_frame <= frame <= box.last_frame:
-            continue
-        center = geometry.to_world(ta, box.centers[frame - box.first_frame])
+    for box, local in boxes:
+        center = geometry.to_world(ta, local)
         # The hit test includes the shield's volume (step 225): it stands in front.
         if shield.up:
             point = geometry.sphere_hits_shield(center, box.radius, td, shape)
