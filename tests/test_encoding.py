@@ -55,6 +55,33 @@ def test_every_game_state_field_is_saved_or_declared_static() -> None:
     assert not set(SAVED_FIELDS) & set(STATIC_FIELDS)
 
 
+def test_every_saved_field_is_in_the_snapshot_checksum_and_restore(roster: Roster) -> None:
+    """Each name in SAVED_FIELDS: changing it changes the checksum, and load puts back
+    exactly what save read (so a field added there but not to save/load fails here)."""
+    state = fight_state(roster)
+    mutations = {
+        "tick": lambda: setattr(state, "tick", state.tick + 1),
+        "rng": lambda: setattr(state, "rng", state.rng + 1),
+        "match": lambda: setattr(state.match, "round", state.match.round + 1),
+        "world": lambda: setattr(
+            state.world.component(state.fighters[0], components.Transform), "x", 0.125
+        ),
+    }
+    assert set(mutations) == set(SAVED_FIELDS)
+    for name in SAVED_FIELDS:
+        before = save(state)
+        digest = checksum(state)
+        mutations[name]()
+        assert checksum(state) != digest, f"{name} escapes the checksum"
+        moved = save(state)
+        assert moved != before
+        load(state, before)
+        assert checksum(state) == digest and save(state) == before
+        load(state, moved)
+        assert save(state) == moved, f"{name} is not restored"
+        load(state, before)
+
+
 def test_every_match_field_is_saved_and_restored(roster: Roster) -> None:
     state = fight_state(roster)
     for f in dataclasses.fields(MatchState):

@@ -97,8 +97,9 @@ SAVED_FIELDS = ("tick", "rng", "match", "world")
 STATIC_FIELDS = ("roster", "config", "fighters")
 MATCH_FIELDS = tuple(f.name for f in fields(MatchState))
 
-# (tick, rng, match field values in MATCH_FIELDS order, world)
-Snapshot = tuple[int, int, tuple[Any, ...], WorldSnapshot]
+# One value per name in SAVED_FIELDS, in that order: the tick, the RNG state, the match's
+# field values (in MATCH_FIELDS order) and the world's snapshot.
+Snapshot = tuple[Any, ...]
 
 
 def new_game(
@@ -163,17 +164,15 @@ def restart_round(state: GameState) -> None:
 
 
 def save(state: GameState) -> Snapshot:
-    """Everything that rolls back, as immutable nested tuples (cheap: a shallow read)."""
-    return (state.tick, state.rng, _match_values(state.match), state.world.snapshot())
+    """Everything that rolls back, as immutable nested tuples (cheap: a shallow read):
+    one value per name in SAVED_FIELDS, in that order."""
+    return tuple([read(state) for read in _READERS])
 
 
 def load(state: GameState, snapshot: Snapshot) -> None:
     """Make `state` exactly the state `save` read."""
-    tick, rng, match_values, world_snapshot = snapshot
-    state.tick = tick
-    state.rng = rng
-    state.match = MatchState(*match_values)
-    state.world.restore(world_snapshot)
+    for put, value in zip(_WRITERS, snapshot, strict=True):
+        put(state, value)
 
 
 def checksum(state: GameState) -> str:
@@ -188,24 +187,64 @@ def checksum_of(snapshot: Snapshot) -> str:
 def encode_snapshot(snapshot: Snapshot) -> bytes:
     """The snapshot's canonical bytes (`game.sim.encoding`): every value with its field's
     name, components under their stable `STATE_NAMES`, never a class's name."""
-    tick, rng, match_values, (next_entity, stores) = snapshot
     out = bytearray()
-    write_name(out, "tick")
-    write(out, tick)
-    write_name(out, "rng")
-    write(out, rng)
-    for name, value in zip(MATCH_FIELDS, match_values, strict=True):
+    for name, value in zip(SAVED_FIELDS, snapshot, strict=True):
+        write_name(out, name)
+        _ENCODERS.get(name, write)(out, value)
+    return bytes(out)
+
+
+def _encode_match(out: bytearray, values: tuple[Any, ...]) -> None:
+    for name, value in zip(MATCH_FIELDS, values, strict=True):
         write_name(out, name)
         write(out, value)
-    write_name(out, "entities")
+
+
+def _encode_world(out: bytearray, snapshot: WorldSnapshot) -> None:
+    next_entity, stores = snapshot
     write(out, next_entity)
     for header, rows in sorted((_component_header(kind), rows) for kind, rows in stores):
         out += header
         write(out, rows)
-    return bytes(out)
+
+
+def _put_tick(state: GameState, value: int) -> None:
+    state.tick = value
+
+
+def _put_rng(state: GameState, value: int) -> None:
+    state.rng = value
+
+
+def _put_match(state: GameState, values: tuple[Any, ...]) -> None:
+    state.match = MatchState(*values)
+
+
+def _put_world(state: GameState, snapshot: WorldSnapshot) -> None:
+    state.world.restore(snapshot)
 
 
 _match_values: Callable[[MatchState], tuple[Any, ...]] = attrgetter(*MATCH_FIELDS)
+# How each saved field is read into a snapshot, put back, and (where it is not a plain
+# value) encoded: one entry per name in SAVED_FIELDS, checked below.
+_READ: dict[str, Callable[[GameState], Any]] = {
+    "tick": attrgetter("tick"),
+    "rng": attrgetter("rng"),
+    "match": lambda state: _match_values(state.match),
+    "world": lambda state: state.world.snapshot(),
+}
+_WRITE: dict[str, Callable[[GameState, Any], None]] = {
+    "tick": _put_tick,
+    "rng": _put_rng,
+    "match": _put_match,
+    "world": _put_world,
+}
+_ENCODERS: dict[str, Callable[[bytearray, Any], None]] = {
+    "match": _encode_match,
+    "world": _encode_world,
+}
+_READERS = tuple(_READ[name] for name in SAVED_FIELDS)
+_WRITERS = tuple(_WRITE[name] for name in SAVED_FIELDS)
 _HEADERS: dict[type, bytes] = {}
 
 
@@ -226,6 +265,8 @@ def _component_header(kind: type) -> bytes:
 
 
 def _check_fields() -> None:
+    if not set(SAVED_FIELDS) == set(_READ) == set(_WRITE):
+        raise TypeError("every name in SAVED_FIELDS needs a reader and a writer in state.py")
     declared = set(SAVED_FIELDS) | set(STATIC_FIELDS)
     actual = {f.name for f in fields(GameState)}
     if declared != actual:
