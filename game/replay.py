@@ -31,11 +31,13 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from game.sim.constants import START_DISTANCE_M
 from game.sim.encoding import digest
 from game.sim.fighters import FighterDef
 from game.sim.inputs import TickInput
@@ -44,6 +46,14 @@ from game.sim.step import COMMANDS
 
 FORMAT = "chibi-shock-replay"
 VERSION = 2
+# Bounds on what a replay may say: a real match is far inside all of them (an hour of
+# inputs is under 1 MiB).
+MAX_BYTES = 64 << 20
+MAX_ROUND_SECONDS = 3600
+MAX_ROUNDS_TO_WIN = 99
+# The fighters start START_DISTANCE_M apart: a smaller ring would start them out of it.
+MIN_RING_HALF_SIZE_M = START_DISTANCE_M / 2.0 + 0.5
+MAX_RING_HALF_SIZE_M = 100.0
 
 
 class ReplayError(ValueError):
@@ -108,20 +118,17 @@ def save_replay(path: Path, replay: Replay) -> None:
 
 
 def load_replay(path: Path) -> Replay:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ReplayError(f"{path}: file not found") from None
-    except UnicodeDecodeError:
-        raise ReplayError(f"{path}: not a replay (not UTF-8 text)") from None
-    except OSError as exc:
-        raise ReplayError(f"{path}: cannot read: {exc.strerror}") from None
+    """Read and check a replay; any way it is unusable is one `ReplayError` line."""
+    text = _read_text(path)
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ReplayError(
             f"{path}: truncated or corrupt (bad JSON at line {exc.lineno}, column {exc.colno})"
         ) from None
+    except (RecursionError, ValueError):
+        # Nested past the parser's depth, or a number past the integer digit limit.
+        raise ReplayError(f"{path}: corrupt (JSON nested too deep or a number too long)") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ReplayError(f'{path}: not a Chibi Shock replay (no "format": "{FORMAT}")')
     version = data.get("version")
@@ -151,16 +158,10 @@ def load_replay(path: Path) -> Replay:
     ):
         if len(value) != 2 or not all(isinstance(v, str) for v in value):
             raise ReplayError(f"{path}: {name}: expected two strings")
-    cfg = field("config", dict)
-    try:
-        config = MatchConfig(
-            round_seconds=int(cfg["round_seconds"]),
-            rounds_to_win=int(cfg["rounds_to_win"]),
-            ring_half_size_m=float(cfg["ring_half_size_m"]),
-        )
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ReplayError(f"{path}: config: missing or bad value ({exc})") from None
+    config = _config(path, field("config", dict))
     ticks = field("ticks", int)
+    if ticks < 0:
+        raise ReplayError(f"{path}: ticks: {ticks} is negative")
     hex_inputs = field("inputs", str)
     if len(hex_inputs) != ticks * 4:
         raise ReplayError(
@@ -179,6 +180,7 @@ def load_replay(path: Path) -> Replay:
             and len(entry) == 2
             and type(entry[0]) is int
             and 0 <= entry[0] < ticks
+            and isinstance(entry[1], str)
             and entry[1] in COMMANDS
         )
         if not ok:
@@ -198,6 +200,53 @@ def load_replay(path: Path) -> Replay:
         inputs=inputs,
         commands=tuple(commands),
         checksum=checksum,
+    )
+
+
+def _read_text(path: Path) -> str:
+    """The file's text: a regular file (never a FIFO or a device, which could block or
+    never end) of at most MAX_BYTES, UTF-8."""
+    try:
+        if not stat.S_ISREG(path.stat().st_mode):
+            raise ReplayError(f"{path}: not a regular file, not a replay")
+        with path.open("rb") as f:
+            data = f.read(MAX_BYTES + 1)
+    except FileNotFoundError:
+        raise ReplayError(f"{path}: file not found") from None
+    except OSError as exc:
+        raise ReplayError(f"{path}: cannot read: {exc.strerror}") from None
+    if len(data) > MAX_BYTES:
+        raise ReplayError(f"{path}: larger than {MAX_BYTES >> 20} MiB: not a replay")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ReplayError(f"{path}: not a replay (not UTF-8 text)") from None
+
+
+def _config(path: Path, cfg: dict[str, Any]) -> MatchConfig:
+    """The match rules, in the ranges the `sim` command accepts them."""
+
+    def number(name: str, kind: type[int] | type[float], low: float, high: float) -> float:
+        value = cfg.get(name)
+        if value is None:
+            raise ReplayError(f"{path}: config.{name}: missing")
+        # An integer field takes an integer; a float field a float or an integer. Never a
+        # bool, which JSON's true/false would otherwise pass as 1/0.
+        accepted = int if kind is int else (int, float)
+        if not isinstance(value, accepted) or isinstance(value, bool):
+            raise ReplayError(
+                f"{path}: config.{name}: expected a {kind.__name__}, got {type(value).__name__}"
+            )
+        if not low <= value <= high:  # (False for NaN)
+            raise ReplayError(f"{path}: config.{name}: {value} is outside {low:g}..{high:g}")
+        return value
+
+    return MatchConfig(
+        round_seconds=int(number("round_seconds", int, 1, MAX_ROUND_SECONDS)),
+        rounds_to_win=int(number("rounds_to_win", int, 1, MAX_ROUNDS_TO_WIN)),
+        ring_half_size_m=float(
+            number("ring_half_size_m", float, MIN_RING_HALF_SIZE_M, MAX_RING_HALF_SIZE_M)
+        ),
     )
 
 

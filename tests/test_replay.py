@@ -466,3 +466,50 @@ def test_load_replay_errors_are_replay_errors(tmp_path: Path) -> None:
         load_replay(path)
     assert str(path) in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def _tampered(tmp_path: Path, recorded: Path, change: Any) -> Path:
+    data = json.loads(recorded.read_text(encoding="utf-8"))
+    change(data)
+    path = tmp_path / "tampered.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda d: d["config"].update(round_seconds="30"), "config.round_seconds: expected"),
+        (lambda d: d["config"].update(round_seconds=0), "config.round_seconds: 0 is outside"),
+        (lambda d: d["config"].update(rounds_to_win=True), "config.rounds_to_win: expected"),
+        (lambda d: d["config"].update(rounds_to_win=2.9), "config.rounds_to_win: expected"),
+        (lambda d: d["config"].update(ring_half_size_m=-1e308), "ring_half_size_m: -1e+308"),
+        (lambda d: d["config"].pop("ring_half_size_m"), "config.ring_half_size_m: missing"),
+        (lambda d: d.update(commands=[[3, []]]), "commands[0]: expected"),
+        (lambda d: d.update(commands=[[3, "restart_round", 1]]), "commands[0]: expected"),
+        (lambda d: d.update(ticks=-4, inputs=""), "ticks: -4 is negative"),
+    ],
+)
+def test_bad_values_in_a_replay_are_one_line(
+    tmp_path: Path, recorded: Path, change: Any, message: str
+) -> None:
+    with pytest.raises(ReplayError, match=re.escape(message)):
+        load_replay(_tampered(tmp_path, recorded, change))
+
+
+def test_a_nan_ring_or_deep_nesting_or_a_fifo_is_refused(tmp_path: Path, recorded: Path) -> None:
+    text = recorded.read_text(encoding="utf-8")
+    nan = tmp_path / "nan.json"
+    nan.write_text(re.sub(r'"ring_half_size_m": [0-9.]+', '"ring_half_size_m": NaN', text))
+    with pytest.raises(ReplayError, match="ring_half_size_m: nan is outside"):
+        load_replay(nan)
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 200_000 + "]" * 200_000, encoding="utf-8")
+    with pytest.raises(ReplayError, match="nested too deep"):
+        load_replay(deep)
+    fifo = tmp_path / "fifo.json"
+    os.mkfifo(fifo)
+    with pytest.raises(ReplayError, match="not a regular file"):
+        load_replay(fifo)
+    with pytest.raises(ReplayError, match="not a regular file"):
+        load_replay(Path("/dev/zero"))
