@@ -30,13 +30,12 @@ leaves half a replay.
 from __future__ import annotations
 
 import json
-import os
 import stat
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from game.files import atomic_write
 from game.sim.constants import START_DISTANCE_M
 from game.sim.encoding import digest
 from game.sim.fighters import FighterDef
@@ -103,17 +102,9 @@ class Replay:
 def save_replay(path: Path, replay: Replay) -> None:
     """Write atomically: the old file (if any) stays whole until the new one is."""
     text = json.dumps(replay.to_json(), indent=1) + "\n"
-    directory = path.parent if str(path.parent) else Path(".")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
+        atomic_write(path, text.encode("utf-8"))
     except OSError as exc:
-        raise ReplayError(f"{path}: cannot write: {exc.strerror}") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
         raise ReplayError(f"{path}: cannot write: {exc.strerror}") from None
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 import pytest
 
+import game.files
 import game.replay
 from game.cli import main
 from game.replay import (
@@ -256,7 +257,7 @@ def test_failed_save_keeps_the_old_file(
     def failing_replace(src: object, dst: object) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(game.replay.os, "replace", failing_replace)
+    monkeypatch.setattr(game.files.os, "replace", failing_replace)
     with pytest.raises(ReplayError) as info:
         save_replay(path, _sample_replay(shipped_roster, ticks=40))
     assert str(path) in str(info.value)
@@ -513,3 +514,16 @@ def test_a_nan_ring_or_deep_nesting_or_a_fifo_is_refused(tmp_path: Path, recorde
         load_replay(fifo)
     with pytest.raises(ReplayError, match="not a regular file"):
         load_replay(Path("/dev/zero"))
+
+
+def test_a_saved_replay_keeps_the_files_mode_or_gets_the_usual_one(
+    tmp_path: Path, shipped_roster: dict[str, FighterDef]
+) -> None:
+    path = tmp_path / "sample.json"
+    save_replay(path, _sample_replay(shipped_roster))
+    mask = os.umask(0)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask  # not mkstemp's 0600
+    path.chmod(0o640)
+    save_replay(path, _sample_replay(shipped_roster, ticks=30))
+    assert path.stat().st_mode & 0o777 == 0o640

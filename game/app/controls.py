@@ -20,6 +20,8 @@ from pathlib import Path
 
 import glfw
 
+from game.files import atomic_write
+
 ACTIONS = ("up", "down", "left", "right", "punch", "kick", "guard", "start")
 PAD_ACTIONS = ("punch", "kick", "guard", "start")
 PAD_BUTTONS = {
@@ -129,9 +131,7 @@ def load_bindings(path: Path) -> tuple[Bindings, list[str]]:
     if not path.exists():
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_name(f".{path.name}.tmp")
-            tmp.write_text(default_text(), encoding="utf-8")
-            tmp.replace(path)
+            atomic_write(path, default_text().encode("utf-8"))
         except OSError as exc:
             return default_bindings(), [f"{path}: cannot write the default controls: {exc}"]
         return default_bindings(), []

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
 from pathlib import Path
 
 import moderngl
 from PIL import Image
 
+from game.files import atomic_write
 from game.render.gl import create_offscreen_context
 from game.render.presentation import Presentation
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
@@ -65,18 +67,18 @@ class OffscreenTarget:
 
 
 def save_png(image: Image.Image, path: Path) -> None:
-    """Write via a temporary file, so a failed write leaves no half image."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    image.save(tmp, format="PNG")
-    tmp.replace(path)
+    """Write atomically (`files.atomic_write`), so a failed write leaves no half image."""
+    data = io.BytesIO()
+    image.save(data, format="PNG")
+    atomic_write(path, data.getvalue())
 
 
 def save_gif(frames: list[Image.Image], path: Path, frame_ms: int) -> None:
-    """An animated GIF (looping), written via a temporary file."""
-    tmp = path.with_name(f".{path.name}.tmp")
+    """An animated GIF (looping), written atomically."""
+    data = io.BytesIO()
     first, rest = frames[0], frames[1:]
     first.save(
-        tmp,
+        data,
         format="GIF",
         save_all=True,
         append_images=rest,
@@ -84,4 +86,4 @@ def save_gif(frames: list[Image.Image], path: Path, frame_ms: int) -> None:
         loop=0,
         optimize=False,
     )
-    tmp.replace(path)
+    atomic_write(path, data.getvalue())

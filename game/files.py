@@ -1,0 +1,45 @@
+"""Writing a file whole: the one atomic-write helper every file the game writes uses.
+
+Replays, the default controls file, rendered PNGs and GIFs all go through
+`atomic_write`: the bytes go to a temporary file of its own beside the target (so two
+writers never share one), are flushed to the disk, and the file is renamed over the
+target. A crash, a full disk or a kill leaves the old file or the new one, never half of
+either, and the temporary file is removed when the write fails.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+from pathlib import Path
+
+NEW_FILE_MODE = 0o666  # before the umask, as open() would create it
+
+
+def atomic_write(path: Path, data: bytes) -> None:
+    """Replace `path` with `data`, whole or not at all. Raises OSError. An existing
+    file keeps its permission bits; a new one gets the usual ones (not mkstemp's 0600)."""
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        mode = stat.S_IMODE(path.stat().st_mode)
+    except FileNotFoundError:
+        mode = NEW_FILE_MODE & ~_umask()
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _umask() -> int:
+    # The only way to read the umask is to set it; put it straight back.
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
