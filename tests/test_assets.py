@@ -17,7 +17,14 @@ from pathlib import Path
 import pytest
 
 from game.paths import FIGHTERS_DIR
-from game.sim.fighters import REQUIRED_MOVES, FighterDef, Limb, load_fighter, load_roster
+from game.sim.fighters import (
+    REQUIRED_MOVES,
+    FighterDef,
+    Level,
+    Limb,
+    load_fighter,
+    load_roster,
+)
 from game.sim.tables import AssetError
 from tests import fixtures
 
@@ -266,6 +273,16 @@ def test_unknown_top_level_field(assets: Assets) -> None:
         ('command = "P"\nlimb = "punch"', 'command = "P"\nlimb = "elbow"', "jab_punch.limb"),
         ('command = "P"\nlimb = "punch"', 'command = "P"', "jab_punch.limb"),
         (
+            'limb = "punch"\nlevel = "high"\nstartup_frames = 4',
+            'limb = "punch"\nlevel = "head"\nstartup_frames = 4',
+            "jab_punch.level",
+        ),
+        (
+            'limb = "punch"\nlevel = "high"\nstartup_frames = 4',
+            'limb = "punch"\nstartup_frames = 4',
+            "jab_punch.level",
+        ),
+        (
             "blow = [0.0, 0.0, 1.0]\nshock_peak_pct = 12",
             "blow = [0, 0, 0]\nshock_peak_pct = 12",
             "blow",
@@ -493,6 +510,8 @@ def test_shipped_fighters_have_every_kind_of_attack(shipped_roster: dict[str, Fi
         straight = [a for a in attacks if a.blow[2] > max(abs(a.blow[0]), abs(a.blow[1]))]
         assert straight, f"{fid} has no straight (blow mostly +z)"
         assert any(a.knockdown for a in attacks), f"{fid} has no knockdown move"
+        assert {a.level for a in attacks} == set(Level), f"{fid} lacks an attack level"
+        assert fighter.moves["axe_kick"].attack.level is Level.MID, "the overhead is a mid"
         for m in moves:
             a = m.attack
             assert a.hitboxes, f"{fid}: {m.name} has no hitbox"

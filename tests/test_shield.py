@@ -53,10 +53,11 @@ def test_blocked_blow_shakes_the_head_a_set_number_of_swings(
 def test_shield_up_never_shocks_or_knocks_down_whatever_the_blow(
     roster: dict[str, FighterDef],
 ) -> None:
-    for command in (KICK, PUNCH | KICK, DOWN | KICK):
-        state = fight_state(roster, distance=0.7)
-        hold(state, 0, GUARD, 3)
-        events = hold(state, command, GUARD, 1) + hold(state, 0, GUARD, 60)
+    # Each blow against the guard that stops its level (the low kick: a crouching guard).
+    for command, guard in ((KICK, GUARD), (PUNCH | KICK, GUARD), (DOWN | KICK, GUARD | DOWN)):
+        state = fight_state(roster, distance=0.62)
+        hold(state, 0, guard, 3)
+        events = hold(state, command, guard, 1) + hold(state, 0, guard, 60)
         assert of_type(events, ev.Block), command
         assert not of_type(events, ev.Hit)
         assert not of_type(events, ev.Knockdown)

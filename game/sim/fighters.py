@@ -70,6 +70,15 @@ class Limb(StrEnum):
     KICK = "kick"
 
 
+class Level(StrEnum):
+    """Where an attack must be guarded, as in Virtua Fighter: a standing guard stops high
+    and mid blows, a crouching guard stops low ones; a crouch ducks under high ones."""
+
+    HIGH = "high"
+    MID = "mid"
+    LOW = "low"
+
+
 @dataclass(frozen=True, slots=True)
 class Volume:
     """A capsule from a to b with a radius (a == b: a sphere), in fighter-local metres."""
@@ -133,6 +142,7 @@ class AttackData:
     """An attack's frame data and what its blow does."""
 
     limb: Limb
+    level: Level
     startup_frames: int
     active_frames: int
     recovery_frames: int
@@ -387,6 +397,7 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
         text = table.string("command")
         raise table.error("command", f'an attack needs P or K in its command, got "{text}"')
     limb = Limb(table.string("limb", choices=tuple(Limb)))
+    level = Level(table.string("level", choices=tuple(Level)))
     startup = table.integer("startup_frames", minimum=1)
     active = table.integer("active_frames", minimum=1)
     recovery = table.integer("recovery_frames", minimum=0)
@@ -417,6 +428,7 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
     lunge = table.number("lunge_m", minimum=0.0, default=0.0)
     return AttackData(
         limb=limb,
+        level=level,
         startup_frames=startup,
         active_frames=active,
         recovery_frames=recovery,
@@ -662,6 +674,14 @@ def load_fighter(
             raise AssetError(f"{path}: moves.{required}: missing (every fighter needs it)")
         if moves[required].kind is not kind:
             raise AssetError(f"{path}: moves.{required}.kind: expected {kind}")
+
+    levels = {m.attack.level for m in moves.values() if m.kind is ATTACK}
+    for level in Level:
+        if level not in levels:
+            raise AssetError(
+                f"{path}: moves: no {level} attack (every fighter needs a high, a mid and a "
+                "low one, so that no one guard stops them all)"
+            )
 
     # The move set alone was checked; a clash now comes from this file's moves.
     commands = _index_commands(path, list(moves.values()))

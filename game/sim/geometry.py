@@ -87,6 +87,13 @@ def sphere_hits_shield(
     center: Vec3, radius: float, t: Transform, shape: ShieldShape
 ) -> Vec3 | None:
     """Contact point if the sphere touches the shield's (thickened) upright disc."""
+    gap2, hit = shield_gap(center, t, shape)
+    return hit if gap2 <= radius * radius else None
+
+
+def shield_gap(center: Vec3, t: Transform, shape: ShieldShape) -> tuple[float, Vec3]:
+    """(squared distance, nearest point) from a point to the shield's thickened disc: the
+    point is where a blow that reaches the body behind the shield is stopped."""
     c = shield_center(t, shape)
     nx, nz = t.facing_x, t.facing_z  # the disc faces where the fighter faces
     px, py, pz = center[0] - c[0], center[1] - c[1], center[2] - c[2]
@@ -97,15 +104,9 @@ def sphere_hits_shield(
     off_abs = max(off_abs, 0.0)
     rim = d_in - shape.radius_m
     if rim <= 0.0:
-        gap2 = off_abs * off_abs
-        hit = (c[0] + ix, c[1] + iy, c[2] + iz)
-    else:
-        gap2 = rim * rim + off_abs * off_abs
-        k = shape.radius_m / d_in
-        hit = (c[0] + ix * k, c[1] + iy * k, c[2] + iz * k)
-    if gap2 > radius * radius:
-        return None
-    return hit
+        return off_abs * off_abs, (c[0] + ix, c[1] + iy, c[2] + iz)
+    k = shape.radius_m / d_in
+    return rim * rim + off_abs * off_abs, (c[0] + ix * k, c[1] + iy * k, c[2] + iz * k)
 
 
 def floor_distance(ax: float, az: float, bx: float, bz: float) -> float:

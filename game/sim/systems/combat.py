@@ -1,5 +1,11 @@
 """211: hit detection, and what a blow does: a hit (damage, hitstun or a knockdown, the
 shock to come) or a block (blockstun, the head shake); hitstop for both fighters.
+
+Whether a blow is blocked is the level rule, as in Virtua Fighter: a standing guard
+stops high and mid blows, a crouching guard low ones (`GUARD_STOPS`), and a high blow
+passes over any crouching fighter. A blow the guard stops is blocked when its sphere
+touches the shield disc or the body behind it, and it is stopped (and sparks) on the
+disc; a blow the guard does not stop goes past the shield and hits if it reaches the body.
 """
 
 from __future__ import annotations
@@ -17,11 +23,18 @@ from game.sim.components import (
     Vec3,
 )
 from game.sim.events import KO, Block, Event, Hit
-from game.sim.fighters import Move
+from game.sim.fighters import Level, Move
 from game.sim.inputs import TickInput
 from game.sim.kinds import BLOCKSTUN, HITSTUN, LAUNCHED
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
+
+# The levels a raised guard stops, by whether it is raised crouching.
+GUARD_STOPS: dict[bool, frozenset[Level]] = {
+    False: frozenset((Level.HIGH, Level.MID)),
+    True: frozenset((Level.LOW,)),
+}
+HIGH = Level.HIGH
 
 
 def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -54,23 +67,24 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
         return None
     shield = world.component(defender, Shield)
     d_fighter = state.fighter_def(defender)
+    d_action = world.component(defender, Action)
     volumes = actions.hurt_volumes(
-        world.component(defender, Action),
-        world.component(defender, Freeze),
-        shield,
-        d_fighter,
-        state.tick,
+        d_action, world.component(defender, Freeze), shield, d_fighter, state.tick
     )
     if not volumes:
         return None
     move = fighter.moves[action.name]
+    level = move.attack.level
+    if level is HIGH and actions.stance(d_action, d_fighter, shield.crouching) == "crouch":
+        return None  # ducked: a high blow passes over a crouch
     ta = world.component(attacker, Transform)
     td = world.component(defender, Transform)
     shape = d_fighter.shield_shape(shield.crouching)
+    stopped = shield.up and level in GUARD_STOPS[shield.crouching]
     for box, local in boxes:
         center = geometry.to_world(ta, local)
         # The hit test includes the shield's volume (step 225): it stands in front.
-        if shield.up:
+        if stopped:
             point = geometry.sphere_hits_shield(center, box.radius, td, shape)
             if point is not None:
                 return attacker, defender, move, "shield", point
@@ -81,8 +95,10 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
             if touch is not None and (best is None or touch[0] > best[0]):
                 best = (touch[0], volume.part, touch[1])
         if best is not None:
-            # With the shield up a blow never shocks: a body touch is a block too.
-            return attacker, defender, move, "shield" if shield.up else best[1], best[2]
+            if stopped:
+                # Round the shield's edge to the body: still stopped on the disc.
+                return attacker, defender, move, "shield", geometry.shield_gap(center, td, shape)[1]
+            return attacker, defender, move, best[1], best[2]
     return None
 
 
