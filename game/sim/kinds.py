@@ -93,10 +93,15 @@ class KindRules:
     tracks_opponent: bool = False
     # The guard shield is up while guard is held.
     guarding: bool = False
+    # Starting such a move counts as fighting (the time-over rule: a side that started
+    # none loses a round of equal health to one that did).
+    offence: bool = False
 
 
 RULES: Mapping[ActionKind, KindRules] = {
-    ActionKind.ATTACK: KindRules(StanceRule.MOVE, move=True, command=True, kept_in_ring=True),
+    ActionKind.ATTACK: KindRules(
+        StanceRule.MOVE, move=True, command=True, kept_in_ring=True, offence=True
+    ),
     ActionKind.WALK: KindRules(
         StanceRule.MOVE,
         move=True,

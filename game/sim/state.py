@@ -74,6 +74,9 @@ class MatchState:
     wins: tuple[int, int] = (0, 0)
     results: tuple[RoundResult, ...] = ()
     winner: str | None = None
+    # Attacks (and throws) each side has started this round: at time-over with equal
+    # health, a side that started none loses to one that did.
+    attacks_started: tuple[int, int] = (0, 0)
 
 
 @dataclass(slots=True)
@@ -153,6 +156,7 @@ def start_round(state: GameState) -> None:
         world.add_component(entity, Shield())
     state.match.phase = "intro"
     state.match.phase_ticks = 0
+    state.match.attacks_started = (0, 0)
     state.match.timer_ticks = state.config.round_ticks
 
 

@@ -36,6 +36,20 @@ def apply_match_rules(state: GameState, tick_input: TickInput, events: list[Even
     state.rng = advance_rng(state.rng)
 
 
+def _time_over_winner(healths: list[Health], attacks_started: tuple[int, int]) -> str:
+    """More health (as a share of each fighter's maximum) wins. Equal health is a draw
+    only if both sides fought: one that started no attack loses to one that did, so a
+    round cannot be won or drawn by holding guard."""
+    left = healths[0].hp * healths[1].max_hp
+    right = healths[1].hp * healths[0].max_hp
+    if left != right:
+        return PLAYER_NAMES[0 if left > right else 1]
+    fought = (attacks_started[0] > 0, attacks_started[1] > 0)
+    if fought[0] != fought[1]:
+        return PLAYER_NAMES[0 if fought[0] else 1]
+    return DRAW
+
+
 def _judge_round(state: GameState, events: list[Event]) -> None:
     world = state.world
     match = state.match
@@ -58,10 +72,7 @@ def _judge_round(state: GameState, events: list[Event]) -> None:
         winner = DRAW if out[0] and out[1] else PLAYER_NAMES[1 if out[0] else 0]
     elif match.timer_ticks <= 0:
         reason = "time"
-        # More health (as a share of each fighter's maximum) wins; equal is a draw.
-        left = healths[0].hp * healths[1].max_hp
-        right = healths[1].hp * healths[0].max_hp
-        winner = DRAW if left == right else PLAYER_NAMES[0 if left > right else 1]
+        winner = _time_over_winner(healths, match.attacks_started)
     else:
         return
     fought = state.config.round_ticks - match.timer_ticks

@@ -24,9 +24,20 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
         if action.duration and action.frame > action.duration:
             _end_action(state, entity, action, freeze, motion, fighter)
         if fighting:
+            before = action.kind
             _choose(controls, action, motion, fighter)
+            # A new attack or throw, not one move turning into another (P then P+K).
+            if action.frame == 1 and RULES[action.kind].offence and not RULES[before].offence:
+                _count_attack(state, who.player)
         elif RULES[action.kind].can_act and action.kind is not IDLE:
             actions.enter(action, IDLE)
+
+
+def _count_attack(state: GameState, player: int) -> None:
+    started = state.match.attacks_started
+    state.match.attacks_started = (
+        (started[0] + 1, started[1]) if player == 0 else (started[0], started[1] + 1)
+    )
 
 
 def _end_action(
