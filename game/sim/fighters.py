@@ -324,6 +324,10 @@ class FighterDef:
     head_shake_swing_frames: int
     skeleton: Skeleton
     poses: dict[str, Pose]
+    # Lying down (the `down` pose): how far the body reaches behind the fighter's centre
+    # (the head, radius included) and in front of it (the feet), in metres. The ring-edge
+    # rule slides a fighter lying on the ring in until all of it lies on the ring.
+    lying_reach_m: tuple[float, float]
     # The glTF model the renderer draws on the skeleton.
     model_file: Path
     # A digest of the fighter's files: a replay recorded with other data cannot replay.
@@ -698,6 +702,9 @@ def load_fighter(
             moves[move_name] = _place_hitboxes(move, skeleton, poses[move.pose_name])
 
     law = ShockLaw.from_material(material.hardness_hz, material.half_life_ms)
+    lying = pose_joints(skeleton, poses["down"], 0.0)
+    back = max(0.0, skeleton.head_radius_m - lying["head"].translation[2])
+    front = max(0.0, *(lying[f].translation[2] + skeleton.foot_length_m for f in _FEET))
     return FighterDef(
         id=path.stem,
         name=name,
@@ -719,12 +726,16 @@ def load_fighter(
         head_shake_swing_frames=swing_frames,
         skeleton=skeleton,
         poses=poses,
+        lying_reach_m=(back, front),
         model_file=path.parent / model,
         digest=hashlib.blake2b(
             path.read_bytes() + moveset_path.read_bytes() + moveset.poses_path.read_bytes(),
             digest_size=8,
         ).hexdigest(),
     )
+
+
+_FEET = ("foot_l", "foot_r")
 
 
 def load_roster(

@@ -1,5 +1,15 @@
 """Movement: walking, jumping, lunges, gravity and landing, the ring's edge, fighters
 pushing each other apart, and turning to face each other.
+
+The ring's edge: a fighter is in the ring while its centre (the point between its feet)
+is on the ring, out of it once the centre is past the edge, never in between:
+- a fighter in the ring in a kind kept there (walking, guarding, attacking...) stops at
+  the edge; only a reeling or flying one (a blow, a throw) crosses it, and then falls;
+- out of the ring, below the ring's surface, it is moved clear of the ring's side wall
+  (by its push radius standing, by its lying length lying down) as it falls, and lies
+  and gets up there;
+- lying on the ring with its head or feet over the edge, it slides in until all of it
+  lies on the ring.
 """
 
 from __future__ import annotations
@@ -17,6 +27,10 @@ from game.sim.state import GameState
 GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
 # World up: the direction the floor strikes a falling fighter in (a ground contact).
 UP: Vec3 = (0.0, 1.0, 0.0)
+# How fast a fighter who fell out is moved clear of the ring's wall while falling, and a
+# fighter lying over the edge slides in (metres per tick).
+WALL_CLEAR_PER_TICK = 0.05
+LYING_SLIDE_PER_TICK = 0.04
 
 
 def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -28,6 +42,7 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
             continue
         fighter = state.roster[who.fighter_id]
         kind = action.kind
+        was_in = in_ring(t, half)
 
         if kind is WALK:
             speed = fighter.moves[action.name].walk.speed_per_tick
@@ -49,20 +64,79 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
         t.x += m.vx
         t.y += m.vy
         t.z += m.vz
+        if was_in and RULES[kind].kept_in_ring:
+            # Before the floor is looked at: it stops at the edge, it never starts to fall.
+            _clamp_to_ring(t, half)
 
-        floor = 0.0 if -half <= t.x <= half and -half <= t.z <= half else OUTSIDE_FLOOR_M
+        inside = in_ring(t, half)
+        floor = 0.0 if inside else OUTSIDE_FLOOR_M
         if not m.grounded and t.y <= floor:
             t.y = floor
             m.vy = 0.0
             m.grounded = True
             _land(state, entity, who.player, action, fighter, t, events)
         elif m.grounded and t.y > floor:
-            m.grounded = False  # slid over the ring's edge: falls
-        if RULES[kind].kept_in_ring:
-            _clamp_to_ring(t, half)
+            m.grounded = False  # crossed the ring's edge: falls
+        if not inside and t.y < 0.0:
+            _clear_the_wall(t, half, _reach_in(fighter, action.kind, t, half), m.grounded)
+        elif inside and action.kind is DOWN:
+            _slide_in_lying(t, half, fighter)
 
     _push_apart(state)
     _face_each_other(state)
+
+
+def in_ring(t: Transform, half: float) -> bool:
+    """The ring-out rule: a fighter is in the ring while its centre is on it."""
+    return -half <= t.x <= half and -half <= t.z <= half
+
+
+def _reach_in(fighter: FighterDef, kind: object, t: Transform, half: float) -> float:
+    """How far the body of a fighter out of the ring reaches back towards the ring."""
+    if kind is not DOWN:
+        return fighter.push_radius_m
+    back, front = fighter.lying_reach_m
+    # Along the axis it is out on, towards the ring: -sign * facing.
+    out_x = abs(t.x) - half >= abs(t.z) - half
+    f = t.facing_x if out_x else t.facing_z
+    sign = 1.0 if (t.x if out_x else t.z) > 0.0 else -1.0
+    towards = -sign * f  # > 0: it faces the ring, its feet reach in
+    return max(fighter.push_radius_m, towards * front, -towards * back)
+
+
+def _clear_the_wall(t: Transform, half: float, reach: float, grounded: bool) -> None:
+    """Out of the ring and below its surface: move off the ring's side wall, along the
+    axis it is out on (at once once it lies on the outside floor)."""
+    out_x = abs(t.x) - half >= abs(t.z) - half
+    value = t.x if out_x else t.z
+    sign = 1.0 if value > 0.0 else -1.0
+    need = half + reach
+    if sign * value >= need:
+        return
+    moved = need if grounded else min(need, sign * value + WALL_CLEAR_PER_TICK)
+    if out_x:
+        t.x = sign * moved
+    else:
+        t.z = sign * moved
+
+
+def _slide_in_lying(t: Transform, half: float, fighter: FighterDef) -> None:
+    """Lying on the ring with its head or feet over the edge: slide in."""
+    back, front = fighter.lying_reach_m
+    for axis in ("x", "z"):
+        value = t.x if axis == "x" else t.z
+        f = t.facing_x if axis == "x" else t.facing_z
+        ends = (value + f * front, value - f * back)
+        over = max(ends) - half
+        under = -half - min(ends)
+        if over > 0.0:
+            value -= min(over, LYING_SLIDE_PER_TICK)
+        elif under > 0.0:
+            value += min(under, LYING_SLIDE_PER_TICK)
+        if axis == "x":
+            t.x = value
+        else:
+            t.z = value
 
 
 def _take_off(held: int, t: Transform, m: Motion, jump: JumpData) -> None:
@@ -129,6 +203,10 @@ def _push_apart(state: GameState) -> None:
     ka, kb = world.component(a, Action).kind, world.component(b, Action).kind
     if RULES[ka].pass_through or RULES[kb].pass_through:
         return
+    half_size = state.config.ring_half_size_m
+    ins = (in_ring(ta, half_size), in_ring(tb, half_size))
+    if ins[0] != ins[1]:
+        return  # one on the ring, one down on the outside floor
     reach = state.fighter_def(a).push_radius_m + state.fighter_def(b).push_radius_m
     d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
     if d >= reach or abs(ta.y - tb.y) >= reach * 2.0:
@@ -137,14 +215,13 @@ def _push_apart(state: GameState) -> None:
         nx, nz = (tb.x - ta.x) / d, (tb.z - ta.z) / d
     else:
         nx, nz = ta.facing_x, ta.facing_z
-    half_size = state.config.ring_half_size_m
     push = (reach - d) * 0.5
     ta.x -= nx * push
     ta.z -= nz * push
     tb.x += nx * push
     tb.z += nz * push
-    for t, kind in ((ta, ka), (tb, kb)):
-        if RULES[kind].kept_in_ring:
+    for t, kind, was_in in ((ta, ka, ins[0]), (tb, kb, ins[1])):
+        if was_in and RULES[kind].kept_in_ring:
             _clamp_to_ring(t, half_size)
     # One of them against the rope: the other takes what is left.
     d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
