@@ -12,7 +12,15 @@ def test_every_kind_has_its_rules() -> None:
 
 
 def test_kind_values_are_the_strings_files_and_replays_use() -> None:
-    assert [k.value for k in MOVE_KINDS] == ["attack", "walk", "crouch", "guard", "jump", "getup"]
+    assert [k.value for k in MOVE_KINDS] == [
+        "attack",
+        "walk",
+        "crouch",
+        "guard",
+        "jump",
+        "getup",
+        "throw",
+    ]
     assert [k.value for k in BUILT_IN_STATES] == [
         "idle",
         "hitstun",
@@ -21,6 +29,7 @@ def test_kind_values_are_the_strings_files_and_replays_use() -> None:
         "down",
         "land",
         "airborne",
+        "thrown",
     ]
 
 

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 from game.sim.kinds import ActionKind
 
 Vec3 = tuple[float, float, float]
+# A press tick for a button never pressed (far enough back to pair with no real press).
+NEVER = -(1 << 30)
 
 
 @dataclass(slots=True)
@@ -52,12 +54,16 @@ class Controls:
 
     `buffered` holds attack buttons pressed in the last `buffer_ticks` ticks, so a press
     made a few frames before a move ends still comes out (a standard input buffer).
+    `punch_tick` and `guard_tick` are the ticks P and G were last pressed: P and G pressed
+    together (a tick apart counts) are a throw, or a throw escape.
     """
 
     held: int = 0
     previous: int = 0
     buffered: int = 0
     buffer_ticks: int = 0
+    punch_tick: int = NEVER
+    guard_tick: int = NEVER
 
 
 @dataclass(slots=True)

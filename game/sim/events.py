@@ -1,4 +1,5 @@
-"""What a tick tells the presentation: hits, blocks, shocks, falls, round and match ends.
+"""What a tick tells the presentation: hits, blocks, throws, shocks, falls, round and match
+ends.
 
 `step` returns these; it never plays a sound or spawns a spark itself. Every event has a
 `key`, (tick, kind, player or round): no two events of one tick share a key, and the same
@@ -46,6 +47,35 @@ class Block:
     @property
     def key(self) -> EventKey:
         return (self.tick, "block", self.attacker)
+
+
+@dataclass(frozen=True, slots=True)
+class Throw:
+    """A throw grabbed its victim (the slam to come is a Knockdown, unless it breaks free)."""
+
+    tick: int
+    attacker: int
+    defender: int
+    move: str
+    point: Vec3  # where the victim was grabbed (its feet)
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "throw", self.attacker)
+
+
+@dataclass(frozen=True, slots=True)
+class ThrowEscape:
+    """The grabbed fighter broke free with P+G (or both grabbed at once): both separate."""
+
+    tick: int
+    attacker: int  # the one who threw
+    defender: int  # the one who broke free
+    move: str
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "throw_escape", self.defender)
 
 
 @dataclass(frozen=True, slots=True)
@@ -141,5 +171,16 @@ class MatchEnd:
 
 
 Event = (
-    Hit | Block | ShockEvent | Knockdown | RingOut | KO | RoundStart | Fight | RoundEnd | MatchEnd
+    Hit
+    | Block
+    | Throw
+    | ThrowEscape
+    | ShockEvent
+    | Knockdown
+    | RingOut
+    | KO
+    | RoundStart
+    | Fight
+    | RoundEnd
+    | MatchEnd
 )

@@ -7,8 +7,9 @@ omega and k. Frame counts are integers at 60 Hz; speeds are given in metres per 
 and turned into metres per tick here, once.
 
 A move is what every move has (name, kind, command, stance, pose) and its kind's payload:
-`AttackData` (frame data, damage, blow, hitboxes...), `WalkData`, `JumpData`,
-`GetupData`; crouching and guarding need none. What the rules say about each kind is in
+`AttackData` (frame data, level, damage, blow, hitboxes...), `ThrowData` (range, frames,
+escape window, damage, where the victim lands), `WalkData`, `JumpData`, `GetupData`;
+crouching and guarding need none. What the rules say about each kind is in
 `kinds.py`.
 
 Local axes of a fighter (and of its head): x = the fighter's left, y = up, z = forward
@@ -184,6 +185,46 @@ class AttackData:
 
 
 @dataclass(frozen=True, slots=True)
+class ThrowData:
+    """A throw (P+G at close range): it grabs on its active frames a fighter within
+    `range_m` who is throwable (see `kinds.KindRules.throwable`); the victim may break
+    free by pressing P+G within `escape_frames` of the grab, else it is carried to
+    `land_offset_m` and slammed down: a knockdown with the ground-contact shock, or
+    [0044]'s pancake. A whiff recovers for `whiff_recovery_frames`: punishable."""
+
+    startup_frames: int
+    active_frames: int
+    whiff_recovery_frames: int
+    range_m: float  # the most floor distance between the two fighters' centres
+    escape_frames: int  # the victim is held (and may escape) this long, then carried
+    hold_frames: int  # from the grab to the slam
+    recovery_frames: int  # the thrower's, after the slam
+    damage: int
+    land_offset_m: tuple[float, float]  # (left, forward) in the thrower's axes at the grab
+    lift_m: float  # how high the victim is swung on its way there
+    pancake: tuple[int, float] | None
+
+    @property
+    def duration(self) -> int:
+        """A whiff's length (a grab makes it `hold_frames + recovery_frames` from the grab)."""
+        return self.startup_frames + self.active_frames + self.whiff_recovery_frames
+
+    @property
+    def first_active(self) -> int:
+        return self.startup_frames + 1
+
+    @property
+    def last_active(self) -> int:
+        return self.startup_frames + self.active_frames
+
+    @property
+    def phases(self) -> PhaseFrames:
+        # "end" is where a landed throw ends when it grabs on its first active frame.
+        end = self.first_active + self.hold_frames + self.recovery_frames
+        return PhaseFrames(self.startup_frames, self.first_active, self.last_active, end)
+
+
+@dataclass(frozen=True, slots=True)
 class WalkData:
     speed_per_tick: float  # signed: forward > 0
 
@@ -231,7 +272,7 @@ class GetupData:
 # What a move of each kind carries beyond its name, command and stance (crouch and guard:
 # nothing). Each has the frames it lasts (`duration`) and the frame numbers its pose's
 # named phases stand for (`phases`).
-Payload = AttackData | WalkData | JumpData | GetupData
+Payload = AttackData | ThrowData | WalkData | JumpData | GetupData
 
 
 @dataclass(frozen=True, slots=True)
@@ -266,6 +307,12 @@ class Move:
         if isinstance(self.payload, AttackData):
             return self.payload
         raise self._not_a(AttackData)
+
+    @property
+    def throw(self) -> ThrowData:
+        if isinstance(self.payload, ThrowData):
+            return self.payload
+        raise self._not_a(ThrowData)
 
     @property
     def walk(self) -> WalkData:
@@ -347,6 +394,10 @@ class FighterDef:
     def attacks(self) -> list[Move]:
         return [m for m in self.moves.values() if m.kind is ATTACK]
 
+    @property
+    def throws(self) -> list[Move]:
+        return [m for m in self.moves.values() if m.kind is ActionKind.THROW]
+
 
 def shield_stance(crouching: bool) -> str:
     """Which of the two shield shapes (and stances) a raised guard takes."""
@@ -420,14 +471,7 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
         offset = box.vec3("offset", default=[0.0, 0.0, 0.0])
         hitboxes.append(Hitbox(joint, offset, box.number("radius_m", positive=True), first, last))
         box.finish()
-    pancake = None
-    if table.has("pancake"):
-        p = table.table("pancake")
-        pancake = (
-            AXIS_NAMES[p.string("flat_axis", choices=tuple(AXIS_NAMES))],
-            p.number("c", positive=True, maximum=0.5),
-        )
-        p.finish()
+    pancake = _parse_pancake(table)
     hitstop = table.integer("hitstop_frames", minimum=0)
     lunge = table.number("lunge_m", minimum=0.0, default=0.0)
     return AttackData(
@@ -454,6 +498,44 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
     )
 
 
+def _parse_pancake(table: Table) -> tuple[int, float] | None:
+    if not table.has("pancake"):
+        return None
+    p = table.table("pancake")
+    pancake = (
+        AXIS_NAMES[p.string("flat_axis", choices=tuple(AXIS_NAMES))],
+        p.number("c", positive=True, maximum=0.5),
+    )
+    p.finish()
+    return pancake
+
+
+THROW_BUTTONS = inputs.PUNCH | inputs.GUARD
+
+
+def _parse_throw(table: Table, command: Command | None) -> ThrowData:
+    if command is None or command.buttons != THROW_BUTTONS or command.air:
+        text = table.string("command")
+        raise table.error("command", f'a throw is P+G on the ground (e.g. "B+P+G"), got "{text}"')
+    hold = table.integer("hold_frames", minimum=2)
+    escape = table.integer("escape_frames", minimum=0)
+    if escape >= hold:
+        raise table.error("escape_frames", f"must be under hold_frames ({hold}), got {escape}")
+    return ThrowData(
+        startup_frames=table.integer("startup_frames", minimum=1),
+        active_frames=table.integer("active_frames", minimum=1),
+        whiff_recovery_frames=table.integer("whiff_recovery_frames", minimum=0),
+        range_m=table.number("range_m", positive=True, maximum=2.0),
+        escape_frames=escape,
+        hold_frames=hold,
+        recovery_frames=table.integer("recovery_frames", minimum=0),
+        damage=table.integer("damage", minimum=0),
+        land_offset_m=table.vec2("land_offset_m"),
+        lift_m=table.number("lift_m", minimum=0.0, maximum=2.0),
+        pancake=_parse_pancake(table),
+    )
+
+
 def _parse_walk(table: Table, command: Command | None) -> WalkData:
     return WalkData(speed_per_tick=_per_tick(table.number("speed_mps")))
 
@@ -477,6 +559,7 @@ def _parse_getup(table: Table, command: Command | None) -> GetupData:
 # How each kind's payload is read from its move's table (crouch and guard have none).
 PAYLOAD_PARSERS: dict[ActionKind, Callable[[Table, Command | None], Payload]] = {
     ActionKind.ATTACK: _parse_attack,
+    ActionKind.THROW: _parse_throw,
     ActionKind.WALK: _parse_walk,
     ActionKind.JUMP: _parse_jump,
     ActionKind.GETUP: _parse_getup,

@@ -1,11 +1,11 @@
 """Kinds of action: the `ActionKind` enum and one table of what the rules say about each.
 
 An action is either one of the fighter's moves (its kind comes from the move set: attack,
-walk, crouch, guard, jump, getup) or a built-in state the rules put the fighter in (idle,
-hitstun, blockstun, launched, down, land, airborne). Whatever differs from kind to kind,
-apart from what its own system does with it, is a row of `RULES` here, not a test of the
-kind's name somewhere else. A new kind (a throw, a sidestep) is one member, one row, its
-payload in `fighters.py` and the system that runs it.
+walk, crouch, guard, jump, getup, throw) or a built-in state the rules put the fighter in
+(idle, hitstun, blockstun, launched, down, land, airborne, thrown). Whatever differs from
+kind to kind, apart from what its own system does with it, is a row of `RULES` here, not a
+test of the kind's name somewhere else. A new kind (a sidestep) is one member, one row, its
+payload in `fighters.py` and the system that runs it, as the throw is.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ class ActionKind(StrEnum):
     GUARD = "guard"
     JUMP = "jump"
     GETUP = "getup"
+    THROW = "throw"  # P+G at close range: grabs, carries and slams the opponent
     # Built-in states. A fighter in one has the state's value as its action's name.
     IDLE = "idle"
     HITSTUN = "hitstun"
@@ -33,6 +34,7 @@ class ActionKind(StrEnum):
     DOWN = "down"  # lying on the floor
     LAND = "land"  # landing recovery after a jump
     AIRBORNE = "airborne"  # still in the air after a jumping attack
+    THROWN = "thrown"  # grabbed by a throw: held, carried, then slammed to the floor
 
 
 # Each member as a module name as well, for the systems' 60 Hz loop: on Python 3.11 reading
@@ -44,6 +46,7 @@ CROUCH = ActionKind.CROUCH
 GUARD = ActionKind.GUARD
 JUMP = ActionKind.JUMP
 GETUP = ActionKind.GETUP
+THROW = ActionKind.THROW
 IDLE = ActionKind.IDLE
 HITSTUN = ActionKind.HITSTUN
 BLOCKSTUN = ActionKind.BLOCKSTUN
@@ -51,6 +54,7 @@ LAUNCHED = ActionKind.LAUNCHED
 DOWN = ActionKind.DOWN
 LAND = ActionKind.LAND
 AIRBORNE = ActionKind.AIRBORNE
+THROWN = ActionKind.THROWN
 
 
 class StanceRule(Enum):
@@ -96,6 +100,11 @@ class KindRules:
     # Starting such a move counts as fighting (the time-over rule: a side that started
     # none loses a round of equal health to one that did).
     offence: bool = False
+    # A throw grabs a fighter in this kind (standing or crouching, guarding or not, on
+    # the ground); it whiffs on one attacking, reeling, in the air or down.
+    throwable: bool = False
+    # Held by the opponent's throw: the throw system places it, motion leaves it alone.
+    carried: bool = False
 
 
 RULES: Mapping[ActionKind, KindRules] = {
@@ -110,6 +119,7 @@ RULES: Mapping[ActionKind, KindRules] = {
         can_act=True,
         kept_in_ring=True,
         tracks_opponent=True,
+        throwable=True,
     ),
     ActionKind.CROUCH: KindRules(
         StanceRule.MOVE,
@@ -119,6 +129,7 @@ RULES: Mapping[ActionKind, KindRules] = {
         can_act=True,
         kept_in_ring=True,
         tracks_opponent=True,
+        throwable=True,
     ),
     ActionKind.GUARD: KindRules(
         StanceRule.MOVE,
@@ -129,16 +140,32 @@ RULES: Mapping[ActionKind, KindRules] = {
         kept_in_ring=True,
         tracks_opponent=True,
         guarding=True,
+        throwable=True,
     ),
-    # Open-ended: a jump lasts until it lands.
+    # Open-ended: a jump lasts until it lands. (Throwable only before it leaves the floor.)
     ActionKind.JUMP: KindRules(
-        StanceRule.AIR, move=True, command=True, open_ended=True, kept_in_ring=True
+        StanceRule.AIR,
+        move=True,
+        command=True,
+        open_ended=True,
+        kept_in_ring=True,
+        throwable=True,
     ),
     ActionKind.GETUP: KindRules(
         StanceRule.CROUCH, move=True, untouchable=True, kept_in_ring=True, tracks_opponent=True
     ),
+    # Its own recovery after a whiff is as throwable as standing (two throws at once:
+    # whoever grabs first throws; the same tick, both break free).
+    ActionKind.THROW: KindRules(
+        StanceRule.STAND,
+        move=True,
+        command=True,
+        kept_in_ring=True,
+        offence=True,
+        throwable=True,
+    ),
     ActionKind.IDLE: KindRules(
-        StanceRule.STAND, can_act=True, kept_in_ring=True, tracks_opponent=True
+        StanceRule.STAND, can_act=True, kept_in_ring=True, tracks_opponent=True, throwable=True
     ),
     # Not kept in the ring: a blow's push-back may send the fighter out.
     ActionKind.HITSTUN: KindRules(StanceRule.STAND, reeling=True),
@@ -149,8 +176,13 @@ RULES: Mapping[ActionKind, KindRules] = {
         StanceRule.STAND, reeling=True, untouchable=True, pass_through=True
     ),
     ActionKind.DOWN: KindRules(StanceRule.STAND, reeling=True, untouchable=True, pass_through=True),
-    ActionKind.LAND: KindRules(StanceRule.STAND, kept_in_ring=True, tracks_opponent=True),
+    ActionKind.LAND: KindRules(
+        StanceRule.STAND, kept_in_ring=True, tracks_opponent=True, throwable=True
+    ),
     ActionKind.AIRBORNE: KindRules(StanceRule.AIR, kept_in_ring=True),
+    ActionKind.THROWN: KindRules(
+        StanceRule.STAND, reeling=True, untouchable=True, pass_through=True, carried=True
+    ),
 }
 
 # The kinds a move set's moves may have, and the built-in states (in declaration order).

@@ -117,6 +117,17 @@ class Table:
         x, y, z = (float(v) for v in value)
         return (x, y, z)
 
+    def vec2(self, key: str) -> tuple[float, float]:
+        value = self._get(key, _REQUIRED)
+        if (
+            not isinstance(value, list)
+            or len(value) != 2
+            or any(isinstance(v, bool) or not isinstance(v, int | float) for v in value)
+            or not all(math.isfinite(float(v)) for v in value)
+        ):
+            raise self._error(key, f"expected [x, z] numbers, got {_show(value)}")
+        return (float(value[0]), float(value[1]))
+
     def int_pair(self, key: str) -> tuple[int, int]:
         value = self._get(key, _REQUIRED)
         if (

@@ -5,11 +5,13 @@ Fig. 11 inside it). `step.SYSTEMS` runs them in this order and no other:
 2. moves.select_moves              (202) each fighter's motion: moves, walking, guarding,
                                    jumping; actions that run out
 3. motion.move_fighters            movement, landing, ring edge, pushing apart, facing
-4. combat.detect_hits              (211) 3D hit test of attack volumes on hurt volumes and
-                                   shields; hits, blocks, hitstop
-5. shock_scale.update_shock        (212-215) each head's damped oscillation, S' = 1 + S
-6. shield.update_shields           (221-228) the mesh shield up or down, the head shake
-7. match_rules.apply_match_rules   round intro, timer, KO, ring-out, time-over, match end
+4. throws.resolve_throws           grabs, the escape window, carrying and slamming the
+                                   thrown (before blows: a grabbed fighter is untouchable)
+5. combat.detect_hits              (211) 3D hit test of attack volumes on hurt volumes and
+                                   shields; the level rule; hits, blocks, hitstop
+6. shock_scale.update_shock        (212-215) each head's damped oscillation, S' = 1 + S
+7. shield.update_shields           (221-228) the mesh shield up or down, the head shake
+8. match_rules.apply_match_rules   round intro, timer, KO, ring-out, time-over, match end
 
 Each is a plain function `(state, inputs, events) -> None` over the world's components,
 reached through `world.query` where it works fighter by fighter. Frame data are integers;
@@ -25,12 +27,14 @@ from game.sim.systems.motion import move_fighters
 from game.sim.systems.moves import select_moves
 from game.sim.systems.shield import update_shields
 from game.sim.systems.shock_scale import update_shock
+from game.sim.systems.throws import resolve_throws
 
 __all__ = [
     "apply_match_rules",
     "detect_hits",
     "move_fighters",
     "read_input",
+    "resolve_throws",
     "select_moves",
     "update_shields",
     "update_shock",

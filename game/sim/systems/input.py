@@ -1,9 +1,10 @@
-"""201: read the controls: this tick's held buttons and the press buffer."""
+"""201: read the controls: this tick's held buttons, the press buffer, and when P and G
+were last pressed (P+G: a throw)."""
 
 from __future__ import annotations
 
 from game.sim import inputs
-from game.sim.components import Controls, Fighter
+from game.sim.components import NEVER, Controls, Fighter
 from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Event
 from game.sim.inputs import TickInput
@@ -18,8 +19,14 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
         if not fighting:
             # Presses made before FIGHT! (or after the round is decided) do not carry over.
             c.buffered = c.buffer_ticks = 0
+            c.punch_tick = c.guard_tick = NEVER
             continue
-        pressed = c.held & ~c.previous & inputs.ATTACKS
+        fresh = c.held & ~c.previous
+        if fresh & inputs.PUNCH:
+            c.punch_tick = state.tick
+        if fresh & inputs.GUARD:
+            c.guard_tick = state.tick
+        pressed = fresh & inputs.ATTACKS
         if pressed:
             c.buffered |= pressed
             c.buffer_ticks = INPUT_BUFFER_TICKS

@@ -40,8 +40,10 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
     for entity, who, freeze, t, m, action in rows:
         if freeze.in_hitstop(state.tick):
             continue
-        fighter = state.roster[who.fighter_id]
         kind = action.kind
+        if RULES[kind].carried:
+            continue  # a thrown fighter goes where the throw carries it (systems/throws.py)
+        fighter = state.roster[who.fighter_id]
         was_in = in_ring(t, half)
 
         if kind is WALK:
@@ -161,15 +163,8 @@ def _land(
 ) -> None:
     shock = state.world.component(entity, Shock)
     if action.kind is LAUNCHED:
-        # The floor strikes the back of the head: a ground-contact shock (step 211).
         actions.enter(action, DOWN, fighter.down_frames, action.cause)
-        axes = geometry.head_axes(t, lying=True)
-        direction = geometry.in_axes(axes, UP)
-        shock.pending_v0 = initial_velocity(
-            direction, fighter.fall_shock_strength, fighter.material.volume_keeping
-        )
-        shock.pending_cause = "ground"
-        events.append(Knockdown(state.tick, player, (t.x, t.y, t.z)))
+        ground_contact(state, entity, player, fighter, t, events)
     elif action.kind in _LANDS_ON_FEET:
         jump = fighter.moves["jump"].jump
         actions.enter(action, LAND, max(1, jump.landing_frames))
@@ -178,6 +173,30 @@ def _land(
             shock.pending_s0 = pancake_s0(1, fighter.landing_pancake_c)
             shock.pending_v0 = (0.0, 0.0, 0.0)
             shock.pending_cause = "landing"
+
+
+def ground_contact(
+    state: GameState,
+    entity: int,
+    player: int,
+    fighter: FighterDef,
+    t: Transform,
+    events: list[Event],
+    pancake: tuple[int, float] | None = None,
+) -> None:
+    """A fighter knocked down (a fall, a throw's slam) hits the floor: the floor strikes the
+    back of the head, a ground-contact shock (step 211), or [0044]'s pancake instead."""
+    shock = state.world.component(entity, Shock)
+    if pancake is not None:
+        shock.pending_s0 = pancake_s0(*pancake)
+        shock.pending_v0 = (0.0, 0.0, 0.0)
+    else:
+        direction = geometry.in_axes(geometry.head_axes(t, lying=True), UP)
+        shock.pending_v0 = initial_velocity(
+            direction, fighter.fall_shock_strength, fighter.material.volume_keeping
+        )
+    shock.pending_cause = "ground"
+    events.append(Knockdown(state.tick, player, (t.x, t.y, t.z)))
 
 
 # The kinds that come down from a jump on their feet (a launched fighter lands lying).

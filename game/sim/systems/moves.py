@@ -7,10 +7,13 @@ from __future__ import annotations
 from game.sim import actions, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
 from game.sim.events import Event
-from game.sim.fighters import FighterDef
+from game.sim.fighters import THROW_BUTTONS, FighterDef
 from game.sim.inputs import TickInput
 from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES
 from game.sim.state import GameState
+
+# P and G pressed this many ticks apart or closer count as pressed together.
+THROW_PAIR_TICKS = 1
 
 
 def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -25,7 +28,7 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
             _end_action(state, entity, action, freeze, motion, fighter)
         if fighting:
             before = action.kind
-            _choose(controls, action, motion, fighter)
+            _choose(controls, action, motion, fighter, state.tick)
             # A new attack or throw, not one move turning into another (P then P+K).
             if action.frame == 1 and RULES[action.kind].offence and not RULES[before].offence:
                 _count_attack(state, who.player)
@@ -63,11 +66,34 @@ def _end_action(
         actions.enter(action, IDLE)
 
 
-def _choose(controls: Controls, action: Action, motion: Motion, fighter: FighterDef) -> None:
+def throw_pressed(controls: Controls) -> bool:
+    """P and G pressed together (a tick apart counts): a throw, or a throw escape."""
+    return abs(controls.punch_tick - controls.guard_tick) <= THROW_PAIR_TICKS
+
+
+def _choose(
+    controls: Controls, action: Action, motion: Motion, fighter: FighterDef, tick: int
+) -> None:
     held = controls.held
     buffered = controls.buffered
     kind = action.kind
     commands = fighter.commands
+
+    if kind is ATTACK and action.frame <= 2 and controls.guard_tick == tick:
+        # P then G a tick later: the punch that came out first turns into the throw.
+        begun = fighter.moves[action.name].command
+        punch = begun is not None and not begun.air and begun.buttons == inputs.PUNCH
+        name = _lookup_throw(commands, held) if punch and throw_pressed(controls) else None
+        if name is not None:
+            actions.start_move(action, fighter, name)
+            controls.buffered = controls.buffer_ticks = 0
+            return
+    if buffered & inputs.PUNCH and RULES[kind].can_act and throw_pressed(controls):
+        name = _lookup_throw(commands, held)
+        if name is not None:
+            actions.start_move(action, fighter, name)
+            controls.buffered = controls.buffer_ticks = 0
+            return
 
     if buffered and kind is JUMP and not motion.grounded:
         name = _lookup(commands, True, "", buffered)
@@ -109,6 +135,15 @@ def _choose(controls: Controls, action: Action, motion: Motion, fighter: Fighter
         return
     if name != action.name:
         actions.start_move(action, fighter, name)
+
+
+def _lookup_throw(commands: dict[tuple[bool, str, int], str], held: int) -> str | None:
+    """The throw for the held direction (B+P+G), else the plain P+G one."""
+    direction = _direction_key(held)
+    name = commands.get((False, direction, THROW_BUTTONS))
+    if name is None and direction:
+        name = commands.get((False, "", THROW_BUTTONS))
+    return name
 
 
 def _direction_key(held: int) -> str:
