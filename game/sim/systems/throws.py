@@ -35,6 +35,7 @@ from game.sim.state import GameState
 from game.sim.systems.motion import ground_contact, in_ring
 from game.sim.systems.moves import throw_pressed
 
+_THROWING = (THROW, THROWN)
 # A broken throw pushes both fighters apart (metres per tick, slowing by friction).
 ESCAPE_PUSH_PER_TICK = 0.06
 
@@ -42,8 +43,11 @@ ESCAPE_PUSH_PER_TICK = 0.06
 def resolve_throws(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
     a, b = state.fighters
     world = state.world
-    for thrower, victim in ((a, b), (b, a)):
-        if world.component(victim, Action).kind is THROWN:
+    ka, kb = world.component(a, Action).kind, world.component(b, Action).kind
+    if ka not in _THROWING and kb not in _THROWING:
+        return  # nobody throwing or thrown: the usual tick
+    for thrower, victim, victim_kind in ((a, b, kb), (b, a, ka)):
+        if victim_kind is THROWN:
             _hold(state, thrower, victim, events)
     if state.match.phase != "fight":
         return
