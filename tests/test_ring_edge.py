@@ -16,7 +16,7 @@ from game.sim.inputs import DOWN, FORWARD, GUARD, KICK, PUNCH
 from game.sim.kinds import ActionKind
 from game.sim.state import GameState
 from game.sim.step import step
-from tests.scenario import fight_state, hold, of_type, place
+from tests.scenario import cpu_session, fight_state, hold, of_type, place
 
 
 def t_of(state: GameState, player: int) -> Transform:
@@ -142,3 +142,22 @@ def test_a_crouching_fighter_at_the_edge_stays_on_the_ring(roster: dict[str, Fig
         for _ in range(30):
             hold(state, 0, DOWN | GUARD, 1)
             assert in_or_out(state, 1) == "in"
+
+
+def test_in_cpu_matches_nobody_is_ever_sunk_into_the_ring_or_inside_its_wall(
+    roster: dict[str, FighterDef],
+) -> None:
+    for seed, fighters in ((21, ("kiko", "tetsu")), (22, ("bonbon", "kiko"))):
+        session = cpu_session(roster, fighters, ("hard", "normal"), seed=seed)
+        state = session.state
+        half = state.config.ring_half_size_m
+        while not session.over and session.tick < 20_000:
+            session.advance()
+            for p in (0, 1):
+                t = t_of(state, p)
+                assert in_or_out(state, p) in ("in", "out"), f"tick {state.tick}"
+                grounded = state.world.component(state.fighters[p], Motion).grounded
+                if grounded and t.y < 0.0:
+                    radius = roster[fighters[p]].push_radius_m
+                    assert max(abs(t.x), abs(t.z)) >= half + radius - 1e-9, f"tick {state.tick}"
+        assert state.match.phase == "match_over"

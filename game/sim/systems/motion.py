@@ -20,7 +20,7 @@ from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, OUTSIDE_F
 from game.sim.events import Event, Knockdown
 from game.sim.fighters import FighterDef, JumpData
 from game.sim.inputs import TickInput
-from game.sim.kinds import AIRBORNE, ATTACK, DOWN, JUMP, LAND, LAUNCHED, RULES, WALK
+from game.sim.kinds import AIRBORNE, ATTACK, DOWN, JUMP, LAND, LAUNCHED, RULES, WALK, ActionKind
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
@@ -93,7 +93,7 @@ def in_ring(t: Transform, half: float) -> bool:
     return -half <= t.x <= half and -half <= t.z <= half
 
 
-def _reach_in(fighter: FighterDef, kind: object, t: Transform, half: float) -> float:
+def _reach_in(fighter: FighterDef, kind: ActionKind, t: Transform, half: float) -> float:
     """How far the body of a fighter out of the ring reaches back towards the ring."""
     if kind is not DOWN:
         return fighter.push_radius_m
