@@ -11,9 +11,10 @@ import pytest
 from game.sim import events as ev
 from game.sim.components import Action, Health, Transform
 from game.sim.fighters import FighterDef, load_fighter
-from game.sim.inputs import BACK, DOWN, GUARD, KICK, PUNCH, UP
+from game.sim.inputs import BACK, DOWN, FORWARD, GUARD, KICK, PUNCH, UP
 from game.sim.kinds import ActionKind
-from game.sim.state import GameState, checksum, load, save
+from game.sim.state import GameState, checksum, load, new_game, save
+from game.sim.step import step
 from game.sim.tables import AssetError
 from tests import fixtures
 from tests.scenario import fight_state, hold, of_type, place
@@ -237,3 +238,18 @@ def test_bad_throw_data_names_file_and_field(
             fixtures.FIGHTERS_DIR / "kiko.toml", moveset_dir=movesets, poses_dir=fixtures.POSES_DIR
         )
     assert str(info.value).startswith(f"{moveset}: {field}:")
+
+
+def test_holding_guard_loses_a_match_to_throws(roster: dict[str, FighterDef]) -> None:
+    """Walk in and throw, again and again, at a fighter who only holds guard."""
+    state = new_game(roster, ("kiko", "tetsu"), seed=4)
+    events: list[ev.Event] = []
+    while state.match.phase != "match_over":
+        assert state.tick < 20_000
+        t1 = state.world.component(state.fighters[0], Transform)
+        t2 = state.world.component(state.fighters[1], Transform)
+        close = abs(t2.x - t1.x) < 0.7
+        p1 = (THROW if state.tick % 2 == 0 else 0) if close else FORWARD
+        events += step(state, (p1, GUARD))
+    assert state.match.winner == "p1"
+    assert of_type(events, ev.Throw) and not of_type(events, ev.Block)
