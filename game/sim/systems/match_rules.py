@@ -10,6 +10,7 @@ from game.sim.events import Event, Fight, MatchEnd, RingOut, RoundEnd, RoundStar
 from game.sim.inputs import TickInput
 from game.sim.rng import advance as advance_rng
 from game.sim.state import DRAW, PLAYER_NAMES, GameState, RoundResult, start_round
+from game.sim.systems.motion import in_ring
 
 
 def apply_match_rules(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -55,10 +56,8 @@ def _judge_round(state: GameState, events: list[Event]) -> None:
     match = state.match
     half = state.config.ring_half_size_m
     healths = [world.component(e, Health) for e in state.fighters]
-    out = []
-    for entity in state.fighters:
-        t = world.component(entity, Transform)
-        out.append(abs(t.x) > half or abs(t.z) > half)
+    # The ring-out rule is motion's: out once the centre is past the edge.
+    out = [not in_ring(world.component(e, Transform), half) for e in state.fighters]
     ko = [h.hp <= 0 for h in healths]
     winner: str
     if ko[0] or ko[1]:
