@@ -253,3 +253,15 @@ def test_holding_guard_loses_a_match_to_throws(roster: dict[str, FighterDef]) ->
         events += step(state, (p1, GUARD))
     assert state.match.winner == "p1"
     assert of_type(events, ev.Throw) and not of_type(events, ev.Block)
+
+
+def test_shipped_fighters_throw_forward_and_back_one_with_a_pancake(
+    shipped_roster: dict[str, FighterDef],
+) -> None:
+    for fid, fighter in shipped_roster.items():
+        throws = {m.command.text: m.throw for m in fighter.throws if m.command is not None}
+        assert set(throws) == {"P+G", "B+P+G"}, fid
+        assert throws["B+P+G"].pancake is not None, fid
+        for data in throws.values():
+            assert 8 <= data.escape_frames <= 12, fid
+            assert data.range_m > fighter.push_radius_m * 2, fid
