@@ -140,6 +140,7 @@ def _hold(state: GameState, thrower: int, victim: int, events: list[Event]) -> N
     tx, _, tz = geometry.to_world(tt, (left, 0.0, forward))
     carry = data.hold_frames - data.escape_frames
     step = held - data.escape_frames  # 1 .. carry
+    world.component(victim, Motion).grounded = False  # off its feet until the slam
     remaining = carry - step + 1
     tv.x += (tx - tv.x) / remaining
     tv.z += (tz - tv.z) / remaining
