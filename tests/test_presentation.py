@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import ast
+import dataclasses
+import math
 import re
 from pathlib import Path
 
-from game.render.presentation import Presentation
+from game.render.presentation import CameraRig, Presentation, camera_target
 from game.sim import events as ev
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
-from game.sim.view import extract
+from game.sim.view import MatchView, extract
 
 GAME = Path(__file__).resolve().parent.parent / "game"
 # Modules that draw a match: they take views, never the state itself.
@@ -72,3 +74,72 @@ def test_drawing_modules_take_no_game_state() -> None:
     for name in VIEW_ONLY:
         source = (GAME / name).read_text(encoding="utf-8")
         assert not re.search(r"\bGameState\b", source), f"{name} mentions GameState"
+
+
+def _placed(view: MatchView, a: tuple[float, float], b: tuple[float, float]) -> MatchView:
+    p1, p2 = view.fighters
+    return dataclasses.replace(
+        view,
+        fighters=(
+            dataclasses.replace(p1, position=(a[0], 0.0, a[1])),
+            dataclasses.replace(p2, position=(b[0], 0.0, b[1])),
+        ),
+    )
+
+
+def _along_and_side(rig: CameraRig, view: MatchView) -> tuple[float, float, float]:
+    """The eye's offset from the fighters' midpoint along the line P1 -> P2 and across it,
+    and half the separation."""
+    (ax, _, az), (bx, _, bz) = (f.position for f in view.fighters)
+    sep = math.hypot(bx - ax, bz - az)
+    dx, dz = (bx - ax) / sep, (bz - az) / sep
+    ex, ez = rig.eye[0] - (ax + bx) / 2, rig.eye[2] - (az + bz) / 2
+    return ex * dx + ez * dz, ex * -dz + ez * dx, sep / 2
+
+
+def test_the_camera_looks_from_the_side_never_over_a_shoulder(
+    roster: dict[str, FighterDef],
+) -> None:
+    base = extract(new_game(roster, ("kiko", "bonbon")))
+    for a, b in (((-1.0, 0.0), (1.0, 0.0)), ((-0.3, 0.1), (0.4, -0.2)), ((1.0, 1.0), (-1.0, 0.5))):
+        view = _placed(base, a, b)
+        rig = camera_target(view)
+        along, side, half = _along_and_side(rig, view)
+        assert side > 2.5  # well out to the side: player 1 on the left of the screen
+        assert abs(along) < half  # between the two along their line: behind neither
+        # Aimed at the point between them, at the height blows land.
+        assert math.isclose(rig.target[0], (a[0] + b[0]) / 2)
+        assert 0.4 < rig.target[1] < 0.9
+
+
+def test_the_camera_pulls_out_when_a_ring_out_is_near(roster: dict[str, FighterDef]) -> None:
+    base = extract(new_game(roster, ("kiko", "bonbon")))
+    edge = base.ring_half_size_m
+    middle = camera_target(_placed(base, (-0.4, 0.0), (0.4, 0.0)))
+    at_edge = camera_target(_placed(base, (edge - 1.0, 0.0), (edge - 0.2, 0.0)))
+
+    def distance(rig: CameraRig) -> float:
+        return math.dist(rig.eye, rig.target)
+
+    assert distance(at_edge) > distance(middle) + 1.0
+
+
+def test_the_camera_moves_smoothly_even_when_the_fighters_swap_sides(
+    roster: dict[str, FighterDef],
+) -> None:
+    base = extract(new_game(roster, ("kiko", "bonbon")))
+    presentation = Presentation()
+    presentation.update(_placed(base, (-0.5, 0.0), (0.5, 0.0)), (), ())
+    swapped = _placed(base, (0.5, 0.0), (-0.5, 0.0))
+    last = presentation.camera
+    assert last is not None
+    for _ in range(200):
+        presentation.update(swapped, (), ())
+        rig = presentation.camera
+        assert rig is not None
+        assert math.dist(rig.eye, last.eye) < 0.25  # no jump from one tick to the next
+        # It orbits: the eye keeps its distance instead of cutting through the fighters.
+        assert math.dist(rig.eye[::2], rig.target[::2]) > 2.5
+        last = rig
+    _, side, _ = _along_and_side(last, swapped)
+    assert side > 2.5  # settled on the side where player 1 is on the left again

@@ -1,5 +1,12 @@
 """Presentation-only state: camera, impact effects, camera shake.
 
+The camera shows the fight from the side, as fighting games do: it looks across the line
+between the fighters (player 1 on the left), far enough out for both with room around
+them, aimed at the height blows land at, and further out when a fighter nears the ring's
+edge, so the edge is in frame before a ring-out. It turns with the fighters by orbiting the
+point between them (never cutting across, never behind either one's shoulder) and moves a
+share of the way each tick, so it never jumps.
+
 It reacts to events and follows `MatchView`s; it is never written back to the simulation,
 so rolling the simulation back and forth cannot change the fight (only how it looks).
 Each particle remembers the key of the event that spawned it, so an event a rollback takes
@@ -17,7 +24,24 @@ from game.sim.events import EventKey
 from game.sim.view import MatchView
 
 CAMERA_FOLLOW = 0.12  # share of the way to the target the camera moves each tick
-CAMERA_YAW_DEG = 16.0
+CAMERA_TURN_MAX_DEG = 3.0  # the most the camera orbits in one tick (a swap of sides: ~1 s)
+# Vertical field of view; frames are 16:9 (the window letterboxes to it).
+FOV_DEG = 38.0
+FRAME_ASPECT = 16 / 9
+# Off the pure side, towards player 1, so the shields (discs across the fight line) are
+# seen at an angle rather than edge-on; the eye moves along the fight line by at most
+# SHOULDER_SHARE of the way to player 1, so it never comes round behind them.
+CAMERA_YAW_DEG = 14.0
+SHOULDER_SHARE = 0.9
+FRAME_MARGIN_M = 0.85  # room on screen beyond each fighter, at their distance
+CAMERA_NEAREST_M = 3.0
+CAMERA_FARTHEST_M = 8.0
+STRIKE_HEIGHT_M = 0.62  # where the camera aims: between the chibis' heads and bellies
+# A fighter nearer the ring's edge than this starts the pull-out; at the edge itself the
+# camera is EDGE_PULL_M further out and EDGE_LIFT_M higher, the edge in frame.
+EDGE_NEAR_M = 1.1
+EDGE_PULL_M = 1.5
+EDGE_LIFT_M = 0.35
 SHAKE_DECAY = 0.82
 STAR_TICKS = 26
 DUST_TICKS = 34
@@ -47,10 +71,43 @@ class CameraRig:
     target: Vec3
 
 
+@dataclass(frozen=True)
+class CameraShot:
+    """Where the camera is, as the rig follows it: the point it looks at, the direction
+    it looks from (radians about Y, from +X towards +Z), how far out and how high."""
+
+    center: Vec3
+    yaw: float
+    distance: float
+    lift: float
+
+    def rig(self) -> CameraRig:
+        cx, cy, cz = self.center
+        eye = (
+            cx + math.cos(self.yaw) * self.distance,
+            cy + self.lift,
+            cz + math.sin(self.yaw) * self.distance,
+        )
+        return CameraRig(eye, self.center)
+
+    def toward(self, goal: CameraShot, share: float) -> CameraShot:
+        """`share` of the way to `goal`, orbiting (the yaw by the shorter way round, at
+        most CAMERA_TURN_MAX_DEG a tick): the eye never cuts across the ring."""
+        turn = (goal.yaw - self.yaw + math.pi) % (2.0 * math.pi) - math.pi
+        limit = math.radians(CAMERA_TURN_MAX_DEG)
+        return CameraShot(
+            _lerp(self.center, goal.center, share),
+            self.yaw + max(-limit, min(limit, turn * share)),
+            self.distance + (goal.distance - self.distance) * share,
+            self.lift + (goal.lift - self.lift) * share,
+        )
+
+
 @dataclass
 class Presentation:
     particles: list[Particle] = field(default_factory=list)
     camera: CameraRig | None = None
+    shot: CameraShot | None = None
     shake: float = 0.0
     ticks: int = 0
 
@@ -84,14 +141,9 @@ class Presentation:
             p.spin += p.spin_rate
         self.particles = [p for p in self.particles if p.age < p.lifetime]
         self.shake *= SHAKE_DECAY
-        target = camera_target(view)
-        if self.camera is None:
-            self.camera = target
-        else:
-            self.camera = CameraRig(
-                _lerp(self.camera.eye, target.eye, CAMERA_FOLLOW),
-                _lerp(self.camera.target, target.target, CAMERA_FOLLOW),
-            )
+        goal = camera_shot(view)
+        self.shot = goal if self.shot is None else self.shot.toward(goal, CAMERA_FOLLOW)
+        self.camera = self.shot.rig()
 
     def shake_offset(self) -> Vec3:
         t = self.ticks
@@ -166,22 +218,44 @@ class Presentation:
 
 
 def camera_target(view: MatchView) -> CameraRig:
-    """From the side, both fighters in frame: player 1 on the left of the screen."""
+    """Where the camera settles for `view` (the rig follows it a share each tick)."""
+    return camera_shot(view).rig()
+
+
+def camera_shot(view: MatchView) -> CameraShot:
+    """From the side, both fighters in frame with the strike between them: player 1 on
+    the left of the screen, pulled out when either nears the ring's edge."""
     (ax, ay, az), (bx, by, bz) = (f.position for f in view.fighters)
     dx, dz = bx - ax, bz - az
     separation = math.hypot(dx, dz)
     if separation < 1e-6:
         dx, dz, separation = 1.0, 0.0, 1.0
     dx, dz = dx / separation, dz / separation
-    mid = ((ax + bx) / 2.0, 0.0, (az + bz) / 2.0)
-    distance = min(7.5, max(3.6, 2.6 + separation * 1.2))
-    # Off the pure side by CAMERA_YAW_DEG, so the shields (discs across the fight line)
-    # are seen at an angle rather than edge-on.
-    c, s = math.cos(math.radians(CAMERA_YAW_DEG)), math.sin(math.radians(CAMERA_YAW_DEG))
-    side = (-dz * c - dx * s, 0.0, dx * c - dz * s)
-    height = 0.62 + max(ay, by, 0.0) * 0.5
-    eye = (mid[0] + side[0] * distance, height + 0.25 + distance * 0.1, mid[2] + side[2] * distance)
-    return CameraRig(eye, (mid[0], height, mid[2]))
+    # Wide enough for both with FRAME_MARGIN_M beyond each (the frame's half width).
+    half_fov_x = math.atan(math.tan(math.radians(FOV_DEG) / 2.0) * FRAME_ASPECT)
+    distance = (separation / 2.0 + FRAME_MARGIN_M) / math.tan(half_fov_x)
+    distance = min(CAMERA_FARTHEST_M, max(CAMERA_NEAREST_M, distance))
+    # How near the nearer fighter is to the ring's edge: 0 far inside, 1 at or past it.
+    half = view.ring_half_size_m
+    gap = min(half - max(abs(x), abs(z)) for x, _, z in ((ax, ay, az), (bx, by, bz)))
+    near = min(1.0, max(0.0, 1.0 - gap / EDGE_NEAR_M))
+    near = near * near * (3.0 - 2.0 * near)  # eased: the pull-out starts and ends gently
+    distance += EDGE_PULL_M * near
+    # The side of the fight line from which player 1 is on the left (the right of the
+    # direction to player 2, seen from above), turned a little towards player 1 but
+    # never so far along the line that the eye is behind their shoulder.
+    along = min(
+        distance * math.sin(math.radians(CAMERA_YAW_DEG)), SHOULDER_SHARE * separation / 2.0
+    )
+    side_x, side_z = -dz, dx
+    eye_x = side_x * distance - dx * along
+    eye_z = side_z * distance - dz * along
+    yaw = math.atan2(eye_z, eye_x)
+    height = STRIKE_HEIGHT_M + max(ay, by, 0.0) * 0.5
+    center = ((ax + bx) / 2.0, height, (az + bz) / 2.0)
+    return CameraShot(
+        center, yaw, math.hypot(eye_x, eye_z), 0.25 + distance * 0.1 + EDGE_LIFT_M * near
+    )
 
 
 def _lerp(a: Vec3, b: Vec3, t: float) -> Vec3:

@@ -28,12 +28,11 @@ from game.render.gl import Uniforms, load_program
 from game.render.hud import draw_hud, hud_key
 from game.render.model import FighterModel, FloatArray, load_model
 from game.render.overlay import OverlayRenderer
-from game.render.presentation import CameraRig, Presentation, camera_target
+from game.render.presentation import FOV_DEG, CameraRig, Presentation, camera_target
 from game.sim.fighters import FighterDef, ShieldShape
 from game.sim.skeleton import JOINT_INDEX, JOINTS, Transform3
 from game.sim.view import FighterView, MatchView
 
-FOV_DEG = 38.0
 LIGHT_DIR = glm.normalize(glm.vec3(-0.45, 0.85, 0.55))
 FOG_COLOR = (0.72, 0.8, 0.92)
 SKY_TOP = (0.25, 0.45, 0.85)
