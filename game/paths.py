@@ -9,4 +9,5 @@ ASSETS_DIR = ROOT / "assets"
 FIGHTERS_DIR = ASSETS_DIR / "fighters"
 MOVESETS_DIR = ASSETS_DIR / "movesets"
 POSES_DIR = ASSETS_DIR / "poses"
+LOOKS_DIR = ASSETS_DIR / "looks"  # presentation only: descriptions, second colour schemes
 SHADERS_DIR = ROOT / "shaders"

@@ -52,9 +52,11 @@ class HeadOnlyRenderer(Renderer):
         super().__init__(ctx, roster)
         self._heads: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
 
-    def model(self, fighter: FighterDef) -> tuple[moderngl.VertexArray, FighterModel]:
+    def model(
+        self, fighter: FighterDef, palette: int = 0
+    ) -> tuple[moderngl.VertexArray, FighterModel]:
         if fighter.id not in self._heads:
-            _, model = super().model(fighter)
+            _, model = super().model(fighter, palette)
             triangles = model.indices.reshape(-1, 3)
             on_head = (model.vertices[triangles, 9].round() == HEAD).all(axis=1)
             assert on_head.any(), f"{fighter.id}: no triangles on the head joint"

@@ -20,6 +20,7 @@ from game.app.flow import (
     Flow,
 )
 from game.app.replays import title_of
+from game.looks import look_of
 from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import Presentation
@@ -192,11 +193,14 @@ def draw_menu(
     elif screen == "replays":
         _replays(batch, flow, width, u)
     elif screen == "replay":
-        batch.text("REPLAY", width * 0.5, 120 * u, 64 * u, GOLD, align="center")
+        # Small, under the timer: clear of the banners and the fighters' heads.
+        batch.text("REPLAY", width * 0.5, 100 * u, 36 * u, GOLD, align="center")
     elif screen == "attract":
-        batch.text("DEMO", width / 2, 120 * u, 80 * u, GOLD, align="center")
+        # Small, under the timer, and PRESS START at the very bottom: neither covers the
+        # round banner (in the band below the fighters' feet) nor a head.
+        batch.text("DEMO", width / 2, 100 * u, 36 * u, GOLD, align="center")
         if blink:
-            batch.text("PRESS START", width / 2, 600 * u, 48 * u, WHITE, align="center")
+            batch.text("PRESS START", width / 2, 676 * u, 30 * u, WHITE, align="center")
 
 
 def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) -> int:
@@ -278,16 +282,11 @@ def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) 
             GOLD if side.ready else WHITE,
             align="center",
         )
-        material = fighter.material
-        batch.text(
-            f"{material.name}: {material.hardness_hz:g} Hz, settles "
-            f"{material.half_life_ms:g} ms half-life",
-            x,
-            585 * u,
-            24 * u,
-            GREY,
-            align="center",
-        )
+        # What the fighter is like, in words; the head's material under it.
+        description = look_of(fighter.id).description or f"{fighter.material.name} head"
+        batch.text(description, x, 585 * u, 20 * u, GREY, align="center")
+        if i == 1 and flow.sides[0].fighter == side.fighter:
+            batch.text("SECOND COLOURS", x, 480 * u, 24 * u, GREY, align="center")
         if side.cpu:
             batch.text(
                 f"LEVEL: {LEVEL_NAMES[side.level].upper()} (up/down)",

@@ -14,6 +14,10 @@ from game.sim.view import MatchView
 WHITE: Color = (1.0, 1.0, 1.0, 1.0)
 GOLD: Color = (1.0, 0.84, 0.2, 1.0)
 RED: Color = (0.92, 0.16, 0.18, 1.0)
+# The big banner's top, as a share of the frame's height: below the fighters' feet.
+BANNER_TOP = 0.79
+# Who is who: player 1 red, player 2 blue (their markers, their shields).
+PLAYER_COLORS: tuple[Color, Color] = ((1.0, 0.32, 0.26, 1.0), (0.3, 0.6, 1.0, 1.0))
 BAR_BACK: Color = (0.08, 0.06, 0.1, 0.85)
 BAR_LOST: Color = (0.75, 0.1, 0.1, 1.0)
 BAR_HEALTH: Color = (0.98, 0.82, 0.18, 1.0)
@@ -52,11 +56,12 @@ def draw_hud(batch: OverlayBatch, view: MatchView, width: int, height: int) -> N
     batch.text(f"{seconds:02d}", width / 2.0, top - 10 * unit, 64 * unit, WHITE, align="center")
     message, color = banner(view)
     if message:
-        size = 120 * unit if len(message) < 10 else 84 * unit
+        # In the floor band below the fighters' feet, where it hides neither head.
+        size = 88 * unit if len(message) < 10 else 68 * unit
         batch.text(
             message,
             width / 2.0,
-            height * 0.2,
+            height * BANNER_TOP,
             size,
             color,
             align="center",
@@ -81,3 +86,19 @@ def hud_key(view: MatchView, width: int, height: int) -> tuple[object, ...]:
 def banner(view: MatchView) -> tuple[str, Color]:
     """The big message of this moment ("" for none), in its tone's colour."""
     return view.banner, TONE_COLORS[view.banner_tone]
+
+
+def draw_markers(
+    batch: OverlayBatch, spots: tuple[tuple[float, float] | None, ...], height: int
+) -> None:
+    """P1 / P2 over each fighter's head, in the player's colour; `spots[i]` is where
+    player i's head top is on screen (pixels from the top left), None when not in view."""
+    unit = height / 720.0
+    for player, spot in enumerate(spots):
+        if spot is None:
+            continue
+        x, y = spot
+        size = 30 * unit
+        batch.text(
+            f"P{player + 1}", x, y - size - 10 * unit, size, PLAYER_COLORS[player], align="center"
+        )

@@ -10,6 +10,7 @@ baked into that joint's axes, so each vertex belongs to exactly one joint.
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -137,3 +138,16 @@ def _colors(mesh: trimesh.Trimesh) -> npt.NDArray[np.float64]:
 def _first_line(exc: BaseException) -> str:
     text = str(exc).strip()
     return text.splitlines()[0] if text else type(exc).__name__
+
+
+def recolored(
+    model: FighterModel, colors: Mapping[tuple[int, int, int], tuple[int, int, int]]
+) -> FighterModel:
+    """The model with each vertex colour in `colors` (0-255 RGB, as the model file holds
+    them) replaced: a fighter's second colour scheme."""
+    vertices = model.vertices.copy()
+    rgb = np.rint(vertices[:, 6:9] * 255.0).astype(np.int32)
+    for source, target in colors.items():
+        hit = np.all(rgb == np.asarray(source, dtype=np.int32), axis=1)
+        vertices[hit, 6:9] = np.asarray(target, dtype=np.float32) / 255.0
+    return FighterModel(vertices, model.indices, model.source)

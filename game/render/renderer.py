@@ -23,10 +23,11 @@ import moderngl
 import numpy as np
 from pyglm import glm
 
+from game.looks import look_of
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
-from game.render.hud import draw_hud, hud_key
-from game.render.model import FighterModel, FloatArray, load_model
+from game.render.hud import PLAYER_COLORS, draw_hud, draw_markers, hud_key
+from game.render.model import FighterModel, FloatArray, load_model, recolored
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import FOV_DEG, CameraRig, Presentation, camera_target
 from game.sim.fighters import FighterDef, ShieldShape
@@ -36,7 +37,6 @@ from game.sim.view import FighterView, MatchView
 LIGHT_DIR = glm.normalize(glm.vec3(-0.45, 0.85, 0.55))
 FOG_COLOR = (0.72, 0.8, 0.92)
 SKY_TOP = (0.25, 0.45, 0.85)
-SHIELD_COLOR = (0.35, 0.8, 1.0)
 SHIELD_COVERAGE = 0.5
 SHIELD_PRIORITY_M = 0.6
 SHIELD_FLASH = 0.6  # the shield's brightening at full view.shield.flash
@@ -58,6 +58,7 @@ class DrawOptions:
     shields: bool = True
     debug_volumes: bool = False
     overlay: bool = True
+    markers: bool = True  # P1 / P2 over the heads (with the overlay)
 
 
 DEFAULT_OPTIONS = DrawOptions()
@@ -80,7 +81,9 @@ class Renderer:
         self.effect_uniforms = Uniforms(self.effect_program, "shaders/effect.glsl")
         self.debug_uniforms = Uniforms(self.debug_program, "shaders/flat.glsl")
         self.overlay = OverlayRenderer(ctx)
-        self._models: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
+        # The P1 / P2 markers move every frame: their own overlay, so the HUD's stays cached.
+        self.markers = OverlayRenderer(ctx, self.overlay.atlas)
+        self._models: dict[tuple[str, int], tuple[moderngl.VertexArray, FighterModel]] = {}
         self._pose_cache: dict[tuple[str, str, float], FloatArray] = {}
         self._shields: dict[ShieldShape, tuple[moderngl.VertexArray, int]] = {}
         self._stage: tuple[moderngl.VertexArray, float] | None = None
@@ -125,10 +128,15 @@ class Renderer:
 
     # -- resources ---------------------------------------------------------------------
 
-    def model(self, fighter: FighterDef) -> tuple[moderngl.VertexArray, FighterModel]:
-        cached = self._models.get(fighter.id)
+    def model(
+        self, fighter: FighterDef, palette: int = 0
+    ) -> tuple[moderngl.VertexArray, FighterModel]:
+        """The fighter's model in colour scheme `palette` (1: its look's `alt_colors`)."""
+        cached = self._models.get((fighter.id, palette))
         if cached is None:
             model = load_model(fighter)
+            if palette:
+                model = recolored(model, look_of(fighter.id).alt_colors)
             vbo = self.ctx.buffer(model.vertices.tobytes())
             ibo = self.ctx.buffer(model.indices.tobytes())
             vao = self.ctx.vertex_array(
@@ -138,7 +146,7 @@ class Renderer:
                 index_element_size=4,
             )
             cached = (vao, model)
-            self._models[fighter.id] = cached
+            self._models[(fighter.id, palette)] = cached
         return cached
 
     def world_triangles(self, view: MatchView) -> FloatArray:
@@ -252,6 +260,18 @@ class Renderer:
                 width,
                 height,
             )
+        if options.overlay and options.markers:
+            # No marker over a fighter lying knocked out: the round is over for them.
+            spots = tuple(
+                None if f.knocked_out else _head_top_on_screen(f, view_proj, width, height)
+                for f in drawn
+            )
+            self.markers.draw(
+                (spots, width, height),
+                lambda batch: draw_markers(batch, spots, height),
+                width,
+                height,
+            )
 
     def _draw_stage(
         self,
@@ -295,7 +315,7 @@ class Renderer:
         alpha: float,
         options: DrawOptions,
     ) -> None:
-        vao, _ = self.model(self.roster[fighter.fighter_id])
+        vao, _ = self.model(self.roster[fighter.fighter_id], fighter.palette)
         joints = self.joint_matrices(fighter, alpha, options)
         u = self.fighter_uniforms
         u["u_view_proj"] = view_proj
@@ -365,7 +385,7 @@ class Renderer:
         u["u_proj"] = proj
         u["u_model"] = _mul(model_matrix, local)
         u["u_priority_m"] = SHIELD_PRIORITY_M
-        u["u_color"] = SHIELD_COLOR
+        u["u_color"] = PLAYER_COLORS[fighter.player][:3]  # whose shield it is
         u["u_radius"] = shape.radius_m
         u["u_coverage"] = SHIELD_COVERAGE
         u["u_flash"] = SHIELD_FLASH * shield.flash
@@ -445,6 +465,21 @@ def _between(previous: FighterView | None, current: FighterView, alpha: float) -
         facing=facing,
         head_scale=_lerp(previous.head_scale, current.head_scale, alpha),
     )
+
+
+def _head_top_on_screen(
+    fighter: FighterView, view_proj: glm.mat4, width: int, height: int
+) -> tuple[float, float] | None:
+    """Where the top of the fighter's head is on screen (pixels, from the top left,
+    rounded), from its hurt volumes; None when behind the eye."""
+    top = max((max(v.a[1], v.b[1]) + v.radius for v in fighter.hurt), default=1.2)
+    x, y, z = fighter.position
+    clip = cast(glm.vec4, view_proj * glm.vec4(x, y + top, z, 1.0))
+    if clip.w <= 1e-6:
+        return None
+    sx = (clip.x / clip.w * 0.5 + 0.5) * width
+    sy = (0.5 - clip.y / clip.w * 0.5) * height
+    return (round(sx), round(sy))
 
 
 def _place(fighter: FighterView) -> glm.mat4:

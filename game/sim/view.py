@@ -88,6 +88,9 @@ class FighterView:
     # `actions.live_hitboxes`), fighter-local: place them with position and facing.
     hurt: tuple[Volume, ...]
     hitboxes: tuple[tuple[Vec3, float], ...]  # (centre, radius)
+    # Which colour scheme the fighter wears: 0 its own, 1 its second (player 2 when both
+    # sides picked the same fighter, so a mirror match can be told apart).
+    palette: int = 0
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,7 +118,8 @@ class MatchView:
 
 def extract(state: GameState) -> MatchView:
     """The view of `state` as it stands after its last step."""
-    fighters = tuple(_fighter_view(state, entity) for entity in state.fighters)
+    mirror = len({state.fighter_def(entity).id for entity in state.fighters}) == 1
+    fighters = tuple(_fighter_view(state, entity, mirror) for entity in state.fighters)
     match = state.match
     banner, tone = _banner(state, fighters[0].name.upper(), fighters[1].name.upper())
     return MatchView(
@@ -134,7 +138,7 @@ def extract(state: GameState) -> MatchView:
     )
 
 
-def _fighter_view(state: GameState, entity: int) -> FighterView:
+def _fighter_view(state: GameState, entity: int, mirror: bool) -> FighterView:
     world = state.world
     fighter = state.fighter_def(entity)
     t = world.component(entity, Transform)
@@ -152,8 +156,9 @@ def _fighter_view(state: GameState, entity: int) -> FighterView:
             shield.crouching,
             shield.shake_ticks / total if total else 0.0,
         )
+    player = world.component(entity, Fighter).player
     return FighterView(
-        player=world.component(entity, Fighter).player,
+        player=player,
         fighter_id=fighter.id,
         name=fighter.name,
         action=action.name,
@@ -177,6 +182,7 @@ def _fighter_view(state: GameState, entity: int) -> FighterView:
         hitboxes=tuple(
             (center, box.radius) for box, center in actions.live_hitboxes(action, fighter)
         ),
+        palette=1 if mirror and player == 1 else 0,
     )
 
 
