@@ -22,6 +22,7 @@ from game.app.controls import (
     load_bindings,
 )
 from game.app.devices import (
+    MENU_CONFIRM_KEYS,
     NEUTRAL_PAD,
     NO_PRESS,
     STICK_DEADZONE,
@@ -571,3 +572,14 @@ def test_left_walks_player_two_forward_on_that_tick(roster: dict[str, FighterDef
     assert _action(flow, 1).name == "walk_forward"
     flow.tick([NEUTRAL_PAD, Pad(kick=True)])
     assert _action(flow, 1).kind is ActionKind.ATTACK
+
+
+def test_enter_and_space_confirm_in_menus_but_never_fight() -> None:
+    for code in MENU_CONFIRM_KEYS:
+        half = KeyboardHalf(
+            "p1", {code}.__contains__, default_bindings().keys[0], MENU_CONFIRM_KEYS
+        )
+        pad = half.read()
+        assert menu_press(pad, NEUTRAL_PAD).confirm
+        assert not menu_press(pad, pad).confirm  # an edge, as punch is
+        assert to_buttons(pad, 0) == 0

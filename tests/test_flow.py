@@ -5,7 +5,7 @@ from __future__ import annotations
 import datetime
 
 from game.app.devices import Pad
-from game.app.flow import ATTRACT_AFTER_TICKS, RESULTS_AFTER_TICKS, Flow
+from game.app.flow import ATTRACT_AFTER_TICKS, MENU_AFTER_MATCH_TICKS, RESULTS_AFTER_TICKS, Flow
 from game.app.replays import ReplayStore
 from game.replay import load_replay
 from game.sim import events as ev
@@ -182,7 +182,8 @@ def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
     assert flow.screen == "controls"
     press(flow, KICK)
     assert flow.screen == "title"
-    press(flow, Pad(up=True))
+    assert flow.cursor == 4  # back on CONTROLS, where it was
+    press(flow, DOWN)
     press(flow, PUNCH)
     assert flow.quit
 
@@ -267,6 +268,7 @@ def test_a_human_match_is_saved_and_replays_to_the_same_checksum(
     assert flow.screen == "results"
     played = checksum(flow.match) if flow.match else ""
     winner = flow.match.match.winner if flow.match else None
+    idle(flow, MENU_AFTER_MATCH_TICKS)
     press(flow, DOWN)
     press(flow, PUNCH)  # SAVE REPLAY
     saved = store.listing()
@@ -322,3 +324,68 @@ def test_no_saved_replays_yet(roster: dict[str, FighterDef], tmp_path: object) -
     assert flow.screen == "replays" and flow.message == "NO SAVED REPLAYS YET"
     press(flow, PUNCH)  # nothing to watch
     assert flow.screen == "replays"
+
+
+def _to_results(flow: Flow) -> None:
+    """A CPU-vs-CPU match (Watch) played to its results screen."""
+    for _ in range(2):
+        press(flow, DOWN)
+    press(flow, PUNCH)  # WATCH
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    assert flow.screen == "match"
+    for _ in range(40000):
+        if flow.screen == "results":
+            return
+        flow.tick([NONE, NONE])
+    raise AssertionError("the match never ended")
+
+
+def test_a_punch_held_or_mashed_from_the_match_does_not_pick_rematch(
+    roster: dict[str, FighterDef],
+) -> None:
+    flow = Flow(roster)
+    _to_results(flow)
+    # Mashing punch as the results appear, then holding it: nothing is chosen.
+    for t in range(MENU_AFTER_MATCH_TICKS):
+        flow.tick([PUNCH if t % 2 else NONE, NONE])
+    for _ in range(30):
+        flow.tick([PUNCH, NONE])
+    assert flow.screen == "results"
+    flow.tick([NONE, NONE])  # let go: the menu answers from now on
+    press(flow, PUNCH)
+    assert flow.screen == "match"  # REMATCH
+
+
+def test_kick_resumes_from_pause(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, PUNCH)  # 1P VS CPU
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    assert flow.screen == "match"
+    press(flow, START)
+    assert flow.screen == "pause"
+    press(flow, KICK)
+    assert flow.screen == "match"
+
+
+def test_one_player_chosen_with_player_2_keys_can_pick_with_player_1_keys(
+    roster: dict[str, FighterDef],
+) -> None:
+    flow = Flow(roster)
+    press(flow, START, device=1)  # Backspace: player 2's start key
+    assert flow.screen == "select"
+    press(flow, Pad(right=True), device=0)
+    assert flow.sides[0].fighter == 1
+    press(flow, PUNCH, device=0)  # ready with player 1's keys: they play the match
+    assert flow.sides[0].ready and flow.sides[0].device == 0
+
+
+def test_any_key_ends_the_attract_mode(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    idle(flow, ATTRACT_AFTER_TICKS + 1)
+    assert flow.screen == "attract"
+    idle(flow, 30)
+    assert flow.screen == "attract"
+    flow.tick([NONE, NONE], key=True)  # Enter, Space or X: no control, but a key
+    assert flow.screen == "title"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -12,9 +13,11 @@ from PIL import Image
 from game.app.controls import default_bindings
 from game.app.devices import Pad
 from game.app.flow import Flow
-from game.app.screens import draw_screen, letterbox
+from game.app.screens import draw_screen, letterbox, menu_key, preview, title_hint
 from game.render.overlay import OverlayRenderer
 from game.sim.fighters import FighterDef
+from game.sim.state import new_game
+from game.sim.view import extract
 
 GOLD = np.array([255, 214, 51])
 
@@ -82,3 +85,27 @@ def test_every_screen_draws_its_menu_over_the_scene(
         flow_match = Flow(shipped_roster)
         flow_match.session, flow_match.screen = flow.session, "match"
         assert draw(target, flow_match).mean() > frame.mean() + 10
+
+
+def test_the_title_hint_names_the_bound_keys() -> None:
+    bindings = default_bindings()
+    hint = title_hint(bindings)
+    assert "F / KP_1 / ENTER: choose" in hint and "G / KP_2: back" in hint
+    names = ({**bindings.key_names[0], "punch": ("Q",)}, bindings.key_names[1])
+    assert "Q / KP_1 / ENTER: choose" in title_hint(dataclasses.replace(bindings, key_names=names))
+
+
+def test_the_title_fighters_idle_rather_than_stand_frozen(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    frames = {preview(flow, t).fighters[0].frame for t in range(0, 40, 7)}
+    assert len(frames) > 3
+
+
+def test_the_results_menu_is_redrawn_for_each_match(roster: dict[str, FighterDef]) -> None:
+    """A rematch with another outcome never shows the last match's winner and rounds."""
+    flow = Flow(roster, screen="results")
+    bindings = default_bindings()
+    first = extract(new_game(roster, ("kiko", "bonbon")))
+    second = dataclasses.replace(first, winner="p2", results=first.results)
+    won = dataclasses.replace(first, winner="p1")
+    assert menu_key(flow, bindings, True, won) != menu_key(flow, bindings, True, second)

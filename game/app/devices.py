@@ -31,11 +31,15 @@ class Pad:
     kick: bool = False
     guard: bool = False
     start: bool = False
+    # Menus only (Enter or Space on the keyboard): confirms as punch does, never fights.
+    confirm: bool = False
 
     def any(self) -> bool:
         return any(getattr(self, name) for name in PAD_CONTROLS)
 
 
+# Keys that confirm in menus besides punch, read with player 1's half of the keyboard.
+MENU_CONFIRM_KEYS = (glfw.KEY_ENTER, glfw.KEY_KP_ENTER, glfw.KEY_SPACE)
 PAD_CONTROLS = tuple(f.name for f in fields(Pad))
 NEUTRAL_PAD = Pad()
 
@@ -49,11 +53,16 @@ class KeyboardHalf:
     """One player's keys on the shared keyboard."""
 
     def __init__(
-        self, name: str, is_down: Callable[[int], bool], keys: dict[str, tuple[int, ...]]
+        self,
+        name: str,
+        is_down: Callable[[int], bool],
+        keys: dict[str, tuple[int, ...]],
+        confirm_keys: tuple[int, ...] = (),
     ) -> None:
         self.name = name
         self._is_down = is_down
         self._keys = keys
+        self._confirm_keys = confirm_keys
 
     def read(self) -> Pad:
         def held(action: str) -> bool:
@@ -68,6 +77,7 @@ class KeyboardHalf:
             held("kick"),
             held("guard"),
             held("start"),
+            any(self._is_down(code) for code in self._confirm_keys),
         )
 
 
@@ -157,7 +167,7 @@ NO_PRESS = MenuPress()
 
 
 def menu_press(now: Pad, before: Pad) -> MenuPress:
-    """Punch confirms, kick goes back, start is start (pause, join)."""
+    """Punch (or Enter / Space) confirms, kick goes back, start is start (pause, join)."""
 
     def edge(a: bool, b: bool) -> bool:
         return a and not b
@@ -167,7 +177,7 @@ def menu_press(now: Pad, before: Pad) -> MenuPress:
         down=edge(now.down, before.down),
         left=edge(now.left, before.left),
         right=edge(now.right, before.right),
-        confirm=edge(now.punch, before.punch),
+        confirm=edge(now.punch or now.confirm, before.punch or before.confirm),
         back=edge(now.kick, before.kick),
         start=edge(now.start, before.start),
     )

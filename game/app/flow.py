@@ -45,6 +45,10 @@ TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "REPLAYS", "CONTROLS", "QUIT")
 PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "QUIT TO TITLE")
 RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
 REPLAYS_SHOWN = 8  # lines of the replay list on screen at once
+# A menu that follows the match (results) answers only once every control has been let go
+# and this many ticks have passed: a punch still held, or mashed, as the match ends must
+# not pick REMATCH.
+MENU_AFTER_MATCH_TICKS = 20
 LEVEL_NAMES = tuple(LEVELS)
 
 
@@ -85,6 +89,11 @@ class Flow:
     replay_from_list: bool = False
     replay_ticks: int = 0
     saved_to: Path | None = None
+    # The screen and cursor CONTROLS was opened from, to come back to.
+    previous_cursor: int = 0
+    # Ticks (and a release of every control) before the results menu answers.
+    menu_lock_ticks: int = 0
+    menu_locked: bool = False
     _hands: list[HeldController] = field(default_factory=list)
     _before: list[Pad] = field(default_factory=list)
 
@@ -99,14 +108,23 @@ class Flow:
 
     # -- the tick -----------------------------------------------------------------------
 
-    def tick(self, pads: Sequence[Pad | None]) -> list[Event]:
-        """One 60 Hz tick. `pads[i]` is device i's controls, None if it is unplugged."""
+    def tick(self, pads: Sequence[Pad | None], *, key: bool = False) -> list[Event]:
+        """One 60 Hz tick. `pads[i]` is device i's controls, None if it is unplugged;
+        `key`: some key went down this tick, bound or not (the window's key callback)."""
         live = [p if p is not None else NEUTRAL_PAD for p in pads]
         while len(self._before) < len(live):
             self._before.append(NEUTRAL_PAD)
         presses = [menu_press(p, self._before[i]) for i, p in enumerate(live)]
-        # Any newly pressed control at all (guard included): wakes the title, ends attract.
-        anything = any(newly_pressed(p, self._before[i]) for i, p in enumerate(live))
+        # Any newly pressed control or key at all (guard, Enter, X included): wakes the
+        # title, ends attract.
+        anything = key or any(newly_pressed(p, self._before[i]) for i, p in enumerate(live))
+        if self.menu_locked:
+            if self.menu_lock_ticks:
+                self.menu_lock_ticks -= 1
+            if not self.menu_lock_ticks and not any(p.any() for p in live):
+                self.menu_locked = False
+            else:
+                presses = [NO_PRESS for _ in presses]
         self._before = list(live)
         if self.notice_ticks:
             self.notice_ticks -= 1
@@ -170,7 +188,7 @@ class Flow:
             elif choice == "REPLAYS":
                 self._to_replays()
             elif choice == "CONTROLS":
-                self.previous_screen, self.screen = "title", "controls"
+                self._to_controls("title")
             else:
                 self.quit = True
         elif self.idle_ticks >= ATTRACT_AFTER_TICKS:
@@ -210,11 +228,19 @@ class Flow:
         humans = [s for s in self.sides if not s.cpu]
         cpus = [s for s in self.sides if s.cpu]
         readied_now = False
+        # 1P vs CPU: whichever device chose it, any device acts for the person here, and
+        # the one that readies the fighter plays the match (Backspace on the title, then
+        # player 1's keys, must not leave that player locked out).
+        solo = len(humans) == 1 and bool(cpus)
         for side in humans:
             if side.device == UNJOINED:
                 self._join(side, presses)
                 continue
             press = presses[side.device] if 0 <= side.device < len(presses) else NO_PRESS
+            if solo and not side.ready and not press.any():
+                press = _first(presses)
+                if press.confirm or press.start:
+                    side.device = self._device_of(presses)
             if side.ready:
                 if press.back and not any(c.ready for c in cpus):
                     side.ready = False
@@ -292,6 +318,7 @@ class Flow:
             if self.over_ticks >= RESULTS_AFTER_TICKS:
                 self.screen = "results"
                 self.cursor = 0
+                self.menu_locked, self.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
         return events
 
     def _step_match(self, live: list[Pad]) -> list[Event]:
@@ -326,7 +353,8 @@ class Flow:
         self.cursor = _move(self.cursor, press, len(PAUSE_ITEMS))
         if waiting:
             return []
-        if press.start or (press.confirm and PAUSE_ITEMS[self.cursor] == "RESUME"):
+        # Start, kick (back) or RESUME carry on with the match.
+        if press.start or press.back or (press.confirm and PAUSE_ITEMS[self.cursor] == "RESUME"):
             self.screen = "match"
         elif press.confirm:
             choice = PAUSE_ITEMS[self.cursor]
@@ -336,7 +364,7 @@ class Flow:
                 self.session.command("restart_round")
                 self.screen = "match"
             elif choice == "CONTROLS":
-                self.previous_screen, self.screen = "pause", "controls"
+                self._to_controls("pause")
             else:
                 self._to_title()
         return []
@@ -367,9 +395,14 @@ class Flow:
     ) -> list[Event]:
         press = _first(presses)
         if press.back or press.confirm or press.start:
+            # Back where CONTROLS was chosen, the cursor still on it.
             self.screen = self.previous_screen or "title"
-            self.cursor = 0
+            self.cursor = self.previous_cursor
         return []
+
+    def _to_controls(self, came_from: str) -> None:
+        self.previous_screen, self.previous_cursor = came_from, self.cursor
+        self.screen = "controls"
 
     def start_attract(self) -> None:
         count = len(self.roster)

@@ -99,14 +99,18 @@ def preview(flow: Flow, turn_ticks: int) -> MatchView:
     else:
         pair = (ids[0], ids[1 % len(ids)])
     view = extract(new_game(flow.roster, pair))
-    if flow.screen != "select":
-        return view
-    # Only the facing turns (the debug volumes, never drawn here, stay as extracted).
-    turned = []
+    # They idle (their idle pose plays on its loop) and, on the select screen, turn; only
+    # the pose's frame and the facing change (the debug volumes, never drawn here, stay
+    # as extracted).
+    shown = []
     for i, fighter in enumerate(view.fighters):
-        angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
-        turned.append(dataclasses.replace(fighter, facing=(math.cos(angle), math.sin(angle))))
-    return dataclasses.replace(view, fighters=(turned[0], turned[1]))
+        loop = flow.roster[fighter.fighter_id].poses[fighter.pose].loop_frames or 1
+        fighter = dataclasses.replace(fighter, frame=1 + turn_ticks % loop)
+        if flow.screen == "select":
+            angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
+            fighter = dataclasses.replace(fighter, facing=(math.cos(angle), math.sin(angle)))
+        shown.append(fighter)
+    return dataclasses.replace(view, fighters=(shown[0], shown[1]))
 
 
 def menu_key(
@@ -156,7 +160,7 @@ def draw_menu(
         batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
         _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         batch.text(
-            "PUNCH: choose   KICK: back   arrows / WASD: move",
+            title_hint(bindings),
             width / 2,
             668 * u,
             24 * u,
@@ -201,6 +205,18 @@ def draw_menu(
         batch.text("DEMO", width / 2, 100 * u, 36 * u, GOLD, align="center")
         if blink:
             batch.text("PRESS START", width / 2, 676 * u, 30 * u, WHITE, align="center")
+
+
+def title_hint(bindings: Bindings) -> str:
+    """The title screen's line on how to use the menus, naming the keys actually bound
+    (each player's first key for the action)."""
+
+    def keys(*actions: str) -> str:
+        return " / ".join(
+            " ".join(bindings.key_names[p].get(a, ("-",))[0] for a in actions) for p in (0, 1)
+        )
+
+    return f"{keys('punch')} / ENTER: choose   {keys('kick')}: back   {keys('up', 'down')}: move"
 
 
 def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) -> int:

@@ -22,7 +22,7 @@ import moderngl
 from PIL import Image
 
 from game.app.controls import Bindings
-from game.app.devices import Gamepad, GamepadState, KeyboardHalf, Pad
+from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardHalf, Pad
 from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
@@ -60,6 +60,7 @@ class GameWindow:
         self.bindings = bindings
         self.options = options
         self._errors: list[str] = []
+        self._key_went_down = False
         glfw.set_error_callback(lambda code, text: self._errors.append(_text(text)))
         if not glfw.init():
             reason = self._errors[-1] if self._errors else "glfw could not start"
@@ -91,7 +92,7 @@ class GameWindow:
         self.menu_overlay = OverlayRenderer(self.ctx, self.renderer.overlay.atlas)
         keys = bindings.keys
         self.keyboard = [
-            KeyboardHalf("keyboard (player 1 keys)", self._key_down, keys[0]),
+            KeyboardHalf("keyboard (player 1 keys)", self._key_down, keys[0], MENU_CONFIRM_KEYS),
             KeyboardHalf("keyboard (player 2 keys)", self._key_down, keys[1]),
         ]
         self.gamepads = [
@@ -107,6 +108,7 @@ class GameWindow:
     def _on_key(self, window: object, key: int, scancode: int, action: int, mods: int) -> None:
         if action != glfw.PRESS:
             return
+        self._key_went_down = True  # any key, bound or not: ends the attract mode
         if key == glfw.KEY_F11 or (key == glfw.KEY_ENTER and mods & glfw.MOD_ALT):
             self.toggle_fullscreen()
 
@@ -176,7 +178,8 @@ class GameWindow:
                 glfw.poll_events()
                 pads = self.read_pads()
                 tick_before = flow.session.tick if flow.session is not None else -1
-                flow.tick(pads)
+                flow.tick(pads, key=self._key_went_down)
+                self._key_went_down = False
                 session = flow.session
                 if session is not shown:
                     # A new match (or none): no effects carried over from the last one.
