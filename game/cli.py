@@ -58,7 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
         "blow (the shock scale and mesh shield of Sega's 1996 patent JP H9-231409).",
     )
     parser.add_argument("--version", action="version", version=f"chibi-shock {__version__}")
-    _add_window_args(parser)
+    _add_window_args(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     sim = sub.add_parser("sim", help="run a match headless and print its result as JSON")
@@ -136,11 +136,16 @@ def build_parser() -> argparse.ArgumentParser:
     play.set_defaults(func=cmd_play)
 
     demo = sub.add_parser("demo", help="the attract mode (CPU vs CPU) in the window, or --headless")
-    demo.add_argument("--headless", action="store_true", help="render offscreen to --out")
-    demo.add_argument("--seconds", type=float, default=20.0, help="how much of the match")
-    demo.add_argument("--out", type=Path, help="the animated GIF to write")
+    demo.add_argument(
+        "--headless", action="store_true", help="render offscreen to --out (--out implies it)"
+    )
+    demo.add_argument(
+        "--seconds", type=float, help="how much of the match, with --headless (default 20)"
+    )
+    demo.add_argument("--out", type=Path, help="the animated GIF to write (implies --headless)")
     demo.add_argument(
         "--size",
+        default=argparse.SUPPRESS,
         help="WIDTHxHEIGHT: the GIF's with --headless (default "
         "640x360), else the window's (default 1280x720)",
     )
@@ -151,20 +156,38 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _add_window_args(parser: argparse.ArgumentParser, *, size: bool = True) -> None:
-    parser.add_argument("--fullscreen", action="store_true", help="open the window full screen")
+def _add_window_args(
+    parser: argparse.ArgumentParser, *, size: bool = True, top: bool = False
+) -> None:
+    """The window's options, on the top-level parser (`top`: where their defaults are set)
+    and again on each window command. A command's copy has no default of its own
+    (SUPPRESS), so an option given before the command (`--quit-after 3 demo`) is kept."""
+
+    def default(value: object) -> Any:
+        return value if top else argparse.SUPPRESS
+
+    parser.add_argument(
+        "--fullscreen",
+        action="store_true",
+        default=default(False),
+        help="open the window full screen",
+    )
     if size:
-        parser.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
+        parser.add_argument(
+            "--size", default=default(None), help="window size WIDTHxHEIGHT (default 1280x720)"
+        )
     parser.add_argument(
         "--quit-after",
         type=float,
         metavar="SECONDS",
+        default=default(None),
         help="close the window after this many seconds (scripted runs)",
     )
     parser.add_argument(
         "--capture",
         type=Path,
         metavar="FILE.png",
+        default=default(None),
         help="save the last frame drawn as a PNG when the window closes",
     )
 
@@ -401,10 +424,19 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
+    if args.out is not None:
+        args.headless = True  # a GIF is only ever rendered offscreen
     if not args.headless:
+        if args.seconds is not None:
+            raise CliError(
+                "demo: --seconds is for the GIF (with --out FILE.gif); "
+                "the window runs until a key (or --quit-after SECONDS)"
+            )
         return _window(args, "attract")
     if args.out is None:
         raise CliError("demo: give --out FILE.gif")
+    if args.seconds is None:
+        args.seconds = 20.0
     if not 0 < args.seconds <= 600:
         raise CliError(f"--seconds: must be in (0, 600], got {args.seconds}")
     from game.render.demo import render_demo

@@ -338,3 +338,43 @@ def test_bench_sim_json(capsys: pytest.CaptureFixture[str]) -> None:
     for key in ("save_us", "load_us", "checksum_us", "view_us"):
         assert _is_number(result[key]) and result[key] > 0, key
     assert result["fight_ticks"] > 0 and result["rollbacks"] > 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "quit_after", "size"),
+    [
+        (["--quit-after", "3", "demo"], 3.0, None),
+        (["demo", "--quit-after", "4"], 4.0, None),
+        (["--size", "800x450", "--quit-after", "2", "play"], 2.0, "800x450"),
+        (["play", "--size", "640x360"], None, "640x360"),
+        ([], None, None),
+    ],
+)
+def test_window_options_count_before_or_after_the_command(
+    argv: list[str], quit_after: float | None, size: str | None
+) -> None:
+    from game.cli import build_parser
+
+    args = build_parser().parse_args(argv)
+    assert args.quit_after == quit_after
+    assert args.size == size
+
+
+def test_demo_out_implies_headless_and_seconds_alone_is_an_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    import game.render.demo
+
+    calls: list[dict[str, Any]] = []
+
+    def fake_render(*args: Any, **kwargs: Any) -> int:
+        calls.append(kwargs)
+        return 20
+
+    monkeypatch.setattr(game.render.demo, "render_demo", fake_render)
+    out = tmp_path / "x.gif"
+    assert main(["demo", "--seconds", "1", "--out", str(out)]) == 0
+    assert calls and calls[0]["seconds"] == 1.0 and calls[0]["out"] == out
+    assert main(["demo", "--seconds", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "--seconds is for the GIF" in err and err.count("error") == 1

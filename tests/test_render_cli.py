@@ -213,10 +213,10 @@ def test_demo_progress_reaches_100_percent(
 def test_demo_without_headless_and_without_a_display(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, no_display: None
 ) -> None:
-    """`demo` without --headless opens the window; with no display it says so in one line
-    and points to the headless demo (the same on a machine that has a display)."""
+    """`demo` without --headless or --out opens the window; with no display it says so in
+    one line and points to the headless demo (the same on a machine that has a display)."""
     out = tmp_path / "d.gif"
-    code, stdout, err = _run(capsys, ["demo", "--seconds", "1", "--out", str(out)])
+    code, stdout, err = _run(capsys, ["demo", "--quit-after", "1"])
     assert code == 2
     assert stdout == ""
     line = _one_error_line(err)
