@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
 from game.looks import load_look, look_of
+from game.render.hud import PLAYER_COLORS
 from game.render.model import load_model, recolored
+from game.render.renderer import DrawOptions
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
 from game.sim.tables import AssetError
-from game.sim.view import extract
+from game.sim.view import ShieldView, extract
 
 
 def test_player_2_wears_the_second_colours_only_in_a_mirror_match(
@@ -49,3 +53,42 @@ def test_a_missing_look_is_plain_and_a_bad_one_names_file_and_field(tmp_path: Pa
     typo.write_text('descripton = "x"\n', encoding="utf-8")
     with pytest.raises(AssetError, match="unknown field"):
         load_look(typo)
+
+
+def _share(pixels: np.ndarray, color: tuple[float, float, float]) -> float:
+    """Share of pixels within a small distance of `color` (0-1 RGB)."""
+    rgb = pixels[..., :3].astype(float) / 255.0
+    return float((np.abs(rgb - np.asarray(color)).max(axis=2) < 0.12).mean())
+
+
+def test_markers_shields_and_second_colours_tell_the_players_apart(
+    target: Any, roster: dict[str, FighterDef]
+) -> None:
+    view = extract(new_game(roster, ("kiko", "kiko")))
+    shape = roster["kiko"].shield_shape(False)
+    guarded = dataclasses.replace(
+        view,
+        fighters=(
+            dataclasses.replace(view.fighters[0], shield=ShieldView(shape, False, 0.0)),
+            view.fighters[1],
+        ),
+    )
+    hud = DrawOptions(markers=False)
+    plain = np.asarray(target.frame(view, None, hud))
+    marked = np.asarray(target.frame(view, None, DrawOptions()))
+    shielded = np.asarray(target.frame(guarded, None, hud))
+    red, blue = PLAYER_COLORS[0][:3], PLAYER_COLORS[1][:3]
+    # The markers: P1 red on the left half, P2 blue on the right, nothing else changed below.
+    half = plain.shape[1] // 2
+    assert _share(marked[:, :half], red) > _share(plain[:, :half], red) + 1e-4
+    assert _share(marked[:, half:], blue) > _share(plain[:, half:], blue) + 1e-4
+    # Player 1's shield is drawn in player 1's colour.
+    changed = np.abs(shielded.astype(int) - plain.astype(int)).max(axis=2) > 30
+    assert changed.mean() > 0.002
+    tint = shielded[changed][:, :3].astype(float).mean(axis=0)
+    assert tint[0] > tint[2], tint  # red over blue
+    # In the mirror match player 2 wears other colours: swap the palette and it changes.
+    same = dataclasses.replace(
+        view, fighters=(view.fighters[0], dataclasses.replace(view.fighters[1], palette=0))
+    )
+    assert not np.array_equal(np.asarray(target.frame(same, None, hud)), plain)

@@ -300,20 +300,32 @@ def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) 
         )
         # What the fighter is like, in words; the head's material under it.
         description = look_of(fighter.id).description or f"{fighter.material.name} head"
-        batch.text(description, x, 585 * u, 20 * u, GREY, align="center")
+        for row, line in enumerate(_wrap(batch, description, 22 * u, width * 0.44)):
+            batch.text(line, x, (578 + 26 * row) * u, 22 * u, GREY, align="center")
         if i == 1 and flow.sides[0].fighter == side.fighter:
             batch.text("SECOND COLOURS", x, 480 * u, 24 * u, GREY, align="center")
         if side.cpu:
             batch.text(
                 f"LEVEL: {LEVEL_NAMES[side.level].upper()} (up/down)",
                 x,
-                620 * u,
+                632 * u,
                 26 * u,
                 WHITE,
                 align="center",
             )
         if side.ready:
             batch.text("READY", x, 660 * u, 34 * u, GOLD, align="center")
+
+
+def _wrap(batch: OverlayBatch, text: str, size_px: float, width: float) -> list[str]:
+    """`text` in lines no wider than `width` at `size_px`, broken between words."""
+    lines: list[str] = []
+    for word in text.split():
+        if lines and batch.atlas.measure(f"{lines[-1]} {word}", size_px) <= width:
+            lines[-1] = f"{lines[-1]} {word}"
+        else:
+            lines.append(word)
+    return lines
 
 
 def _controls(batch: OverlayBatch, bindings: Bindings, width: int, u: float) -> None:

@@ -263,7 +263,7 @@ class Renderer:
         if options.overlay and options.markers:
             # No marker over a fighter lying knocked out: the round is over for them.
             spots = tuple(
-                None if f.knocked_out else _head_top_on_screen(f, view_proj, width, height)
+                None if f.knocked_out else self._head_top_on_screen(f, alpha, view_proj, size)
                 for f in drawn
             )
             self.markers.draw(
@@ -350,6 +350,26 @@ class Renderer:
             scales[head] = fighter.head_scale
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
+
+    def _head_top_on_screen(
+        self, fighter: FighterView, alpha: float, view_proj: glm.mat4, size: tuple[int, int]
+    ) -> tuple[float, float] | None:
+        """Where the top of the fighter's drawn head is on screen (whole pixels from the top
+        left), in whatever pose it is (standing, crouching, lying); None behind the eye."""
+        definition = self.roster[fighter.fighter_id]
+        frame = float(fighter.frame) - (0.0 if fighter.frozen else 1.0 - alpha)
+        head = self._posed(definition, fighter.pose, max(0.0, frame))[JOINT_INDEX["head"]]
+        # The head joint is the head sphere's centre; its top one radius (as S' scales it) up.
+        hx, hy, hz = (float(v) for v in head[:3, 3])
+        top = definition.skeleton.head_radius_m * max(1.0, fighter.head_scale[1])
+        wx, wy, wz = _to_world(fighter, (hx, hy, hz))
+        clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy + top, wz, 1.0))
+        if clip.w <= 1e-6:
+            return None
+        width, height = size
+        sx = (clip.x / clip.w * 0.5 + 0.5) * width
+        sy = (0.5 - clip.y / clip.w * 0.5) * height
+        return (round(sx), round(sy))
 
     def _posed(self, fighter: FighterDef, pose: str, frame: float) -> FloatArray:
         """Row-major joint matrices of a pose at a frame; whole frames are kept, since a
@@ -465,21 +485,6 @@ def _between(previous: FighterView | None, current: FighterView, alpha: float) -
         facing=facing,
         head_scale=_lerp(previous.head_scale, current.head_scale, alpha),
     )
-
-
-def _head_top_on_screen(
-    fighter: FighterView, view_proj: glm.mat4, width: int, height: int
-) -> tuple[float, float] | None:
-    """Where the top of the fighter's head is on screen (pixels, from the top left,
-    rounded), from its hurt volumes; None when behind the eye."""
-    top = max((max(v.a[1], v.b[1]) + v.radius for v in fighter.hurt), default=1.2)
-    x, y, z = fighter.position
-    clip = cast(glm.vec4, view_proj * glm.vec4(x, y + top, z, 1.0))
-    if clip.w <= 1e-6:
-        return None
-    sx = (clip.x / clip.w * 0.5 + 0.5) * width
-    sy = (0.5 - clip.y / clip.w * 0.5) * height
-    return (round(sx), round(sy))
 
 
 def _place(fighter: FighterView) -> glm.mat4:
