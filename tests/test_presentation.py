@@ -77,12 +77,15 @@ def test_drawing_modules_take_no_game_state() -> None:
 
 
 def _placed(view: MatchView, a: tuple[float, float], b: tuple[float, float]) -> MatchView:
+    """The fighters at `a` and `b` on the floor, facing each other (as the sim keeps them)."""
     p1, p2 = view.fighters
+    length = math.hypot(b[0] - a[0], b[1] - a[1])
+    fx, fz = (b[0] - a[0]) / length, (b[1] - a[1]) / length
     return dataclasses.replace(
         view,
         fighters=(
-            dataclasses.replace(p1, position=(a[0], 0.0, a[1])),
-            dataclasses.replace(p2, position=(b[0], 0.0, b[1])),
+            dataclasses.replace(p1, position=(a[0], 0.0, a[1]), facing=(fx, fz)),
+            dataclasses.replace(p2, position=(b[0], 0.0, b[1]), facing=(-fx, -fz)),
         ),
     )
 

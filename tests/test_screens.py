@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 from typing import Any
 
@@ -13,8 +14,16 @@ from PIL import Image
 from game.app.controls import default_bindings
 from game.app.devices import Pad
 from game.app.flow import Flow
-from game.app.screens import draw_screen, letterbox, menu_key, preview, title_hint
+from game.app.screens import (
+    draw_screen,
+    letterbox,
+    menu_key,
+    preview,
+    title_camera,
+    title_hint,
+)
 from game.render.overlay import OverlayRenderer
+from game.render.presentation import camera_target
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
 from game.sim.view import extract
@@ -109,3 +118,27 @@ def test_the_results_menu_is_redrawn_for_each_match(roster: dict[str, FighterDef
     second = dataclasses.replace(first, winner="p2", results=first.results)
     won = dataclasses.replace(first, winner="p1")
     assert menu_key(flow, bindings, True, won) != menu_key(flow, bindings, True, second)
+
+
+def test_the_title_camera_stands_back_so_the_name_is_not_over_the_heads(
+    roster: dict[str, FighterDef],
+) -> None:
+    view = preview(Flow(roster), 0)
+    match, title = camera_target(view), title_camera(view)
+    assert math.dist(title.eye, title.target) > 1.3 * math.dist(match.eye, match.target)
+    assert title.target[1] > match.target[1]  # aimed above them: they stand low on screen
+
+
+def test_a_mirror_match_names_the_winning_player(roster: dict[str, FighterDef]) -> None:
+    from game.app.screens import _results
+
+    view = dataclasses.replace(extract(new_game(roster, ("kiko", "kiko"))), winner="p2")
+    texts: list[str] = []
+
+    class Batch:
+        def text(self, text: str, *args: object, **kwargs: object) -> float:
+            texts.append(text)
+            return 0.0
+
+    _results(Batch(), view, 1280, 1.0)  # type: ignore[arg-type]
+    assert texts[0] == "KIKO P2 WINS"

@@ -23,9 +23,9 @@ from game.app.replays import title_of
 from game.looks import look_of
 from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
-from game.render.presentation import Presentation
+from game.render.presentation import CameraRig, Presentation, camera_target
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
-from game.sim.state import DRAW, new_game
+from game.sim.state import DRAW, PLAYER_NAMES, new_game
 from game.sim.view import REASON_TEXT, MatchView, extract
 
 ASPECT = 16 / 9
@@ -34,6 +34,8 @@ SCENE_SCREENS = ("match", "attract", "replay", "pause", "results")
 WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
+TITLE_PULL = 1.6
+TITLE_RAISE_M = 0.55
 
 
 def letterbox(width: int, height: int) -> tuple[int, int, int, int] | None:
@@ -80,7 +82,11 @@ def draw_screen(
             previous=previous if live else None,
         )
     else:
-        renderer.draw(preview(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
+        backdrop = preview(flow, frames)
+        # On the title the camera stands further back and aims higher, so the fighters
+        # stand below the name and the menu rather than behind them.
+        camera = Presentation(camera=title_camera(backdrop)) if flow.screen == "title" else None
+        renderer.draw(backdrop, (w, h), camera, WORLD_ONLY, origin=(x, y))
     blink = (frames // 30) % 2 == 0
     if flow.screen != "match" or flow.notice:
         menus.draw(
@@ -89,6 +95,16 @@ def draw_screen(
             w,
             h,
         )
+
+
+def title_camera(view: MatchView) -> CameraRig:
+    """The match camera for `view`, TITLE_PULL times as far out, aimed TITLE_RAISE_M up."""
+    rig = camera_target(view)
+    (ex, ey, ez), (tx, ty, tz) = rig.eye, rig.target
+    return CameraRig(
+        (tx + (ex - tx) * TITLE_PULL, ty + (ey - ty) * TITLE_PULL, tz + (ez - tz) * TITLE_PULL),
+        (tx, ty + TITLE_RAISE_M, tz),
+    )
 
 
 def preview(flow: Flow, turn_ticks: int) -> MatchView:
@@ -223,10 +239,17 @@ def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) 
     """Who won the match and each round, and how; returns the number of round lines."""
     title, lines = "DRAW GAME", []
     if view is not None:
+        mirror = view.fighters[0].name == view.fighters[1].name
+
+        def who(result: str | None) -> str:
+            """The winner's name; in a mirror match with the player (KIKO P2)."""
+            name = view.name_of(result)
+            return f"{name} {result.upper()}" if mirror and result in PLAYER_NAMES else name
+
         if view.winner not in (None, DRAW):
-            title = f"{view.name_of(view.winner)} WINS"
+            title = f"{who(view.winner)} WINS"
         lines = [
-            f"ROUND {r.round}: {view.name_of(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
+            f"ROUND {r.round}: {who(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
             for r in view.results
         ]
     batch.text(title, width / 2, 110 * u, 96 * u, GOLD, align="center")

@@ -33,6 +33,9 @@ FRAME_ASPECT = 16 / 9
 # SHOULDER_SHARE of the way to player 1, so it never comes round behind them.
 CAMERA_YAW_DEG = 14.0
 SHOULDER_SHARE = 0.9
+# How much the fighters' facing counts in the fight line's direction, as metres of
+# separation: it decides when they stand (or lie) nearly on top of each other.
+FACING_WEIGHT_M = 0.3
 FRAME_MARGIN_M = 0.85  # room on screen beyond each fighter, at their distance
 CAMERA_NEAREST_M = 3.0
 CAMERA_FARTHEST_M = 8.0
@@ -226,11 +229,17 @@ def camera_shot(view: MatchView) -> CameraShot:
     """From the side, both fighters in frame with the strike between them: player 1 on
     the left of the screen, pulled out when either nears the ring's edge."""
     (ax, ay, az), (bx, by, bz) = (f.position for f in view.fighters)
-    dx, dz = bx - ax, bz - az
-    separation = math.hypot(dx, dz)
-    if separation < 1e-6:
-        dx, dz, separation = 1.0, 0.0, 1.0
-    dx, dz = dx / separation, dz / separation
+    separation = math.hypot(bx - ax, bz - az)
+    # The fight line: from player 1 to player 2, steadied by the way each faces the
+    # other, so that fighters on top of each other (a fall, a cross-up) do not spin it.
+    (pfx, pfz), (qfx, qfz) = (f.facing for f in view.fighters)
+    dx = bx - ax + FACING_WEIGHT_M * (pfx - qfx)
+    dz = bz - az + FACING_WEIGHT_M * (pfz - qfz)
+    length = math.hypot(dx, dz)
+    if length < 1e-6:
+        dx, dz, length = 1.0, 0.0, 1.0
+    dx, dz = dx / length, dz / length
+    separation = max(separation, 1e-6)
     # Wide enough for both with FRAME_MARGIN_M beyond each (the frame's half width).
     half_fov_x = math.atan(math.tan(math.radians(FOV_DEG) / 2.0) * FRAME_ASPECT)
     distance = (separation / 2.0 + FRAME_MARGIN_M) / math.tan(half_fov_x)
