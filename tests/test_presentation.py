@@ -146,3 +146,21 @@ def test_the_camera_moves_smoothly_even_when_the_fighters_swap_sides(
         last = rig
     _, side, _ = _along_and_side(last, swapped)
     assert side > 2.5  # settled on the side where player 1 is on the left again
+
+
+def test_fighters_on_top_of_each_other_keep_the_camera_on_its_side(
+    roster: dict[str, FighterDef],
+) -> None:
+    """A cross-up or a fall can put one almost on the other: the way they face decides."""
+    base = extract(new_game(roster, ("kiko", "bonbon")))
+    apart = camera_target(_placed(base, (-0.5, 0.0), (0.5, 0.0)))
+    p1, p2 = base.fighters
+    overlapping = dataclasses.replace(
+        base,
+        fighters=(
+            dataclasses.replace(p1, position=(0.0, 0.0, 0.0), facing=(1.0, 0.0)),
+            dataclasses.replace(p2, position=(-0.01, 0.0, 0.004), facing=(-1.0, 0.0)),
+        ),
+    )
+    close = camera_target(overlapping)
+    assert close.eye[2] > 2.5 and apart.eye[2] > 2.5  # both from +z: player 1 still left

@@ -16,6 +16,8 @@ GOLD: Color = (1.0, 0.84, 0.2, 1.0)
 RED: Color = (0.92, 0.16, 0.18, 1.0)
 # The big banner's top, as a share of the frame's height: below the fighters' feet.
 BANNER_TOP = 0.79
+# The highest a P1 / P2 marker goes (at 720 lines): just under the HUD.
+MARKER_TOP_PX = 100
 # Who is who: player 1 red, player 2 blue (their markers, their shields).
 PLAYER_COLORS: tuple[Color, Color] = ((1.0, 0.32, 0.26, 1.0), (0.3, 0.6, 1.0, 1.0))
 BAR_BACK: Color = (0.08, 0.06, 0.1, 0.85)
@@ -99,6 +101,7 @@ def draw_markers(
             continue
         x, y = spot
         size = 30 * unit
-        batch.text(
-            f"P{player + 1}", x, y - size - 10 * unit, size, PLAYER_COLORS[player], align="center"
-        )
+        top = y - size - 10 * unit
+        if top < MARKER_TOP_PX * unit:
+            continue  # a head up by the health bars: no marker among them, nor on the head
+        batch.text(f"P{player + 1}", x, top, size, PLAYER_COLORS[player], align="center")
