@@ -20,11 +20,12 @@ from game.app.flow import (
     Flow,
 )
 from game.app.replays import title_of
+from game.looks import look_of
 from game.render.hud import GOLD, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
-from game.render.presentation import Presentation
+from game.render.presentation import CameraRig, Presentation, camera_target
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
-from game.sim.state import DRAW, new_game
+from game.sim.state import DRAW, PLAYER_NAMES, new_game
 from game.sim.view import REASON_TEXT, MatchView, extract
 
 ASPECT = 16 / 9
@@ -33,6 +34,8 @@ SCENE_SCREENS = ("match", "attract", "replay", "pause", "results")
 WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
+TITLE_PULL = 1.6
+TITLE_RAISE_M = 0.55
 
 
 def letterbox(width: int, height: int) -> tuple[int, int, int, int] | None:
@@ -79,7 +82,11 @@ def draw_screen(
             previous=previous if live else None,
         )
     else:
-        renderer.draw(preview(flow, frames), (w, h), None, WORLD_ONLY, origin=(x, y))
+        backdrop = preview(flow, frames)
+        # On the title the camera stands further back and aims higher, so the fighters
+        # stand below the name and the menu rather than behind them.
+        camera = Presentation(camera=title_camera(backdrop)) if flow.screen == "title" else None
+        renderer.draw(backdrop, (w, h), camera, WORLD_ONLY, origin=(x, y))
     blink = (frames // 30) % 2 == 0
     if flow.screen != "match" or flow.notice:
         menus.draw(
@@ -90,6 +97,16 @@ def draw_screen(
         )
 
 
+def title_camera(view: MatchView) -> CameraRig:
+    """The match camera for `view`, TITLE_PULL times as far out, aimed TITLE_RAISE_M up."""
+    rig = camera_target(view)
+    (ex, ey, ez), (tx, ty, tz) = rig.eye, rig.target
+    return CameraRig(
+        (tx + (ex - tx) * TITLE_PULL, ty + (ey - ty) * TITLE_PULL, tz + (ez - tz) * TITLE_PULL),
+        (tx, ty + TITLE_RAISE_M, tz),
+    )
+
+
 def preview(flow: Flow, turn_ticks: int) -> MatchView:
     """Two fighters standing in the ring, turning slowly: the title and select backdrop."""
     ids = flow.fighter_ids
@@ -98,14 +115,18 @@ def preview(flow: Flow, turn_ticks: int) -> MatchView:
     else:
         pair = (ids[0], ids[1 % len(ids)])
     view = extract(new_game(flow.roster, pair))
-    if flow.screen != "select":
-        return view
-    # Only the facing turns (the debug volumes, never drawn here, stay as extracted).
-    turned = []
+    # They idle (their idle pose plays on its loop) and, on the select screen, turn; only
+    # the pose's frame and the facing change (the debug volumes, never drawn here, stay
+    # as extracted).
+    shown = []
     for i, fighter in enumerate(view.fighters):
-        angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
-        turned.append(dataclasses.replace(fighter, facing=(math.cos(angle), math.sin(angle))))
-    return dataclasses.replace(view, fighters=(turned[0], turned[1]))
+        loop = flow.roster[fighter.fighter_id].poses[fighter.pose].loop_frames or 1
+        fighter = dataclasses.replace(fighter, frame=1 + turn_ticks % loop)
+        if flow.screen == "select":
+            angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
+            fighter = dataclasses.replace(fighter, facing=(math.cos(angle), math.sin(angle)))
+        shown.append(fighter)
+    return dataclasses.replace(view, fighters=(shown[0], shown[1]))
 
 
 def menu_key(
@@ -155,7 +176,7 @@ def draw_menu(
         batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
         _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         batch.text(
-            "PUNCH: choose   KICK: back   arrows / WASD: move",
+            title_hint(bindings),
             width / 2,
             668 * u,
             24 * u,
@@ -192,21 +213,43 @@ def draw_menu(
     elif screen == "replays":
         _replays(batch, flow, width, u)
     elif screen == "replay":
-        batch.text("REPLAY", width * 0.5, 120 * u, 64 * u, GOLD, align="center")
+        # Small, under the timer: clear of the banners and the fighters' heads.
+        batch.text("REPLAY", width * 0.5, 100 * u, 36 * u, GOLD, align="center")
     elif screen == "attract":
-        batch.text("DEMO", width / 2, 120 * u, 80 * u, GOLD, align="center")
+        # Small, under the timer, and PRESS START at the very bottom: neither covers the
+        # round banner (in the band below the fighters' feet) nor a head.
+        batch.text("DEMO", width / 2, 100 * u, 36 * u, GOLD, align="center")
         if blink:
-            batch.text("PRESS START", width / 2, 600 * u, 48 * u, WHITE, align="center")
+            batch.text("PRESS START", width / 2, 676 * u, 30 * u, WHITE, align="center")
+
+
+def title_hint(bindings: Bindings) -> str:
+    """The title screen's line on how to use the menus, naming the keys actually bound
+    (each player's first key for the action)."""
+
+    def keys(*actions: str) -> str:
+        return " / ".join(
+            " ".join(bindings.key_names[p].get(a, ("-",))[0] for a in actions) for p in (0, 1)
+        )
+
+    return f"{keys('punch')} / ENTER: choose   {keys('kick')}: back   {keys('up', 'down')}: move"
 
 
 def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) -> int:
     """Who won the match and each round, and how; returns the number of round lines."""
     title, lines = "DRAW GAME", []
     if view is not None:
+        mirror = view.fighters[0].name == view.fighters[1].name
+
+        def who(result: str | None) -> str:
+            """The winner's name; in a mirror match with the player (KIKO P2)."""
+            name = view.name_of(result)
+            return f"{name} {result.upper()}" if mirror and result in PLAYER_NAMES else name
+
         if view.winner not in (None, DRAW):
-            title = f"{view.name_of(view.winner)} WINS"
+            title = f"{who(view.winner)} WINS"
         lines = [
-            f"ROUND {r.round}: {view.name_of(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
+            f"ROUND {r.round}: {who(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
             for r in view.results
         ]
     batch.text(title, width / 2, 110 * u, 96 * u, GOLD, align="center")
@@ -278,27 +321,34 @@ def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) 
             GOLD if side.ready else WHITE,
             align="center",
         )
-        material = fighter.material
-        batch.text(
-            f"{material.name}: {material.hardness_hz:g} Hz, settles "
-            f"{material.half_life_ms:g} ms half-life",
-            x,
-            585 * u,
-            24 * u,
-            GREY,
-            align="center",
-        )
+        # What the fighter is like, in words; the head's material under it.
+        description = look_of(fighter.id).description or f"{fighter.material.name} head"
+        for row, line in enumerate(_wrap(batch, description, 22 * u, width * 0.44)):
+            batch.text(line, x, (578 + 26 * row) * u, 22 * u, GREY, align="center")
+        if i == 1 and flow.sides[0].fighter == side.fighter:
+            batch.text("SECOND COLOURS", x, 480 * u, 24 * u, GREY, align="center")
         if side.cpu:
             batch.text(
                 f"LEVEL: {LEVEL_NAMES[side.level].upper()} (up/down)",
                 x,
-                620 * u,
+                632 * u,
                 26 * u,
                 WHITE,
                 align="center",
             )
         if side.ready:
             batch.text("READY", x, 660 * u, 34 * u, GOLD, align="center")
+
+
+def _wrap(batch: OverlayBatch, text: str, size_px: float, width: float) -> list[str]:
+    """`text` in lines no wider than `width` at `size_px`, broken between words."""
+    lines: list[str] = []
+    for word in text.split():
+        if lines and batch.atlas.measure(f"{lines[-1]} {word}", size_px) <= width:
+            lines[-1] = f"{lines[-1]} {word}"
+        else:
+            lines.append(word)
+    return lines
 
 
 def _controls(batch: OverlayBatch, bindings: Bindings, width: int, u: float) -> None:

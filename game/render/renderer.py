@@ -23,21 +23,20 @@ import moderngl
 import numpy as np
 from pyglm import glm
 
+from game.looks import look_of
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
-from game.render.hud import draw_hud, hud_key
-from game.render.model import FighterModel, FloatArray, load_model
+from game.render.hud import PLAYER_COLORS, draw_hud, draw_markers, hud_key
+from game.render.model import FighterModel, FloatArray, load_model, recolored
 from game.render.overlay import OverlayRenderer
-from game.render.presentation import CameraRig, Presentation, camera_target
+from game.render.presentation import FOV_DEG, CameraRig, Presentation, camera_target
 from game.sim.fighters import FighterDef, ShieldShape
 from game.sim.skeleton import JOINT_INDEX, JOINTS, Transform3
 from game.sim.view import FighterView, MatchView
 
-FOV_DEG = 38.0
 LIGHT_DIR = glm.normalize(glm.vec3(-0.45, 0.85, 0.55))
 FOG_COLOR = (0.72, 0.8, 0.92)
 SKY_TOP = (0.25, 0.45, 0.85)
-SHIELD_COLOR = (0.35, 0.8, 1.0)
 SHIELD_COVERAGE = 0.5
 SHIELD_PRIORITY_M = 0.6
 SHIELD_FLASH = 0.6  # the shield's brightening at full view.shield.flash
@@ -59,6 +58,7 @@ class DrawOptions:
     shields: bool = True
     debug_volumes: bool = False
     overlay: bool = True
+    markers: bool = True  # P1 / P2 over the heads (with the overlay)
 
 
 DEFAULT_OPTIONS = DrawOptions()
@@ -81,7 +81,9 @@ class Renderer:
         self.effect_uniforms = Uniforms(self.effect_program, "shaders/effect.glsl")
         self.debug_uniforms = Uniforms(self.debug_program, "shaders/flat.glsl")
         self.overlay = OverlayRenderer(ctx)
-        self._models: dict[str, tuple[moderngl.VertexArray, FighterModel]] = {}
+        # The P1 / P2 markers move every frame: their own overlay, so the HUD's stays cached.
+        self.markers = OverlayRenderer(ctx, self.overlay.atlas)
+        self._models: dict[tuple[str, int], tuple[moderngl.VertexArray, FighterModel]] = {}
         self._pose_cache: dict[tuple[str, str, float], FloatArray] = {}
         self._shields: dict[ShieldShape, tuple[moderngl.VertexArray, int]] = {}
         self._stage: tuple[moderngl.VertexArray, float] | None = None
@@ -126,10 +128,15 @@ class Renderer:
 
     # -- resources ---------------------------------------------------------------------
 
-    def model(self, fighter: FighterDef) -> tuple[moderngl.VertexArray, FighterModel]:
-        cached = self._models.get(fighter.id)
+    def model(
+        self, fighter: FighterDef, palette: int = 0
+    ) -> tuple[moderngl.VertexArray, FighterModel]:
+        """The fighter's model in colour scheme `palette` (1: its look's `alt_colors`)."""
+        cached = self._models.get((fighter.id, palette))
         if cached is None:
             model = load_model(fighter)
+            if palette:
+                model = recolored(model, look_of(fighter.id).alt_colors)
             vbo = self.ctx.buffer(model.vertices.tobytes())
             ibo = self.ctx.buffer(model.indices.tobytes())
             vao = self.ctx.vertex_array(
@@ -139,7 +146,7 @@ class Renderer:
                 index_element_size=4,
             )
             cached = (vao, model)
-            self._models[fighter.id] = cached
+            self._models[(fighter.id, palette)] = cached
         return cached
 
     def world_triangles(self, view: MatchView) -> FloatArray:
@@ -253,6 +260,18 @@ class Renderer:
                 width,
                 height,
             )
+        if options.overlay and options.markers:
+            # No marker over a fighter lying knocked out: the round is over for them.
+            spots = tuple(
+                None if f.knocked_out else self._head_top_on_screen(f, alpha, view_proj, size)
+                for f in drawn
+            )
+            self.markers.draw(
+                (spots, width, height),
+                lambda batch: draw_markers(batch, spots, height),
+                width,
+                height,
+            )
 
     def _draw_stage(
         self,
@@ -296,7 +315,7 @@ class Renderer:
         alpha: float,
         options: DrawOptions,
     ) -> None:
-        vao, _ = self.model(self.roster[fighter.fighter_id])
+        vao, _ = self.model(self.roster[fighter.fighter_id], fighter.palette)
         joints = self.joint_matrices(fighter, alpha, options)
         u = self.fighter_uniforms
         u["u_view_proj"] = view_proj
@@ -332,6 +351,26 @@ class Renderer:
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
 
+    def _head_top_on_screen(
+        self, fighter: FighterView, alpha: float, view_proj: glm.mat4, size: tuple[int, int]
+    ) -> tuple[float, float] | None:
+        """Where the top of the fighter's drawn head is on screen (whole pixels from the top
+        left), in whatever pose it is (standing, crouching, lying); None behind the eye."""
+        definition = self.roster[fighter.fighter_id]
+        frame = float(fighter.frame) - (0.0 if fighter.frozen else 1.0 - alpha)
+        head = self._posed(definition, fighter.pose, max(0.0, frame))[JOINT_INDEX["head"]]
+        # The head joint is the head sphere's centre; its top one radius (as S' scales it) up.
+        hx, hy, hz = (float(v) for v in head[:3, 3])
+        top = definition.skeleton.head_radius_m * max(1.0, fighter.head_scale[1])
+        wx, wy, wz = _to_world(fighter, (hx, hy, hz))
+        clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy + top, wz, 1.0))
+        if clip.w <= 1e-6:
+            return None
+        width, height = size
+        sx = (clip.x / clip.w * 0.5 + 0.5) * width
+        sy = (0.5 - clip.y / clip.w * 0.5) * height
+        return (round(sx), round(sy))
+
     def _posed(self, fighter: FighterDef, pose: str, frame: float) -> FloatArray:
         """Row-major joint matrices of a pose at a frame; whole frames are kept, since a
         fight shows the same few hundred again and again."""
@@ -366,7 +405,7 @@ class Renderer:
         u["u_proj"] = proj
         u["u_model"] = _mul(model_matrix, local)
         u["u_priority_m"] = SHIELD_PRIORITY_M
-        u["u_color"] = SHIELD_COLOR
+        u["u_color"] = PLAYER_COLORS[fighter.player][:3]  # whose shield it is
         u["u_radius"] = shape.radius_m
         u["u_coverage"] = SHIELD_COVERAGE
         u["u_flash"] = SHIELD_FLASH * shield.flash
