@@ -82,9 +82,7 @@ def test_tolerance_catches_a_missing_shield(
     golden = Image.open(GOLDEN_DIR / "shield.png")
     bare = render(target, shipped_roster, "shield", shields=False)
     share, _ = differing_share(bare, golden)
-    # From the side camera the disc is seen at a grazing angle (about 0.9 % of the frame):
-    # still several times what the tolerance lets through.
-    assert share > SHARE_TOLERANCE * 3, share
+    assert share > SHARE_TOLERANCE * 5, share
 
 
 def test_shield_is_screen_door_dithered_not_blended(

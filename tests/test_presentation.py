@@ -8,7 +8,7 @@ import math
 import re
 from pathlib import Path
 
-from game.render.presentation import CameraRig, Presentation, camera_target
+from game.render.presentation import MAX_OFF_SIDE_DEG, CameraRig, Presentation, camera_target
 from game.sim import events as ev
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
@@ -107,9 +107,11 @@ def test_the_camera_looks_from_the_side_never_over_a_shoulder(
     for a, b in (((-1.0, 0.0), (1.0, 0.0)), ((-0.3, 0.1), (0.4, -0.2)), ((1.0, 1.0), (-1.0, 0.5))):
         view = _placed(base, a, b)
         rig = camera_target(view)
-        along, side, half = _along_and_side(rig, view)
+        along, side, _ = _along_and_side(rig, view)
         assert side > 2.5  # well out to the side: player 1 on the left of the screen
-        assert abs(along) < half  # between the two along their line: behind neither
+        # Turned towards player 1 enough to see the shields, never round behind anyone.
+        off_side = math.degrees(math.atan2(along, side))
+        assert -MAX_OFF_SIDE_DEG < off_side < -10.0, off_side
         # Aimed at the point between them, at the height blows land.
         assert math.isclose(rig.target[0], (a[0] + b[0]) / 2)
         assert 0.4 < rig.target[1] < 0.9

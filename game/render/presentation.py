@@ -29,10 +29,12 @@ CAMERA_TURN_MAX_DEG = 3.0  # the most the camera orbits in one tick (a swap of s
 FOV_DEG = 38.0
 FRAME_ASPECT = 16 / 9
 # Off the pure side, towards player 1, so the shields (discs across the fight line) are
-# seen at an angle rather than edge-on; the eye moves along the fight line by at most
-# SHOULDER_SHARE of the way to player 1, so it never comes round behind them.
-CAMERA_YAW_DEG = 14.0
-SHOULDER_SHARE = 0.9
+# seen at an angle rather than edge-on: at 14 degrees, or held to the point between the
+# fighters, a raised shield at close range showed as a line. Never more than
+# MAX_OFF_SIDE_DEG off the side, so the eye is always well out to the side of the fight
+# line, never behind a fighter looking over its shoulder.
+CAMERA_YAW_DEG = 24.0
+MAX_OFF_SIDE_DEG = 30.0
 # How much the fighters' facing counts in the fight line's direction, as metres of
 # separation: it decides when they stand (or lie) nearly on top of each other.
 FACING_WEIGHT_M = 0.3
@@ -251,11 +253,8 @@ def camera_shot(view: MatchView) -> CameraShot:
     near = near * near * (3.0 - 2.0 * near)  # eased: the pull-out starts and ends gently
     distance += EDGE_PULL_M * near
     # The side of the fight line from which player 1 is on the left (the right of the
-    # direction to player 2, seen from above), turned a little towards player 1 but
-    # never so far along the line that the eye is behind their shoulder.
-    along = min(
-        distance * math.sin(math.radians(CAMERA_YAW_DEG)), SHOULDER_SHARE * separation / 2.0
-    )
+    # direction to player 2, seen from above), turned CAMERA_YAW_DEG towards player 1.
+    along = distance * math.sin(math.radians(CAMERA_YAW_DEG))
     side_x, side_z = -dz, dx
     eye_x = side_x * distance - dx * along
     eye_z = side_z * distance - dz * along
