@@ -14,18 +14,21 @@ import logging
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from game import __version__
 from game.bench import bench_sim
+from game.controllers import CpuController
 from game.replay import Replay, ReplayError, check_fighters, load_replay, save_replay
-from game.runner import controller_for, run_match
+from game.runner import SIDE_VALUES, controller_for, run_match
 from game.session import Controller, MatchSession, replay_session
-from game.sim.cpu import LEVELS
 from game.sim.fighters import FighterDef, load_roster
 from game.sim.state import MatchConfig
 from game.sim.tables import AssetError
 from game.sim.trace import shock_trace, trace_list
+
+if TYPE_CHECKING:
+    from game.app.flow import Side
 
 DEFAULT_FIGHTERS = "bonbon,tetsu"
 T = TypeVar("T")
@@ -127,11 +130,14 @@ def build_parser() -> argparse.ArgumentParser:
         play.add_argument(
             f"--{player}",
             default="keyboard" if player == "p1" else "cpu",
-            choices=("keyboard", "gamepad", "cpu"),
-            help=f"who plays {player}",
+            help=f"who plays {player}: keyboard, gamepad, {SIDE_VALUES}",
         )
     play.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
-    play.add_argument("--cpu-level", default="normal", choices=tuple(LEVELS), help="CPU level")
+    play.add_argument(
+        "--cpu-level",
+        default="normal",
+        help="the level of a side given as plain `cpu`: 1 to 8, or easy|normal|hard",
+    )
     _add_window_args(play)
     play.set_defaults(func=cmd_play)
 
@@ -170,20 +176,16 @@ def _add_window_args(parser: argparse.ArgumentParser, *, size: bool = True) -> N
 
 
 def _add_player_args(parser: argparse.ArgumentParser) -> None:
-    levels = "|".join(f"cpu:{name}" for name in LEVELS)
     for player in ("p1", "p2"):
-        parser.add_argument(
-            f"--{player}",
-            default="cpu",
-            help=f"who plays {player}: cpu (normal), {levels}, or idle",
-        )
+        parser.add_argument(f"--{player}", default="cpu", help=f"who plays {player}: {SIDE_VALUES}")
 
 
 def _controller(spec: str, flag: str) -> Controller:
-    controller = controller_for(spec)
-    if controller is not None:
-        return controller
-    raise CliError(f"{flag}: expected cpu, cpu:easy|normal|hard or idle, got {spec!r}")
+    """A side's controller from its flag's value; a bad one is one line naming the flag."""
+    try:
+        return controller_for(spec)
+    except ValueError as exc:
+        raise CliError(f"{flag}: {exc}") from None
 
 
 def _load_roster() -> dict[str, FighterDef]:
@@ -445,6 +447,36 @@ def cmd_play(args: argparse.Namespace) -> int:
     return _window(args, "play")
 
 
+def play_sides(
+    p1: str, p2: str, cpu_level: str, fighters_text: str, roster: dict[str, FighterDef]
+) -> list[Side]:
+    """The two sides of `play`: `keyboard` (its half of the keyboard), `gamepad` (the next
+    pad), or any value `sim` takes (`cpu` at `--cpu-level`, `cpu:LEVEL`, `idle`,
+    `pattern:...`), which plays as a CPU side."""
+    from game.app.flow import Side, level_index
+
+    fighters = _fighter_pair(fighters_text, roster)
+    ids = list(roster)
+    plain_cpu = _controller(f"cpu:{cpu_level}", "--cpu-level")
+    sides = []
+    next_pad = 2  # device 2 + n is gamepad n
+    for player, kind in enumerate((p1, p2)):
+        side = Side(cpu=True, device=-1, fighter=ids.index(fighters[player]), ready=True)
+        if kind == "keyboard":
+            side.cpu, side.device = False, player  # the two halves of the keyboard
+        elif kind == "gamepad":
+            side.cpu, side.device, next_pad = False, next_pad, next_pad + 1
+        else:
+            controller = plain_cpu if kind == "cpu" else _controller(kind, f"--p{player + 1}")
+            if isinstance(controller, CpuController):
+                # A CPU side shows its level on the select screen after the match.
+                side.level = level_index(controller.level)
+            else:
+                side.controller = controller
+        sides.append(side)
+    return sides
+
+
 def _window(
     args: argparse.Namespace,
     start: str,
@@ -452,7 +484,7 @@ def _window(
 ) -> int:
     """Open the game window on the title screen, straight into a match, or in attract."""
     from game.app.controls import controls_path, load_bindings
-    from game.app.flow import LEVEL_NAMES, Flow, Side
+    from game.app.flow import Flow
     from game.app.replays import ReplayStore, replays_dir
     from game.app.window import GameWindow, RunOptions, WindowError
     from game.render.gl import RenderError
@@ -467,28 +499,7 @@ def _window(
     )
     flow = Flow(roster, store=ReplayStore(replays_dir()))
     if start == "play":
-        fighters = _fighter_pair(args.fighters, roster)
-        ids = list(roster)
-        level = LEVEL_NAMES.index(args.cpu_level)
-        sides = []
-        next_pad = 2  # device 2 + n is gamepad n
-        for player, kind in enumerate((args.p1, args.p2)):
-            if kind == "cpu":
-                device = -1
-            elif kind == "keyboard":
-                device = player  # the two halves of the keyboard
-            else:
-                device, next_pad = next_pad, next_pad + 1
-            sides.append(
-                Side(
-                    cpu=kind == "cpu",
-                    device=device,
-                    fighter=ids.index(fighters[player]),
-                    level=level,
-                    ready=True,
-                )
-            )
-        flow.start_match(sides)
+        flow.start_match(play_sides(args.p1, args.p2, args.cpu_level, args.fighters, roster))
     elif start == "attract":
         flow.start_attract()
     elif replay is not None:

@@ -1,6 +1,10 @@
 """Controllers without a device: the CPU, a replay's recorded inputs, a player who does
 nothing, a scripted pattern. Each gives one player's buttons for the tick a state is about
 to run (the `session.Controller` protocol); devices live in `game.app`.
+
+A pattern as the command line writes it (`pattern:P*2,.*8`) is a loop of steps, each a
+button set and how many ticks it is held: letters U D B F (directions, relative to
+facing: F towards the opponent) and P K G, or `.` for nothing, then `*TICKS`.
 """
 
 from __future__ import annotations
@@ -8,27 +12,41 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from game.sim.cpu import LEVELS, cpu_input
+from game.sim import inputs
+from game.sim.cpu import LEVEL_ALIASES, LEVELS, cpu_input, level_named
 from game.sim.inputs import TickInput
 from game.sim.state import GameState
+
+PATTERN_LETTERS = {
+    "U": inputs.UP,
+    "D": inputs.DOWN,
+    "B": inputs.BACK,
+    "F": inputs.FORWARD,
+    "P": inputs.PUNCH,
+    "K": inputs.KICK,
+    "G": inputs.GUARD,
+}
+MAX_PATTERN_STEPS = 256
+MAX_STEP_TICKS = 100_000
 
 
 @dataclass(frozen=True)
 class CpuController:
     """The CPU policy at a level: a pure function of the state."""
 
-    level: str = "normal"
+    level: str = "normal"  # "1" to "8", or easy / normal / hard (2, 4, 6)
 
     def __post_init__(self) -> None:
-        if self.level not in LEVELS:
-            raise ValueError(f"unknown CPU level {self.level!r} (known: {', '.join(LEVELS)})")
+        if self.level not in LEVELS and self.level not in LEVEL_ALIASES:
+            known = ", ".join([*LEVELS, *LEVEL_ALIASES])
+            raise ValueError(f"unknown CPU level {self.level!r} (known: {known})")
 
     @property
     def label(self) -> str:
         return f"cpu:{self.level}"
 
     def buttons(self, state: GameState, player: int) -> int:
-        return cpu_input(state, player, LEVELS[self.level])
+        return cpu_input(state, player, level_named(self.level))
 
 
 @dataclass(frozen=True)
@@ -62,6 +80,54 @@ class PatternController:
 
     def buttons(self, state: GameState, player: int) -> int:
         return self.pattern(state.tick)
+
+    @classmethod
+    def looping(cls, text: str) -> PatternController:
+        """A looping pattern as the command line writes it (`P*2,.*8`); ValueError with
+        what is wrong if it is not one."""
+        steps = parse_pattern(text)
+        return cls(LoopingPattern(steps), label=f"pattern:{text}")
+
+
+@dataclass(frozen=True)
+class LoopingPattern:
+    """(buttons, ticks) steps played in a loop from the match's first tick."""
+
+    steps: tuple[tuple[int, int], ...]
+
+    def __call__(self, tick: int) -> int:
+        at = tick % sum(ticks for _, ticks in self.steps)
+        for buttons, ticks in self.steps:
+            if at < ticks:
+                return buttons
+            at -= ticks
+        raise AssertionError("unreachable: `at` is less than the loop's length")
+
+
+def parse_pattern(text: str) -> tuple[tuple[int, int], ...]:
+    """`DK*2,D*12` -> ((DOWN | KICK, 2), (DOWN, 12)). Raises ValueError saying what is wrong."""
+    parts = text.split(",")
+    if not text or len(parts) > MAX_PATTERN_STEPS:
+        raise ValueError(f"expected 1 to {MAX_PATTERN_STEPS} steps like P*2,.*8, got {text!r}")
+    steps = []
+    for part in parts:
+        letters, star, count = part.partition("*")
+        if not star or not letters or not count.isdecimal():
+            raise ValueError(f"step {part!r}: expected BUTTONS*TICKS like P*2 or .*8")
+        ticks = int(count)
+        if not 1 <= ticks <= MAX_STEP_TICKS:
+            raise ValueError(f"step {part!r}: ticks must be 1 to {MAX_STEP_TICKS}")
+        buttons = 0
+        if letters != ".":
+            for letter in letters:
+                if letter not in PATTERN_LETTERS:
+                    raise ValueError(
+                        f"step {part!r}: {letter!r} is not a button (use U D B F P K G, "
+                        "or . for nothing)"
+                    )
+                buttons |= PATTERN_LETTERS[letter]
+        steps.append((buttons, ticks))
+    return tuple(steps)
 
 
 @dataclass

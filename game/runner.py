@@ -12,23 +12,37 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from game.controllers import CpuController, IdleController
+from game.controllers import CpuController, IdleController, PatternController
 from game.session import Controller, MatchSession
 from game.sim import events as ev
-from game.sim.cpu import LEVELS
+from game.sim.cpu import LEVEL_ALIASES, LEVELS
 from game.sim.inputs import TickInput
 from game.sim.state import GameState, checksum, result_rows
 
+SIDE_VALUES = "cpu, cpu:1 ... cpu:8, cpu:easy|normal|hard, idle or pattern:PATTERN"
 
-def controller_for(spec: str) -> Controller | None:
-    """A command-line player spec (cpu, cpu:LEVEL, idle) as a controller; None if unknown."""
+
+def controller_for(spec: str) -> Controller:
+    """A command-line side that is not a device: `cpu` (level 4, normal), `cpu:LEVEL`
+    (1 to 8, or easy / normal / hard), `idle`, or `pattern:PATTERN` (see
+    `controllers.parse_pattern`). Every command that takes a side parses it here. Raises
+    ValueError with one line saying what is wrong."""
     if spec == "idle":
         return IdleController()
     if spec == "cpu":
         return CpuController("normal")
-    if spec.startswith("cpu:") and spec[4:] in LEVELS:
-        return CpuController(spec[4:])
-    return None
+    if spec.startswith("cpu:"):
+        level = spec[4:]
+        if level in LEVELS or level in LEVEL_ALIASES:
+            return CpuController(level)
+        known = ", ".join([*LEVELS, *LEVEL_ALIASES])
+        raise ValueError(f"no CPU level {level!r} (known: {known})")
+    if spec.startswith("pattern:"):
+        try:
+            return PatternController.looping(spec[8:])
+        except ValueError as exc:
+            raise ValueError(f"bad pattern {spec[8:]!r}: {exc}") from None
+    raise ValueError(f"expected {SIDE_VALUES}, got {spec!r}")
 
 
 @dataclass

@@ -1,18 +1,32 @@
-"""Balance: CPU-vs-CPU matches played headless, and tables of how they went.
+"""Balance: CPU matches played headless, and tables of how they went.
 
-Run `.venv/bin/python scripts/balance.py` (about 10 s with the defaults) after tuning a
-fighter, a move or the CPU. It prints who beats whom how often per pair of CPU levels and
-per pair of fighters, how rounds end, and what a match holds (hits, blocks, shocks,
-ring-outs, which moves land). These are measurements, not tests: the unit suite checks
-only what must always hold (every match ends, the same seed gives the same match, the CPU
-is pure); whether hard beats easy often enough is read here, on today's numbers.
+Run `.venv/bin/python scripts/balance.py` (about a minute with the defaults) after tuning
+a fighter, a move or the CPU. It prints three sections (`--sections`):
+
+- `patterns`: fixed button patterns (the one-button strategies of issue 8: hold guard,
+  crouch guard, jab mash, low-kick mash, jump-in kick, throw mash) against CPU levels 2,
+  4, 6 and 8, `--pattern-seeds` matches each: the CPU's wins, draws and losses, how the
+  rounds ended, and the time-overs the pattern side won. Target: every pattern loses at
+  least 9 of 10 to level 4 and above, and never wins a match by time-over.
+- `ladder`: level N against level N-2 over `--ladder-matches` seeded matches. Target:
+  level N wins at least 70 %.
+- `pairs`: who beats whom how often per pair of CPU levels (`--levels`) and per pair of
+  fighters, how rounds end, and what a match holds (hits, blocks, shocks, ring-outs,
+  which moves land).
+
+These are measurements, not tests: the unit suite checks only what must always hold
+(every match ends, the same seed gives the same match, the CPU is pure); whether level 6
+beats level 4 often enough is read here, on today's numbers.
 
 Every (level pair, fighter pair) cell plays `--matches` matches for each of the two side
-assignments, seeds counting up from `--seed`, so p1's edge (if any) cancels out. The
+assignments, seeds counting up from `--seed`, so p1's edge (if any) cancels out; pattern
+and ladder matches alternate sides and go round the fighter pairs the same way. The
 whole run is deterministic: the same arguments print the same tables.
 
-    scripts/balance.py [--matches N] [--seed S] [--levels easy,normal,hard]
-                       [--fighters bonbon,kiko,tetsu] [--json]
+    scripts/balance.py [--sections patterns,ladder,pairs] [--matches N] [--seed S]
+                       [--levels easy,normal,hard] [--fighters bonbon,kiko,tetsu]
+                       [--patterns 'G*1;P*2,.*8'] [--pattern-levels 2,4,6,8]
+                       [--pattern-seeds 10] [--ladder-matches 20] [--json]
 """
 
 from __future__ import annotations
@@ -29,15 +43,26 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from game.controllers import CpuController  # noqa: E402
+from game.controllers import CpuController, PatternController, parse_pattern  # noqa: E402
 from game.runner import run_match  # noqa: E402
-from game.session import MatchSession  # noqa: E402
+from game.session import Controller, MatchSession  # noqa: E402
 from game.sim import events as ev  # noqa: E402
-from game.sim.cpu import LEVELS  # noqa: E402
+from game.sim.cpu import LEVEL_ALIASES, LEVELS  # noqa: E402
 from game.sim.fighters import FighterDef, load_roster  # noqa: E402
 
 REASONS = ("ko", "double_ko", "ring_out", "time")
 MAX_TICKS = 20_000  # far above any match: rounds are timed
+SECTIONS = ("patterns", "ladder", "pairs")
+# name, pattern (the `pattern:` side value without its prefix)
+PATTERNS = (
+    ("hold guard", "G*1"),
+    ("crouch guard", "DG*1"),
+    ("jab mash", "P*2,.*8"),
+    ("low-kick mash", "DK*2,D*12"),
+    ("jump-in kick", "UF*10,K*2,.*30"),
+    ("throw mash", "PG*2,.*10"),
+)
+PATTERN_LEVELS = ("2", "4", "6", "8")
 
 
 @dataclass(frozen=True)
@@ -55,13 +80,20 @@ class Game:
     shocks: tuple[int, int]
     ring_outs: tuple[int, int]
     moves: Counter[str] = field(default_factory=Counter)
+    round_winners: tuple[int | None, ...] = ()  # per round: 0, 1, or None for a draw
 
 
 def play(
     roster: Mapping[str, FighterDef], fighters: tuple[str, str], levels: tuple[str, str], seed: int
 ) -> Game:
-    cpus = [CpuController(levels[0]), CpuController(levels[1])]
-    session = MatchSession(roster, fighters, cpus, seed=seed, views=False)
+    """One match; a side's level is a CPU level, or `pattern:...` for a pattern."""
+    sides: list[Controller] = [
+        PatternController.looping(level[8:])
+        if level.startswith("pattern:")
+        else CpuController(level)
+        for level in levels
+    ]
+    session = MatchSession(roster, fighters, sides, seed=seed, views=False)
     run = run_match(session, max_ticks=MAX_TICKS)
     state = session.state
     moves: Counter[str] = Counter(
@@ -83,6 +115,7 @@ def play(
         (s.shocks[0], s.shocks[1]),
         (s.ring_outs[0], s.ring_outs[1]),
         moves,
+        tuple({"p1": 0, "p2": 1}.get(r.winner) for r in state.match.results),
     )
 
 
@@ -108,6 +141,111 @@ def play_all(
                     games.append(play(roster, pair_f, pair_l, seed))
                     seed += 1
     return games
+
+
+def play_patterns(
+    roster: Mapping[str, FighterDef],
+    patterns: Sequence[tuple[str, str]],
+    levels: Sequence[str],
+    fighters: Sequence[str],
+    matches: int,
+    seed: int,
+) -> list[Game]:
+    """Each pattern against each level `matches` times: sides alternate, fighter pairs
+    (mirrors too) go round."""
+    pairs = list(itertools.product(fighters, repeat=2))
+    games: list[Game] = []
+    for _, pattern in patterns:
+        for level in levels:
+            for i in range(matches):
+                pair = pairs[i % len(pairs)]
+                sides = (level, f"pattern:{pattern}")
+                if i % 2:
+                    sides = (sides[1], sides[0])
+                games.append(play(roster, pair, sides, seed))
+                seed += 1
+    return games
+
+
+def play_ladder(
+    roster: Mapping[str, FighterDef],
+    levels: Sequence[str],
+    fighters: Sequence[str],
+    matches: int,
+    seed: int,
+) -> list[Game]:
+    """Level N against level N-2, `matches` times each, sides alternating."""
+    pairs = list(itertools.product(fighters, repeat=2))
+    games: list[Game] = []
+    for upper, lower in zip(levels[2:], levels, strict=False):
+        for i in range(matches):
+            pair = pairs[i % len(pairs)]
+            sides = (upper, lower) if i % 2 == 0 else (lower, upper)
+            games.append(play(roster, pair, sides, seed))
+            seed += 1
+    return games
+
+
+def patterns_table(games: Sequence[Game], patterns: Sequence[tuple[str, str]]) -> str:
+    rows = []
+    for name, pattern in patterns:
+        side = f"pattern:{pattern}"
+        levels = dict.fromkeys(
+            g.levels[1 - g.levels.index(side)] for g in games if side in g.levels
+        )
+        for level in levels:
+            cell = [g for g in games if side in g.levels and level in g.levels]
+            cpu_won = sum(g.winner == g.levels.index(level) for g in cell)
+            pattern_won = sum(g.winner == g.levels.index(side) for g in cell)
+            draws = sum(g.winner is None for g in cell)
+            reasons = Counter(r for g in cell for r in g.reasons)
+            time_won = sum(
+                g.winner == g.levels.index(side) and g.reasons[-1] == "time" for g in cell
+            )
+            time_rounds = sum(
+                w == g.levels.index(side) and r == "time"
+                for g in cell
+                for w, r in zip(g.round_winners, g.reasons, strict=True)
+            )
+            rows.append(
+                [
+                    f"{name} ({pattern})",
+                    level,
+                    len(cell),
+                    cpu_won,
+                    draws,
+                    pattern_won,
+                    " ".join(f"{r} {reasons[r]}" for r in REASONS if reasons[r]),
+                    f"{time_won} / {time_rounds}",
+                ]
+            )
+    header = [
+        "pattern",
+        "CPU",
+        "matches",
+        "CPU won",
+        "draws",
+        "CPU lost",
+        "rounds ended",
+        "pattern won by time (matches / rounds)",
+    ]
+    return table(
+        "fixed patterns against the CPU (target: CPU wins 9 of 10 at level 4+, no time-over lost)",
+        header,
+        rows,
+    )
+
+
+def ladder_table(games: Sequence[Game], levels: Sequence[str]) -> str:
+    rows = []
+    for upper, lower in zip(levels[2:], levels, strict=False):
+        cell = [g for g in games if sorted(g.levels) == sorted((upper, lower))]
+        won = sum(g.winner == g.levels.index(upper) for g in cell)
+        lost = sum(g.winner == g.levels.index(lower) for g in cell)
+        draws = sum(g.winner is None for g in cell)
+        rows.append([upper, lower, len(cell), won, draws, lost, pct(won, len(cell))])
+    header = ["level N", "level N-2", "matches", "N won", "draws", "N lost", "N win rate"]
+    return table("level N against level N-2 (target: N wins at least 70 %)", header, rows)
 
 
 def pct(part: float, whole: float) -> str:
@@ -268,40 +406,99 @@ def summary(games: Sequence[Game]) -> list[dict[str, object]]:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0] if __doc__ else None)
     parser.add_argument(
-        "--matches", type=int, default=2, help="matches per side assignment of each cell"
+        "--sections", default=",".join(SECTIONS), help=f"which tables: {','.join(SECTIONS)}"
+    )
+    parser.add_argument(
+        "--matches", type=int, default=2, help="pairs: matches per side assignment of each cell"
     )
     parser.add_argument("--seed", type=int, default=1000, help="first match's seed")
-    parser.add_argument("--levels", default=",".join(LEVELS), help="CPU levels to pair")
+    parser.add_argument(
+        "--levels", default=",".join(PATTERN_LEVELS), help="pairs: CPU levels to pair"
+    )
     parser.add_argument("--fighters", help="fighter ids to pair (default: the whole roster)")
+    parser.add_argument(
+        "--patterns",
+        default=";".join(p for _, p in PATTERNS),
+        help="patterns: `;`-separated patterns as `--p1 pattern:...` takes them",
+    )
+    parser.add_argument(
+        "--pattern-levels", default=",".join(PATTERN_LEVELS), help="patterns: CPU levels"
+    )
+    parser.add_argument("--pattern-seeds", type=int, default=10, help="patterns: matches a cell")
+    parser.add_argument(
+        "--ladder-levels", default=",".join(LEVELS), help="ladder: the levels, weakest first"
+    )
+    parser.add_argument("--ladder-matches", type=int, default=20, help="ladder: matches a pair")
     parser.add_argument("--json", action="store_true", help="print every match as JSON")
     args = parser.parse_args(argv)
     roster = load_roster()
-    levels = args.levels.split(",")
+    sections = args.sections.split(",")
     fighters = args.fighters.split(",") if args.fighters else list(roster)
-    for level in levels:
-        if level not in LEVELS:
-            parser.error(f"--levels: no level {level!r} (known: {', '.join(LEVELS)})")
+    known = ", ".join([*LEVELS, *LEVEL_ALIASES])
+    level_lists = {}
+    for flag in ("levels", "pattern_levels", "ladder_levels"):
+        level_lists[flag] = getattr(args, flag).split(",")
+        for level in level_lists[flag]:
+            if level not in LEVELS and level not in LEVEL_ALIASES:
+                name = flag.replace("_", "-")
+                parser.error(f"--{name}: no level {level!r} (known: {known})")
+    for section in sections:
+        if section not in SECTIONS:
+            parser.error(f"--sections: no section {section!r} (known: {', '.join(SECTIONS)})")
     for fighter in fighters:
         if fighter not in roster:
             parser.error(f"--fighters: no fighter {fighter!r} (known: {', '.join(roster)})")
-    if args.matches < 1:
-        parser.error("--matches: must be at least 1")
+    names = dict((p, n) for n, p in PATTERNS)
+    patterns = []
+    for pattern in args.patterns.split(";"):
+        try:
+            parse_pattern(pattern)
+        except ValueError as exc:
+            parser.error(f"--patterns: {pattern!r}: {exc}")
+        patterns.append((names.get(pattern, "pattern"), pattern))
+    for flag in ("matches", "pattern_seeds", "ladder_matches"):
+        if getattr(args, flag) < 1:
+            parser.error(f"--{flag.replace('_', '-')}: must be at least 1")
 
-    games = play_all(roster, levels, fighters, args.matches, args.seed)
+    seed = args.seed
+    games: dict[str, list[Game]] = {}
+    if "patterns" in sections:
+        games["patterns"] = play_patterns(
+            roster, patterns, level_lists["pattern_levels"], fighters, args.pattern_seeds, seed
+        )
+        seed += len(games["patterns"])
+    if "ladder" in sections:
+        games["ladder"] = play_ladder(
+            roster, level_lists["ladder_levels"], fighters, args.ladder_matches, seed
+        )
+        seed += len(games["ladder"])
+    if "pairs" in sections:
+        games["pairs"] = play_all(roster, level_lists["levels"], fighters, args.matches, seed)
     if args.json:
-        print(json.dumps(summary(games)))
+        print(json.dumps([g for section in games.values() for g in summary(section)]))
         return 0
-    level_pairs = list(itertools.combinations_with_replacement(levels, 2))
-    print(f"{len(games)} CPU-vs-CPU matches (seeds {args.seed}..{args.seed + len(games) - 1})")
-    for text in (
-        level_table(games, level_pairs),
-        matchup_table(games, fighters),
-        reasons_table(games, level_pairs),
-        per_match_table(games, level_pairs),
-        moves_table(games, roster),
-    ):
-        print()
-        print(text)
+    texts: list[str] = []
+    if "patterns" in games:
+        played = games["patterns"]
+        texts.append(f"{len(played)} pattern-vs-CPU matches (seeds {args.seed}..)")
+        texts.append(patterns_table(played, patterns))
+    if "ladder" in games:
+        played = games["ladder"]
+        texts.append(f"{len(played)} CPU-vs-CPU ladder matches")
+        texts.append(ladder_table(played, level_lists["ladder_levels"]))
+    if "pairs" in games:
+        played = games["pairs"]
+        levels = level_lists["levels"]
+        level_pairs = list(itertools.combinations_with_replacement(levels, 2))
+        texts.append(f"{len(played)} CPU-vs-CPU matches (seeds {seed}..{seed + len(played) - 1})")
+        texts += [
+            level_table(played, level_pairs),
+            matchup_table(played, fighters),
+            reasons_table(played, level_pairs),
+            per_match_table(played, level_pairs),
+            moves_table(played, roster),
+        ]
+    print("\n\n".join(texts))
     return 0
 
 

@@ -7,6 +7,7 @@ balance, measured by `scripts/balance.py` (tables), not asserted on today's numb
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
@@ -20,7 +21,7 @@ import pytest
 from game.controllers import CpuController
 from game.runner import MatchRun
 from game.sim import events as ev
-from game.sim.cpu import LEVELS, cpu_input
+from game.sim.cpu import LEVEL_ALIASES, LEVELS, cpu_input, is_low, level_named
 from game.sim.fighters import FighterDef
 from game.sim.inputs import ALL_BUTTONS
 from game.sim.state import checksum, new_game, save
@@ -135,12 +136,36 @@ def test_different_seeds_give_different_matches(roster: Roster) -> None:
 
 
 def test_levels_are_ordered() -> None:
-    easy, normal, hard = LEVELS["easy"], LEVELS["normal"], LEVELS["hard"]
-    assert easy.reaction_frames > normal.reaction_frames > hard.reaction_frames
-    assert easy.guard_chance < normal.guard_chance < hard.guard_chance
-    assert easy.punish_chance < normal.punish_chance < hard.punish_chance
-    with pytest.raises(ValueError, match="unknown CPU level"):
-        CpuController("impossible")
+    """Levels 1 to 8: each reacts sooner (about 30 ticks at 1, 10 at 8, never faster),
+    guards, punishes and keeps its distance more than the one below it."""
+    levels = [LEVELS[str(n)] for n in range(1, 9)]
+    assert list(LEVELS) == [str(n) for n in range(1, 9)]
+    assert levels[0].reaction_frames == 30 and levels[-1].reaction_frames == 10
+    for lower, upper in itertools.pairwise(levels):
+        assert lower.reaction_frames > upper.reaction_frames >= 10
+        assert lower.guard_chance < upper.guard_chance <= 1.0
+        assert lower.anticipate_chance < upper.anticipate_chance
+        assert lower.punish_chance < upper.punish_chance <= 1.0
+        assert lower.spacing < upper.spacing
+    assert {name: level_named(name) for name in LEVEL_ALIASES} == {
+        "easy": LEVELS["2"],
+        "normal": LEVELS["4"],
+        "hard": LEVELS["6"],
+    }
+    assert CpuController("hard").label == "cpu:hard"
+    assert CpuController("7").label == "cpu:7"
+    for bad in ("impossible", "0", "9", ""):
+        with pytest.raises(ValueError, match="unknown CPU level"):
+            CpuController(bad)
+
+
+def test_low_attacks_are_the_ones_under_the_guard(roster: Roster) -> None:
+    """The one test of what is low (until attacks carry a level): the low kick and the
+    low punch, not the punches to the head or the overhead."""
+    moves = roster["kiko"].moves
+    assert is_low(moves["low_kick"].attack) and is_low(moves["low_punch"].attack)
+    for name in ("jab_punch", "straight_punch", "axe_kick", "double_palm_punch"):
+        assert not is_low(moves[name].attack), name
 
 
 @pytest.mark.parametrize("level", sorted(LEVELS))
@@ -172,8 +197,8 @@ def test_cpu_is_idle_outside_the_fight(roster: Roster) -> None:
     state = new_game(roster, ("kiko", "kiko"), seed=4)
     for _ in range(60):
         assert state.match.phase == "intro"
-        assert cpu_input(state, 0, LEVELS["hard"]) == 0
-        assert cpu_input(state, 1, LEVELS["hard"]) == 0
+        assert cpu_input(state, 0, level_named("hard")) == 0
+        assert cpu_input(state, 1, level_named("hard")) == 0
         step(state, (0, 0))
 
 
@@ -191,7 +216,8 @@ def _balance(*args: str) -> str:
 
 def test_balance_script_prints_its_tables() -> None:
     """scripts/balance.py (where balance is measured) still runs: every table, every cell."""
-    small = ("--matches", "1", "--levels", "easy,hard", "--fighters", "kiko,tetsu")
+    small = ("--sections", "pairs", "--matches", "1", "--levels", "easy,hard")
+    small = (*small, "--fighters", "kiko,tetsu")
     out = _balance(*small)
     assert out.startswith("18 CPU-vs-CPU matches")
     for title in ("win rates per CPU level pair", "row fighter's win rate against the column"):
@@ -209,3 +235,34 @@ def test_balance_script_prints_its_tables() -> None:
         ("hard", "hard"),
     }
     assert all(g["winner"] in (0, 1, None) and g["reasons"] for g in games)
+
+
+def test_balance_script_prints_patterns_and_the_ladder() -> None:
+    """A small run of the pattern and ladder tables: every pattern against every level
+    asked for, each level against the one two below it, every match finished."""
+    small = ("--sections", "patterns,ladder", "--fighters", "kiko", "--pattern-seeds", "1")
+    small = (*small, "--patterns", "G*1;P*2,.*8", "--pattern-levels", "2,6")
+    small = (*small, "--ladder-levels", "2,3,4", "--ladder-matches", "2")
+    out = _balance(*small)
+    assert "4 pattern-vs-CPU matches" in out and "2 CPU-vs-CPU ladder matches" in out
+    assert "== fixed patterns against the CPU" in out and "== level N against level N-2" in out
+    assert "hold guard (G*1)" in out and "jab mash (P*2,.*8)" in out
+    games = json.loads(_balance(*small, "--json"))
+    assert len(games) == 6
+    sides = [tuple(g["levels"]) for g in games]
+    assert sides[:4] == [
+        ("2", "pattern:G*1"),
+        ("6", "pattern:G*1"),
+        ("2", "pattern:P*2,.*8"),
+        ("6", "pattern:P*2,.*8"),
+    ]
+    assert sides[4:] == [("4", "2"), ("2", "4")]
+    assert all(g["winner"] in (0, 1, None) and g["reasons"] for g in games)
+    bad = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "balance.py"), "--patterns", "P*0"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert bad.returncode == 2 and "--patterns" in bad.stderr

@@ -5,7 +5,13 @@ from __future__ import annotations
 import datetime
 
 from game.app.devices import Pad
-from game.app.flow import ATTRACT_AFTER_TICKS, RESULTS_AFTER_TICKS, Flow
+from game.app.flow import (
+    ATTRACT_AFTER_TICKS,
+    LEVEL_NAMES,
+    RESULTS_AFTER_TICKS,
+    Flow,
+    level_index,
+)
 from game.app.replays import ReplayStore
 from game.replay import load_replay
 from game.sim import events as ev
@@ -44,7 +50,8 @@ def test_title_select_match_pause_results_title(roster: dict[str, FighterDef]) -
     assert flow.sides[0].fighter == 1
     press(flow, PUNCH)  # ready
     press(flow, Pad(up=True))  # the CPU side: a harder level
-    assert flow.sides[1].level == 2
+    assert flow.sides[1].level == level_index("normal") + 1
+    assert LEVEL_NAMES[flow.sides[1].level] == "5"
     press(flow, PUNCH)  # CPU ready: the match starts
     assert flow.screen == "match" and flow.match is not None
     assert flow.match.fighter_def(flow.match.fighters[0]).id == list(roster)[1]

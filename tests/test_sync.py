@@ -9,7 +9,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from game.sim import events as ev
-from game.sim.cpu import LEVELS, cpu_input
+from game.sim.cpu import cpu_input, level_named
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig, checksum, checksum_of, load, new_game, save
 from game.sim.step import step
@@ -32,7 +32,7 @@ print(run.state.tick, checksum(run.state))
 def test_every_tick_resimulates_identically(roster: Roster) -> None:
     # Three wins needed, so the 3000 ticks are (nearly) all live fighting.
     state = new_game(roster, ("kiko", "tetsu"), seed=2024, config=MatchConfig(rounds_to_win=3))
-    level = LEVELS["normal"]
+    level = level_named("normal")
     seen: dict[type, int] = {}
     for _ in range(SYNC_TICKS):
         inp = (cpu_input(state, 0, level), cpu_input(state, 1, level))
@@ -56,7 +56,7 @@ def test_every_tick_resimulates_identically(roster: Roster) -> None:
 def test_rollback_several_ticks_replays_identically(roster: Roster) -> None:
     """Load a state saved 8 ticks back and re-run the same inputs: same checksums."""
     state = new_game(roster, ("bonbon", "tetsu"), seed=5)
-    hard, normal = LEVELS["hard"], LEVELS["normal"]
+    hard, normal = level_named("hard"), level_named("normal")
     history: list[tuple[tuple[int, int], str]] = []
     snaps = []
     for _ in range(1200):
@@ -94,7 +94,7 @@ def test_checksum_is_the_same_in_every_process(roster: Roster) -> None:
 
 def test_saved_snapshot_does_not_change_when_the_state_moves_on(roster: Roster) -> None:
     state = new_game(roster, ("kiko", "bonbon"), seed=9)
-    level = LEVELS["normal"]
+    level = level_named("normal")
 
     def run_to(tick: int) -> None:
         while state.tick < tick:

@@ -33,7 +33,7 @@ from game.replay import Replay, ReplayError, check_fighters
 from game.session import Controller, MatchSession, replay_session
 from game.sim import rng
 from game.sim.constants import TICK_HZ
-from game.sim.cpu import LEVELS
+from game.sim.cpu import LEVEL_ALIASES, LEVELS
 from game.sim.events import Event
 from game.sim.fighters import FighterDef
 from game.sim.state import GameState
@@ -45,18 +45,30 @@ TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "REPLAYS", "CONTROLS", "QUIT")
 PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "QUIT TO TITLE")
 RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
 REPLAYS_SHOWN = 8  # lines of the replay list on screen at once
-LEVEL_NAMES = tuple(LEVELS)
+# The CPU levels as the select screen names them: 1 to 8, the named ones with their names.
+LEVEL_NAMES = tuple(
+    " ".join([number, *(alias for alias, n in LEVEL_ALIASES.items() if n == number)])
+    for number in LEVELS
+)
+
+
+def level_index(level: str) -> int:
+    """A CPU level's index into LEVEL_NAMES, from its number or name ("4", "normal")."""
+    return list(LEVELS).index(LEVEL_ALIASES.get(level, level))
 
 
 @dataclass
 class Side:
-    """Who plays one side: a person (on device `device`) or the CPU at `level`."""
+    """Who plays one side: a person (on device `device`) or the CPU at `level`. A side
+    given by the command line as `idle` or a pattern is a CPU side whose `controller`
+    plays instead of the CPU policy."""
 
     cpu: bool
     device: int  # index into the pads passed to tick (ignored for the CPU)
     fighter: int = 0  # index into the roster
-    level: int = 1  # index into LEVEL_NAMES
+    level: int = field(default_factory=lambda: level_index("normal"))  # into LEVEL_NAMES
     ready: bool = False
+    controller: Controller | None = None
 
 
 @dataclass
@@ -127,7 +139,7 @@ class Flow:
         ids = self.fighter_ids
         self._hands = [HeldController() for _ in sides]
         controllers: list[Controller] = [
-            CpuController(LEVEL_NAMES[side.level]) if side.cpu else hand
+            (side.controller or CpuController(list(LEVELS)[side.level])) if side.cpu else hand
             for side, hand in zip(sides, self._hands, strict=True)
         ]
         self.session = MatchSession(
@@ -279,7 +291,7 @@ class Flow:
             for i, p in enumerate(presses):
                 if p.start and i not in taken and i < len(pads) and pads[i] is not None:
                     cpu_side = next(s for s in self.sides if s.cpu)
-                    cpu_side.cpu, cpu_side.device = False, i
+                    cpu_side.cpu, cpu_side.device, cpu_side.controller = False, i, None
                     for side in self.sides:
                         side.ready = False
                     self.message = "HERE COMES A NEW CHALLENGER!"
@@ -379,8 +391,8 @@ class Flow:
         b = (a + 1 + int(rng.draw(rng.seed_state(self.attract_count), 1) * (count - 1))) % count
         self.start_match(
             [
-                Side(cpu=True, device=-1, fighter=a, level=2),
-                Side(cpu=True, device=-1, fighter=b, level=1),
+                Side(cpu=True, device=-1, fighter=a, level=level_index("hard")),
+                Side(cpu=True, device=-1, fighter=b, level=level_index("normal")),
             ],
             seed=1000 + self.attract_count,
         )

@@ -6,52 +6,169 @@ of its recorded inputs needs no CPU at all. Plans that must last a while ("walk 
 a moment", "guard this attack or not") are drawn from the RNG state at the start of a
 time window or of the opponent's move, which the state lets us recover exactly.
 
-The levels differ in how quickly and how often it sees an attack coming, how often it
-punishes a whiffed or blocked move, and how willing it is to attack.
+What it sees. Where the opponent stands, and whether it stands, crouches or is in the
+air, it sees at once (a posture, not a decision to read). Which move the opponent
+started it knows only once that move is `reaction_frames` old: before that the
+opponent's attack is a blur it cannot answer, so a quick jab is never blocked on sight,
+only guarded against by anticipation, or kept out of by spacing.
+
+How it decides, by the move data (AttackData frame data, and how far each move reaches
+against each stance, worked out once per fighter pair from the hitboxes and hurt
+volumes):
+- block an attack it has seen if the shield can rise before the move's last active
+  frame, crouching against lows (`is_low`);
+- punish a move still recovering (after a block, or a whiff) when one of its own moves
+  reaches and lands before the opponent can act again;
+- keep its distance: hover just outside the opponent's reach, step in with a move that
+  reaches from there, step back out of contact;
+- against a fighter who keeps guarding, keep the pressure on and mix in lows
+  (overheads against a crouching guard), and throw once throws exist (`_throw_option`).
+
+The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
+they guard, anticipate and punish, how well they keep their distance and how willing
+they are to attack; never by damage or speed.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from game.sim import inputs, rng
-from game.sim.components import Action, Controls, Motion, Transform
+from game.sim.actions import stance
+from game.sim.components import Action, Controls, Motion, Shield, Transform
 from game.sim.fighters import AttackData, FighterDef, Move
-from game.sim.geometry import floor_distance
-from game.sim.kinds import ATTACK, BLOCKSTUN, JUMP, LAND, RULES
+from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
+from game.sim.kinds import ATTACK, BLOCKSTUN, GUARD, JUMP, LAND, RULES
 from game.sim.state import GameState
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
 KNOCKDOWN_WEIGHT = 0.3
+# An attack whose hitboxes come lower than this is a low: crouch-guard it. (One test in
+# one place: when attacks get a `level` field, `is_low` reads it instead.)
+LOW_ATTACK_M = 0.3
+# A blow coming down at least this steeply is an overhead.
+OVERHEAD_BLOW_Y = -0.5
+# The shield rises the tick after guard is pressed, and blocks from the tick after that.
+GUARD_RISE_TICKS = 2
+# Presses this many ticks before it can act come out the first tick it can (the input
+# buffer, constants.INPUT_BUFFER_TICKS, less a tick of margin).
+BUFFER_AHEAD_TICKS = 4
+# A fighter guarding this long (after the reaction delay) is "only guarding".
+TURTLE_TICKS = 30
+# Slack on reach tables (metres): pokes from a little inside their range, and
+# hovering a little outside the opponent's.
+POKE_MARGIN_M = 0.04
+HOVER_MARGIN_M = 0.06
+REACH_STEP_M = 0.02
+REACH_MAX_M = 2.0
+STANCES = ("stand", "crouch")
+# An opponent in the air this close may come down on it with a jump attack.
+ANTI_AIR_M = 1.4
 
 # Salts: each decision draws from its own stream.
-_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _RANGE = range(6)
+_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER = range(7)
 
 
 @dataclass(frozen=True, slots=True)
 class CpuLevel:
     name: str
-    reaction_frames: int  # how many frames of an attack pass before it is seen
-    guard_chance: float  # chance it guards an attack it has seen
-    punish_chance: float  # chance it punishes a move still recovering in range
+    reaction_frames: int  # how old the opponent's move must be before it is seen
+    guard_chance: float  # guards an attack it has seen and can still block
+    anticipate_chance: float  # share of windows in the opponent's reach spent guarding
+    punish_chance: float  # punishes a move still recovering within its reach
     aggression: float  # share of plan windows spent attacking when in range
+    spacing: float  # share of windows it steps back to just outside the opponent's reach
+    pressure: float  # share of windows it attacks a fighter who only guards
     jump_chance: float  # share of approach windows that become a jump-in
-    preferred_range_m: float
 
 
-LEVELS: dict[str, CpuLevel] = {
-    "easy": CpuLevel("easy", 14, 0.20, 0.15, 0.30, 0.10, 0.50),
-    "normal": CpuLevel("normal", 9, 0.45, 0.45, 0.45, 0.12, 0.45),
-    "hard": CpuLevel("hard", 5, 0.75, 0.85, 0.55, 0.10, 0.42),
-}
+def _level(number: int) -> CpuLevel:
+    """Level 1 to 8, each parameter moving evenly from level 1's value to level 8's."""
+    t = (number - 1) / (LEVEL_COUNT - 1)
+
+    def between(low: float, high: float) -> float:
+        return round(low + (high - low) * t, 3)
+
+    return CpuLevel(
+        name=str(number),
+        reaction_frames=round(between(30, 10)),
+        guard_chance=between(0.25, 0.97),
+        anticipate_chance=between(0.05, 0.35),
+        punish_chance=between(0.15, 0.97),
+        aggression=between(0.30, 0.50),
+        spacing=between(0.10, 0.35),
+        pressure=between(0.30, 0.90),
+        jump_chance=between(0.12, 0.05),
+    )
+
+
+LEVEL_COUNT = 8
+LEVELS: dict[str, CpuLevel] = {str(n): _level(n) for n in range(1, LEVEL_COUNT + 1)}
+# The old names, kept: easy, normal and hard are levels 2, 4 and 6.
+LEVEL_ALIASES: dict[str, str] = {"easy": "2", "normal": "4", "hard": "6"}
+
+
+def level_named(name: str) -> CpuLevel:
+    """A level by its number ("1" to "8") or name (easy, normal, hard); KeyError if none."""
+    return LEVELS[LEVEL_ALIASES.get(name, name)]
+
+
+def is_low(attack: AttackData) -> bool:
+    """Whether an attack must be crouch-guarded (the one place that decides it)."""
+    return attack.low_m < LOW_ATTACK_M
+
+
+def is_overhead(attack: AttackData) -> bool:
+    """Whether an attack comes down from above (the answer to a crouching guard)."""
+    return attack.blow[1] <= OVERHEAD_BLOW_Y
+
+
+# (attacker's id and digest, defender's id and digest) -> (move, stance) -> metres.
+_REACH_CACHE: dict[tuple[str, str, str, str], dict[tuple[str, str], float]] = {}
+
+
+def hit_distances(attacker: FighterDef, defender: FighterDef) -> Mapping[tuple[str, str], float]:
+    """How far apart (feet centre to feet centre) each of the attacker's ground attacks
+    still strikes the defender standing or crouching: (move, stance) -> metres, 0.0 if
+    never. Worked out from the hitboxes on their live frames (the lunge taken as even over
+    the move) against the stance's hurt volumes, once per pair of fighter data: it is a
+    pure function of immutable data, so the cache changes no result."""
+    key = (attacker.id, attacker.digest, defender.id, defender.digest)
+    table = _REACH_CACHE.get(key)
+    if table is None:
+        table = {
+            (move.name, where): _farthest_hit(move, defender, where)
+            for move in _ground_attacks(attacker)
+            for where in STANCES
+        }
+        _REACH_CACHE[key] = table
+    return table
+
+
+def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
+    attack = move.attack
+    volumes = defender.hurt[where]
+    steps = round(REACH_MAX_M / REACH_STEP_M)
+    for i in range(steps, 0, -1):
+        distance = i * REACH_STEP_M
+        target = Transform(distance, 0.0, 0.0, -1.0, 0.0)
+        for box in attack.hitboxes:
+            for frame in range(box.first_frame, box.last_frame + 1):
+                me = Transform(attack.lunge_per_tick * frame, 0.0, 0.0, 1.0, 0.0)
+                center = to_world(me, box.centers[frame - box.first_frame])
+                if any(sphere_hits_volume(center, box.radius, target, v) for v in volumes):
+                    return distance
+    return 0.0
 
 
 def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     """This tick's buttons for the CPU playing `player` (0 or 1)."""
+    if state.match.phase != "fight":
+        return 0
     world = state.world
-    me = state.fighters[player]
-    them = state.fighters[1 - player]
+    me, them = state.fighters[player], state.fighters[1 - player]
     my_action = world.component(me, Action)
     their_action = world.component(them, Action)
     fighter = state.fighter_def(me)
@@ -59,10 +176,11 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     held_before = world.component(me, Controls).held
     tm, tt = world.component(me, Transform), world.component(them, Transform)
     distance = floor_distance(tm.x, tm.z, tt.x, tt.z)
-    gap = distance - opponent.push_radius_m  # from my feet to their body's edge
-
-    def chance(*salt: int) -> float:
-        return rng.draw(state.rng, player, *salt)
+    their_motion = world.component(them, Motion)
+    their_shield = world.component(them, Shield)
+    their_stance = stance(their_action, opponent, their_shield.crouching)
+    mine = hit_distances(fighter, opponent)
+    theirs = hit_distances(opponent, fighter)
 
     def window_chance(salt: int, window: int = PLAN_WINDOW_TICKS) -> float:
         # The RNG state at the start of this window: the same for every tick in it.
@@ -70,92 +188,154 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         start = (state.rng - back * rng.GOLDEN) & rng.MASK64
         return rng.draw(start, player, salt, state.tick - back)
 
-    if state.match.phase != "fight":
-        return 0
+    def their_move_chance(salt: int) -> float:
+        # Drawn when the opponent's current action began: one answer per move.
+        started = state.tick - their_action.frame
+        start = (state.rng - their_action.frame * rng.GOLDEN) & rng.MASK64
+        return rng.draw(start, player, salt, started)
 
-    # A jump in progress: kick on the way down once close enough.
+    # A jump in progress: strike on the way down once close enough.
     if my_action.kind is JUMP and not world.component(me, Motion).grounded:
         air = [m for m in fighter.attacks if m.command is not None and m.command.air]
-        if air and gap < 0.9 and world.component(me, Motion).vy < 0.02:
+        if air and distance < 1.2 and world.component(me, Motion).vy < 0.02:
             pick = air[int(window_chance(_JUMP_ATTACK) * len(air)) % len(air)]
             return _press(pick, held_before)
         return 0
 
     free = RULES[my_action.kind].can_act
     # Guard held while blocking or landing counts too: it holds or rises as they end.
-    can_act = free or my_action.kind in (BLOCKSTUN, LAND)
+    can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
+    seen = their_action.frame >= level.reaction_frames
+    attack = opponent.moves[their_action.name].attack if their_action.kind is ATTACK else None
 
-    # Defence: an attack coming that it has noticed.
-    threat = _threat(their_action, opponent, gap, level)
-    if threat is not None and can_act:
-        started = state.tick - their_action.frame
-        if rng.draw(state.rng - their_action.frame * rng.GOLDEN, player, _GUARD, started) < (
-            level.guard_chance
-        ):
-            low = threat.low_m < 0.25
-            return inputs.GUARD | (inputs.DOWN if low else 0)
+    # Defence by sight: an attack it has seen, that can still hit, and that it can
+    # still block (the shield is up before the move's last active frame).
+    if attack is not None and seen and can_guard and not their_action.connected:
+        reach = theirs.get((their_action.name, "stand"), attack.reach_m + 0.3)
+        in_time = their_action.frame + GUARD_RISE_TICKS <= attack.last_active
+        close = distance <= reach + HOVER_MARGIN_M
+        if in_time and close and their_move_chance(_GUARD) < level.guard_chance:
+            return _guard(attack)
+
+    # Anti-air: a fighter in the air close by comes down with a jump attack: guard it.
+    airborne = not their_motion.grounded and their_action.kind in (JUMP, ATTACK)
+    coming = airborne and can_guard and distance < ANTI_AIR_M
+    if coming and window_chance(_ANTI_AIR) < level.guard_chance:
+        return inputs.GUARD
+
+    # Punish: a move it has seen still recovering, and a move of its own that lands
+    # before the opponent can act again (after its own blockstun, if it is blocking).
+    if attack is not None and seen:
+        left = attack.duration - their_action.frame
+        busy = 0 if free else _ticks_until_free(my_action)
+        if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
+            punish = _best_punish(fighter, mine, distance, their_stance, left - busy)
+            if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
+                return _press(punish, held_before)
+    if my_action.kind is BLOCKSTUN:
+        # Hold the shield through blockstun (it stays up, crouching as it was).
+        crouching = world.component(me, Shield).crouching
+        return inputs.GUARD | (inputs.DOWN if crouching else 0)
     if not free:
         return 0
 
-    # Punish: the opponent is stuck in recovery within reach.
-    if _recovering(their_action, opponent):
-        started = state.tick - their_action.frame
-        lucky = rng.draw(state.rng - their_action.frame * rng.GOLDEN, player, _PUNISH, started)
-        quick = _moves_in_range(fighter, gap, fastest=True)
-        if quick and lucky < level.punish_chance:
-            return _press(quick[0], held_before)
-
-    # Neutral: a plan per window.
     plan = window_chance(_PLAN)
-    in_range = _moves_in_range(fighter, gap)
     half = state.config.ring_half_size_m
-    my_back_to_edge = _near_edge_behind(tm, half)
-    if in_range and plan < level.aggression:
-        return _press(_pick(in_range, chance(_MOVE)), held_before)
-    # How close it wants to be this window: in jab range sometimes, at kick range others.
-    wanted = level.preferred_range_m * (0.55 + 0.5 * window_chance(_RANGE, 2 * PLAN_WINDOW_TICKS))
-    if gap > wanted:
-        if plan > 1.0 - level.jump_chance and gap < 2.0:
+    back_to_edge = _near_edge_behind(tm, half)
+    where = their_stance if their_stance in STANCES else "stand"
+    pokes = [
+        m for m in _ground_attacks(fighter) if distance <= mine[(m.name, where)] - POKE_MARGIN_M
+    ]
+    poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
+    their_reach = max((theirs[(m.name, "stand")] for m in _ground_attacks(opponent)), default=0.0)
+
+    # Someone who only guards: press in, mix lows (overheads against a crouching guard),
+    # and throw once throws exist.
+    turtling = their_action.kind in (GUARD, BLOCKSTUN) and their_action.frame >= max(
+        TURTLE_TICKS, level.reaction_frames
+    )
+    if turtling and plan < level.pressure:
+        throw = _throw_option(state, player)
+        if throw is not None:
+            return throw
+        if pokes:
+            mix = _mixups(pokes, crouching=their_shield.crouching)
+            return _press(_pick(mix or pokes, window_chance(_MOVE, 3)), held_before)
+        return inputs.FORWARD
+
+    # Neutral: one plan per window.
+    if plan < level.aggression:
+        if pokes:
+            return _press(_pick(pokes, window_chance(_MOVE, 3)), held_before)
+        if plan > level.aggression * (1.0 - level.jump_chance) and distance < 2.0:
             return inputs.UP | inputs.FORWARD
-        # Walk in most of the time; sometimes wait and watch.
-        return inputs.FORWARD if plan < 0.85 or my_back_to_edge else 0
-    if my_back_to_edge:
-        return inputs.FORWARD if plan < 0.6 else inputs.UP | inputs.FORWARD
-    if plan > 0.8:
-        return inputs.BACK  # step out and make them whiff
-    if plan > 0.7:
-        return inputs.DOWN  # duck under high blows
+        return inputs.FORWARD
+    plan -= level.aggression
+    if plan < level.spacing:
+        # Hover just outside its reach, ready to step in.
+        hover = max(their_reach, poke_range) + HOVER_MARGIN_M * window_chance(_HOVER)
+        if distance < hover and not back_to_edge:
+            return inputs.BACK
+        return inputs.FORWARD if distance > hover + 0.15 else 0
+    plan -= level.spacing
+    if plan < level.anticipate_chance and distance <= their_reach + HOVER_MARGIN_M:
+        return _guard_against(opponent)
+    # The rest: walk in to poking range, or wait and watch.
+    if distance > poke_range - POKE_MARGIN_M:
+        return inputs.FORWARD if plan < 0.6 or back_to_edge else 0
+    if back_to_edge:
+        return inputs.FORWARD
     return 0
 
 
-def _threat(action: Action, opponent: FighterDef, gap: float, level: CpuLevel) -> AttackData | None:
-    if action.kind is not ATTACK:
+def _throw_option(state: GameState, player: int) -> int | None:
+    """The buttons of a throw on a fighter who keeps guarding, or None. Throws are not
+    in the rules yet: this is where the CPU will take them (in range, P+G)."""
+    return None
+
+
+def _guard(attack: AttackData) -> int:
+    return inputs.GUARD | (inputs.DOWN if is_low(attack) else 0)
+
+
+def _guard_against(opponent: FighterDef) -> int:
+    """Guard without having seen what comes: standing (it covers the most moves)."""
+    return inputs.GUARD
+
+
+def _ticks_until_free(action: Action) -> int:
+    return max(0, action.duration - action.frame) if action.duration else 0
+
+
+def _ground_attacks(fighter: FighterDef) -> list[Move]:
+    return [m for m in fighter.attacks if m.command is not None and not m.command.air]
+
+
+def _best_punish(
+    fighter: FighterDef,
+    reach: Mapping[tuple[str, str], float],
+    distance: float,
+    where: str,
+    window: int,
+) -> Move | None:
+    """The most damaging move that reaches and strikes within `window` ticks."""
+    if where not in STANCES:
         return None
-    attack = opponent.moves[action.name].attack
-    if not level.reaction_frames <= action.frame <= attack.last_active:
-        return None
-    return attack if gap < attack.reach_m + 0.35 else None
+    best: Move | None = None
+    for move in _ground_attacks(fighter):
+        attack = move.attack
+        if attack.startup_frames + 1 > window or distance > reach[(move.name, where)]:
+            continue
+        if best is None or attack.damage > best.attack.damage:
+            best = move
+    return best
 
 
-def _recovering(action: Action, opponent: FighterDef) -> bool:
-    if action.kind is LAND:
-        return True
-    if action.kind is not ATTACK:
-        return False
-    attack = opponent.moves[action.name].attack
-    return action.frame > attack.last_active and attack.duration - action.frame > 6
-
-
-def _moves_in_range(fighter: FighterDef, gap: float, *, fastest: bool = False) -> list[Move]:
-    moves = [
-        m
-        for m in fighter.attacks
-        if m.command is not None and not m.command.air and m.attack.reach_m + 0.05 >= gap
-    ]
-    if fastest:
-        moves.sort(key=lambda m: (m.attack.startup_frames, m.name))
-        return moves[:1]
-    return moves
+def _mixups(moves: list[Move], *, crouching: bool) -> list[Move]:
+    """Against a crouching guard the overheads; against a standing one the lows."""
+    if crouching:
+        return [m for m in moves if is_overhead(m.attack)]
+    return [m for m in moves if is_low(m.attack)]
 
 
 def _pick(moves: list[Move], roll: float) -> Move:
