@@ -37,9 +37,10 @@ from dataclasses import dataclass
 from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Motion, Shield, Transform
+from game.sim.constants import GRAVITY_MPS2, TICK_HZ
 from game.sim.fighters import AttackData, FighterDef, Move
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
-from game.sim.kinds import ATTACK, BLOCKSTUN, GUARD, JUMP, LAND, RULES
+from game.sim.kinds import AIRBORNE, ATTACK, BLOCKSTUN, GUARD, JUMP, LAND, RULES, WALK
 from game.sim.state import GameState
 
 PLAN_WINDOW_TICKS = 14
@@ -66,6 +67,12 @@ REACH_MAX_M = 2.0
 STANCES = ("stand", "crouch")
 # An opponent in the air this close may come down on it with a jump attack.
 ANTI_AIR_M = 1.4
+# Gravity as the motion system applies it (metres per tick per tick).
+GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
+MAX_AIR_TICKS = 120
+
+# Where a fighter stands to work out reaches: at the origin, facing +x.
+_ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
 
 # Salts: each decision draws from its own stream.
 _GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER = range(7)
@@ -81,6 +88,7 @@ class CpuLevel:
     aggression: float  # share of plan windows spent attacking when in range
     spacing: float  # share of windows it steps back to just outside the opponent's reach
     pressure: float  # share of windows it attacks a fighter who only guards
+    caution: float  # how much it avoids pokes unsafe on block (0: not at all, 1: never)
     jump_chance: float  # share of approach windows that become a jump-in
 
 
@@ -95,11 +103,12 @@ def _level(number: int) -> CpuLevel:
         name=str(number),
         reaction_frames=round(between(30, 10)),
         guard_chance=between(0.25, 0.97),
-        anticipate_chance=between(0.05, 0.35),
+        anticipate_chance=between(0.05, 0.40),
         punish_chance=between(0.15, 0.97),
-        aggression=between(0.30, 0.50),
-        spacing=between(0.10, 0.35),
+        aggression=between(0.40, 0.30),
+        spacing=between(0.10, 0.25),
         pressure=between(0.30, 0.90),
+        caution=between(0.0, 0.8),
         jump_chance=between(0.12, 0.05),
     )
 
@@ -175,8 +184,11 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     opponent = state.fighter_def(them)
     held_before = world.component(me, Controls).held
     tm, tt = world.component(me, Transform), world.component(them, Transform)
-    distance = floor_distance(tm.x, tm.z, tt.x, tt.z)
     their_motion = world.component(them, Motion)
+    seen = their_action.frame >= level.reaction_frames
+    # Where it sees them: where they stood before a move it has not seen yet.
+    seen_x, seen_z, airborne = _seen_place(their_action, opponent, tt, their_motion, seen)
+    distance = floor_distance(tm.x, tm.z, seen_x, seen_z)
     their_shield = world.component(them, Shield)
     their_stance = stance(their_action, opponent, their_shield.crouching)
     mine = hit_distances(fighter, opponent)
@@ -205,7 +217,6 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     free = RULES[my_action.kind].can_act
     # Guard held while blocking or landing counts too: it holds or rises as they end.
     can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
-    seen = their_action.frame >= level.reaction_frames
     attack = opponent.moves[their_action.name].attack if their_action.kind is ATTACK else None
 
     # Defence by sight: an attack it has seen, that can still hit, and that it can
@@ -217,20 +228,52 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         if in_time and close and their_move_chance(_GUARD) < level.guard_chance:
             return _guard(attack)
 
-    # Anti-air: a fighter in the air close by comes down with a jump attack: guard it.
-    airborne = not their_motion.grounded and their_action.kind in (JUMP, ATTACK)
-    coming = airborne and can_guard and distance < ANTI_AIR_M
-    if coming and window_chance(_ANTI_AIR) < level.guard_chance:
-        return inputs.GUARD
+    # Anti-air: a fighter in the air close by comes down with a jump attack. Knock it
+    # out of the air with a blow that meets its arc (any blow that lands on a fighter
+    # in the air knocks it down), or guard it.
+    if airborne and distance < ANTI_AIR_M:
+        roll = window_chance(_ANTI_AIR, 2 * PLAN_WINDOW_TICKS)
+        # Strike only a jump that has thrown nothing yet (or nothing left): into a
+        # jump attack on its way, guard.
+        striking = their_action.kind is ATTACK and not (
+            seen and their_action.frame > opponent.moves[their_action.name].attack.last_active
+        )
+        if free and not striking and roll < level.punish_chance:
+            # A jump that can still throw an attack: strike before one could come out.
+            spent = their_action.kind is not JUMP
+            within = MAX_AIR_TICKS if spent else _fastest_air_startup(opponent)
+            blow = _anti_air(fighter, tm, opponent, tt, their_motion, within)
+            if blow is not None:
+                return _press(blow, held_before)
+        if can_guard and roll < level.guard_chance:
+            return inputs.GUARD
 
-    # Punish: a move it has seen still recovering, and a move of its own that lands
-    # before the opponent can act again (after its own blockstun, if it is blocking).
-    if attack is not None and seen:
+    # Punish: a move it has seen still recovering (blocked, or whiffed out of reach),
+    # and a move of its own that lands before the opponent can act again: after its
+    # own blockstun if it is blocking, after a few steps in if it is out of reach.
+    recovering = attack is not None and their_action.frame > attack.last_active
+    if attack is not None and seen and (recovering or their_action.connected):
         left = attack.duration - their_action.frame
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
-            punish = _best_punish(fighter, mine, distance, their_stance, left - busy)
+            step = fighter.moves["walk_forward"].walk.speed_per_tick if free else 0.0
+            punish = _best_punish(fighter, mine, distance, their_stance, left - busy, step)
             if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
+                if distance > mine[(punish.name, their_stance)]:
+                    return inputs.FORWARD  # in reach in a step or two
+                return _press(punish, held_before)
+    # A jump's arc is seen, not read: where and when a fighter in the air comes down,
+    # and the landing frames after it, are a punish window like a move's recovery.
+    landing = _landing_window(state, them, opponent, their_action, seen)
+    if landing is not None:
+        lands_in, open_for, where_x, where_z = landing
+        busy = 0 if free else _ticks_until_free(my_action)
+        if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
+            at = floor_distance(tm.x, tm.z, where_x, where_z)
+            punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for)
+            if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < (
+                level.punish_chance
+            ):
                 return _press(punish, held_before)
     if my_action.kind is BLOCKSTUN:
         # Hold the shield through blockstun (it stays up, crouching as it was).
@@ -260,13 +303,16 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
             return throw
         if pokes:
             mix = _mixups(pokes, crouching=their_shield.crouching)
-            return _press(_pick(mix or pokes, window_chance(_MOVE, 3)), held_before)
+            return _press(
+                _pick(mix or pokes, window_chance(_MOVE, 3), opponent, level.caution), held_before
+            )
         return inputs.FORWARD
 
     # Neutral: one plan per window.
     if plan < level.aggression:
         if pokes:
-            return _press(_pick(pokes, window_chance(_MOVE, 3)), held_before)
+            pick = _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution)
+            return _press(pick, held_before)
         if plan > level.aggression * (1.0 - level.jump_chance) and distance < 2.0:
             return inputs.UP | inputs.FORWARD
         return inputs.FORWARD
@@ -276,6 +322,10 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         hover = max(their_reach, poke_range) + HOVER_MARGIN_M * window_chance(_HOVER)
         if distance < hover and not back_to_edge:
             return inputs.BACK
+        if back_to_edge and distance <= their_reach + HOVER_MARGIN_M:
+            # No room to step back: a blow that lands here rings it out, a blocked one
+            # cannot. Guard, and let the punishes win the ground back.
+            return _guard_against(opponent)
         return inputs.FORWARD if distance > hover + 0.15 else 0
     plan -= level.spacing
     if plan < level.anticipate_chance and distance <= their_reach + HOVER_MARGIN_M:
@@ -317,18 +367,167 @@ def _best_punish(
     distance: float,
     where: str,
     window: int,
+    step_m: float,
 ) -> Move | None:
-    """The most damaging move that reaches and strikes within `window` ticks."""
+    """The most damaging move that strikes within `window` ticks: from here, or after
+    walking into its reach at `step_m` a tick (0: it cannot walk)."""
     if where not in STANCES:
         return None
     best: Move | None = None
     for move in _ground_attacks(fighter):
         attack = move.attack
-        if attack.startup_frames + 1 > window or distance > reach[(move.name, where)]:
+        short = distance - reach[(move.name, where)]
+        if short > 0.0 and step_m <= 0.0:
+            continue
+        walk = 0 if short <= 0.0 else int(short / step_m) + 1
+        if walk + attack.startup_frames + 1 > window:
             continue
         if best is None or attack.damage > best.attack.damage:
             best = move
     return best
+
+
+def _seen_place(
+    action: Action, fighter: FighterDef, t: Transform, motion: Motion, seen: bool
+) -> tuple[float, float, bool]:
+    """Where the CPU sees a fighter (x, z) and whether in the air: where it is, except
+    that a move it has not seen yet has not moved it (its lunge, walk or jump taken back:
+    the fighter as it stood when the move began). So the CPU answers nothing less than
+    `reaction_frames` old, and a rollback that corrects fewer ticks of a remote player's
+    input than that leaves its choices as they were."""
+    in_air = not motion.grounded and action.kind in (JUMP, ATTACK)
+    if seen:
+        return t.x, t.z, in_air
+    moved = 0.0
+    move = fighter.moves.get(action.name)
+    if move is None:
+        return t.x, t.z, in_air  # a built-in state: nothing it chose
+    if action.kind is ATTACK and motion.grounded:
+        moved = move.attack.lunge_per_tick * min(action.frame, move.attack.last_active)
+    elif action.kind is WALK:
+        moved = move.walk.speed_per_tick * action.frame
+    elif action.kind is JUMP:
+        takeoff = move.jump.startup_frames
+        # Back to the take-off spot (the travel is along the velocity, not the facing).
+        airtime = max(0, action.frame - takeoff)
+        return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
+    return t.x - t.facing_x * moved, t.z - t.facing_z * moved, in_air
+
+
+def _fastest_air_startup(fighter: FighterDef) -> int:
+    air = [m.attack.startup_frames for m in fighter.attacks if m.command and m.command.air]
+    return min(air, default=MAX_AIR_TICKS)
+
+
+def _anti_air(
+    fighter: FighterDef,
+    me: Transform,
+    opponent: FighterDef,
+    them: Transform,
+    motion: Motion,
+    within: int,
+) -> Move | None:
+    """The quickest ground attack that, pressed now, meets the airborne fighter on its
+    arc during its live frames, at most `within` ticks from now: their flight predicted
+    tick by tick (gravity, and the push that keeps two fighters' bodies apart), along
+    the line between the two."""
+    volumes = opponent.hurt["air"]
+    apart = fighter.push_radius_m + opponent.push_radius_m
+    gap = floor_distance(me.x, me.z, them.x, them.z)
+    # Their speed towards me, along my facing.
+    closing = -(motion.vx * me.facing_x + motion.vz * me.facing_z)
+    moves = sorted(_ground_attacks(fighter), key=lambda m: (m.attack.startup_frames, m.name))
+    for move in moves:
+        attack = move.attack
+        for box in attack.hitboxes:
+            for frame in range(box.first_frame, min(box.last_frame, within) + 1):
+                y, vy = them.y, motion.vy
+                for _ in range(frame):
+                    vy -= GRAVITY_PER_TICK2
+                    y += vy
+                if y <= 0.0:
+                    break  # landed by then: the landing punish's business
+                lunge = attack.lunge_per_tick * frame
+                ahead = max(apart, gap - closing * frame - lunge)
+                target = Transform(ahead, y, 0.0, -1.0, 0.0)
+                center = to_world(_ORIGIN, box.centers[frame - box.first_frame])
+                if any(sphere_hits_volume(center, box.radius, target, v) for v in volumes):
+                    return move
+    return None
+
+
+def _landing_window(
+    state: GameState, them: int, opponent: FighterDef, action: Action, seen: bool
+) -> tuple[int, int, float, float] | None:
+    """For a fighter coming down from a jump with no attack left to throw (or landing
+    now): (ticks until it lands, ticks it stays stuck after, and where it lands), else
+    None."""
+    landing_frames = max(
+        (m.jump.landing_frames for m in opponent.moves.values() if m.kind is JUMP), default=0
+    )
+    if action.kind is LAND:
+        return 0, max(0, action.duration - action.frame), *_floor_xz(state, them)
+    motion = state.world.component(them, Motion)
+    if motion.grounded:
+        return None
+    spent = action.kind is AIRBORNE or (
+        action.kind is ATTACK
+        and seen
+        and action.frame > opponent.moves[action.name].attack.last_active
+    )
+    if not spent:
+        return None
+    t = state.world.component(them, Transform)
+    y, vy = t.y, motion.vy
+    for ticks in range(1, MAX_AIR_TICKS):
+        vy -= GRAVITY_PER_TICK2
+        y += vy
+        if y <= 0.0:
+            return ticks, landing_frames, t.x + motion.vx * ticks, t.z + motion.vz * ticks
+    return None
+
+
+def _floor_xz(state: GameState, entity: int) -> tuple[float, float]:
+    t = state.world.component(entity, Transform)
+    return t.x, t.z
+
+
+def _landing_punish(
+    fighter: FighterDef,
+    reach: Mapping[tuple[str, str], float],
+    distance: float,
+    lands_in: int,
+    open_for: int,
+) -> Move | None:
+    """The most damaging move pressed now whose first active frame comes after the
+    landing, while the lander is still stuck, and reaches where it lands."""
+    best: Move | None = None
+    for move in _ground_attacks(fighter):
+        attack = move.attack
+        hits_at = attack.startup_frames + 1
+        if not lands_in < hits_at <= lands_in + open_for:
+            continue
+        if distance > reach[(move.name, "stand")] - POKE_MARGIN_M:
+            continue
+        if best is None or attack.damage > best.attack.damage:
+            best = move
+    return best
+
+
+def block_disadvantage(attack: AttackData) -> int:
+    """Ticks the attacker is still recovering once the defender's blockstun ends, when
+    the first active frame is blocked (hitstop freezes both alike)."""
+    return attack.active_frames - 1 + attack.recovery_frames - attack.blockstun_frames
+
+
+def fastest_startup(fighter: FighterDef) -> int:
+    return min((m.attack.startup_frames for m in _ground_attacks(fighter)), default=99)
+
+
+def unsafe_on_block(attack: AttackData, opponent: FighterDef) -> bool:
+    """Whether the opponent's fastest attack lands in the time the attacker is still
+    recovering after blockstun: a move to punish, and one to poke with only carefully."""
+    return block_disadvantage(attack) > fastest_startup(opponent)
 
 
 def _mixups(moves: list[Move], *, crouching: bool) -> list[Move]:
@@ -338,9 +537,18 @@ def _mixups(moves: list[Move], *, crouching: bool) -> list[Move]:
     return [m for m in moves if is_low(m.attack)]
 
 
-def _pick(moves: list[Move], roll: float) -> Move:
-    """A move at random; the slow, risky knockdown blow comes out less often."""
-    weights = [KNOCKDOWN_WEIGHT if m.attack.knockdown else 1.0 for m in moves]
+def _pick(moves: list[Move], roll: float, opponent: FighterDef, caution: float) -> Move:
+    """A move at random; the slow, risky knockdown blow comes out less often, and slow
+    moves and moves unsafe on block less often the more cautious the level."""
+    quickest = min(m.attack.startup_frames for m in moves)
+    weights = [
+        (KNOCKDOWN_WEIGHT if m.attack.knockdown else 1.0)
+        * (1.0 - caution if unsafe_on_block(m.attack, opponent) else 1.0)
+        # Slow pokes get stuffed: the more cautious, the more it keeps to quick ones.
+        * (quickest / m.attack.startup_frames) ** (2.0 * caution)
+        + 1e-6
+        for m in moves
+    ]
     target = roll * sum(weights)
     for move, weight in zip(moves, weights, strict=True):
         target -= weight
