@@ -159,8 +159,11 @@ def hit_distances(attacker: FighterDef, defender: FighterDef) -> Mapping[tuple[s
 def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
     attack = move.attack
     volumes = defender.hurt[where]
-    steps = round(REACH_MAX_M / REACH_STEP_M)
-    for i in range(steps, 0, -1):
+    # Nothing can strike farther than the hitboxes' own reach plus the defender's
+    # deepest volume: start the scan there.
+    depth = max(max(abs(v.a[2]), abs(v.b[2])) + v.radius for v in volumes)
+    farthest = min(REACH_MAX_M, attack.reach_m + depth + REACH_STEP_M)
+    for i in range(round(farthest / REACH_STEP_M), 0, -1):
         distance = i * REACH_STEP_M
         target = Transform(distance, 0.0, 0.0, -1.0, 0.0)
         for box in attack.hitboxes:
@@ -175,6 +178,12 @@ def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
 def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     """This tick's buttons for the CPU playing `player` (0 or 1)."""
     if state.match.phase != "fight":
+        if state.match.phase == "intro":
+            # Work out the reach tables while the round is announced, not on its
+            # first fighting tick (once per pair of fighter data; cached after).
+            me, them = state.fighters[player], state.fighters[1 - player]
+            hit_distances(state.fighter_def(me), state.fighter_def(them))
+            hit_distances(state.fighter_def(them), state.fighter_def(me))
         return 0
     world = state.world
     me, them = state.fighters[player], state.fighters[1 - player]
