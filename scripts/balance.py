@@ -460,18 +460,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         if getattr(args, flag) < 1:
             parser.error(f"--{flag.replace('_', '-')}: must be at least 1")
 
+    # Each section counts its seeds up from --seed: what one plays does not change
+    # with what the others play.
     seed = args.seed
     games: dict[str, list[Game]] = {}
     if "patterns" in sections:
         games["patterns"] = play_patterns(
             roster, patterns, level_lists["pattern_levels"], fighters, args.pattern_seeds, seed
         )
-        seed += len(games["patterns"])
     if "ladder" in sections:
         games["ladder"] = play_ladder(
             roster, level_lists["ladder_levels"], fighters, args.ladder_matches, seed
         )
-        seed += len(games["ladder"])
     if "pairs" in sections:
         games["pairs"] = play_all(roster, level_lists["levels"], fighters, args.matches, seed)
     if args.json:
@@ -484,7 +484,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         texts.append(patterns_table(played, patterns))
     if "ladder" in games:
         played = games["ladder"]
-        texts.append(f"{len(played)} CPU-vs-CPU ladder matches")
+        texts.append(f"{len(played)} CPU-vs-CPU ladder matches (seeds {seed}..)")
         texts.append(ladder_table(played, level_lists["ladder_levels"]))
     if "pairs" in games:
         played = games["pairs"]

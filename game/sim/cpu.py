@@ -38,7 +38,7 @@ from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Motion, Shield, Transform
 from game.sim.constants import GRAVITY_MPS2, TICK_HZ
-from game.sim.fighters import AttackData, FighterDef, Move
+from game.sim.fighters import AttackData, FighterDef, JumpData, Move
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
 from game.sim.kinds import AIRBORNE, ATTACK, BLOCKSTUN, GUARD, JUMP, LAND, RULES, WALK
 from game.sim.state import GameState
@@ -103,7 +103,7 @@ def _level(number: int) -> CpuLevel:
         name=str(number),
         reaction_frames=round(between(30, 10)),
         guard_chance=between(0.25, 0.97),
-        anticipate_chance=between(0.05, 0.40),
+        anticipate_chance=between(0.10, 0.45),
         punish_chance=between(0.15, 0.97),
         aggression=between(0.40, 0.30),
         spacing=between(0.10, 0.25),
@@ -196,7 +196,9 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     their_motion = world.component(them, Motion)
     seen = their_action.frame >= level.reaction_frames
     # Where it sees them: where they stood before a move it has not seen yet.
-    seen_x, seen_z, airborne = _seen_place(their_action, opponent, tt, their_motion, seen)
+    seen_x, seen_z, airborne = _seen_place(
+        their_action, opponent, tt, their_motion, level.reaction_frames
+    )
     distance = floor_distance(tm.x, tm.z, seen_x, seen_z)
     their_shield = world.component(them, Shield)
     their_stance = stance(their_action, opponent, their_shield.crouching)
@@ -280,9 +282,10 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             at = floor_distance(tm.x, tm.z, where_x, where_z)
             punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for)
-            if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < (
-                level.punish_chance
-            ):
+            # A landing is long in view (the jump began well before): easier to punish
+            # than a recovery read off a move.
+            easy = level.punish_chance**0.5
+            if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
                 return _press(punish, held_before)
     if my_action.kind is BLOCKSTUN:
         # Hold the shield through blockstun (it stays up, crouching as it was).
@@ -337,7 +340,7 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
             return _guard_against(opponent)
         return inputs.FORWARD if distance > hover + 0.15 else 0
     plan -= level.spacing
-    if plan < level.anticipate_chance and distance <= their_reach + HOVER_MARGIN_M:
+    if plan < level.anticipate_chance and distance <= _jump_in_reach(opponent, their_reach):
         return _guard_against(opponent)
     # The rest: walk in to poking range, or wait and watch.
     if distance > poke_range - POKE_MARGIN_M:
@@ -397,7 +400,7 @@ def _best_punish(
 
 
 def _seen_place(
-    action: Action, fighter: FighterDef, t: Transform, motion: Motion, seen: bool
+    action: Action, fighter: FighterDef, t: Transform, motion: Motion, reaction: int
 ) -> tuple[float, float, bool]:
     """Where the CPU sees a fighter (x, z) and whether in the air: where it is, except
     that a move it has not seen yet has not moved it (its lunge, walk or jump taken back:
@@ -405,12 +408,22 @@ def _seen_place(
     `reaction_frames` old, and a rollback that corrects fewer ticks of a remote player's
     input than that leaves its choices as they were."""
     in_air = not motion.grounded and action.kind in (JUMP, ATTACK)
-    if seen:
+    if action.frame >= reaction:
         return t.x, t.z, in_air
     moved = 0.0
     move = fighter.moves.get(action.name)
     if move is None:
         return t.x, t.z, in_air  # a built-in state: nothing it chose
+    if in_air and action.kind is ATTACK:
+        # An attack thrown in a jump: the jump is seen if it began long enough ago
+        # (its age read from the arc), the attack not yet.
+        jump = _jump_of(fighter)
+        if jump is None:
+            return t.x, t.z, in_air
+        airtime = max(0, round((jump.rise_per_tick - motion.vy) / GRAVITY_PER_TICK2))
+        if airtime + jump.startup_frames >= reaction:
+            return t.x, t.z, True
+        return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
     if action.kind is ATTACK and motion.grounded:
         moved = move.attack.lunge_per_tick * min(action.frame, move.attack.last_active)
     elif action.kind is WALK:
@@ -421,6 +434,20 @@ def _seen_place(
         airtime = max(0, action.frame - takeoff)
         return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
     return t.x - t.facing_x * moved, t.z - t.facing_z * moved, in_air
+
+
+def _jump_in_reach(fighter: FighterDef, ground_reach: float) -> float:
+    """How far away a jump-in can still strike: its travel over the whole flight, then a
+    ground blow's reach (a fair stand-in for an air attack's)."""
+    jump = _jump_of(fighter)
+    if jump is None:
+        return ground_reach
+    flight = 2.0 * jump.rise_per_tick / GRAVITY_PER_TICK2
+    return ground_reach + jump.travel_per_tick * flight
+
+
+def _jump_of(fighter: FighterDef) -> JumpData | None:
+    return next((m.jump for m in fighter.moves.values() if m.kind is JUMP), None)
 
 
 def _fastest_air_startup(fighter: FighterDef) -> int:
