@@ -6,11 +6,13 @@ of its recorded inputs needs no CPU at all. Plans that must last a while ("walk 
 a moment", "guard this attack or not") are drawn from the RNG state at the start of a
 time window or of the opponent's move, which the state lets us recover exactly.
 
-What it sees. Where the opponent stands, and whether it stands, crouches or is in the
-air, it sees at once (a posture, not a decision to read). Which move the opponent
-started it knows only once that move is `reaction_frames` old: before that the
-opponent's attack is a blur it cannot answer, so a quick jab is never blocked on sight,
-only guarded against by anticipation, or kept out of by spacing.
+What it sees. A move the opponent started (an attack, a walk, a jump) it knows only once
+that move is `reaction_frames` old: until then it sees the fighter as it stood when the
+move began (the lunge, the steps, the take-off taken back), so a quick jab is never
+blocked on sight, only guarded against by anticipation, or kept out of by spacing. A
+jump's age is read from its arc, so an attack thrown in a jump too young to be seen is
+not seen either. Stance (standing or crouching) it sees at once, as the posture the move
+left; a landing too, the end of a jump begun long before.
 
 How it decides, by the move data (AttackData frame data, and how far each move reaches
 against each stance, worked out once per fighter pair from the hitboxes and hurt
@@ -75,7 +77,7 @@ MAX_AIR_TICKS = 120
 _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
 
 # Salts: each decision draws from its own stream.
-_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER = range(7)
+_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER, _MISJUDGE = range(8)
 
 
 @dataclass(frozen=True, slots=True)
@@ -89,6 +91,7 @@ class CpuLevel:
     spacing: float  # share of windows it steps back to just outside the opponent's reach
     pressure: float  # share of windows it attacks a fighter who only guards
     caution: float  # how much it avoids pokes unsafe on block (0: not at all, 1: never)
+    reach_error_m: float  # up to how far beyond a blow's reach it may think it lands
     jump_chance: float  # share of approach windows that become a jump-in
 
 
@@ -109,6 +112,7 @@ def _level(number: int) -> CpuLevel:
         spacing=between(0.10, 0.25),
         pressure=between(0.30, 0.90),
         caution=between(0.0, 0.8),
+        reach_error_m=between(0.2, 0.0),
         jump_chance=between(0.12, 0.05),
     )
 
@@ -298,8 +302,12 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     half = state.config.ring_half_size_m
     back_to_edge = _near_edge_behind(tm, half)
     where = their_stance if their_stance in STANCES else "stand"
+    # Lower levels misjudge their reach a little, and whiff.
+    misjudged = level.reach_error_m * window_chance(_MISJUDGE)
     pokes = [
-        m for m in _ground_attacks(fighter) if distance <= mine[(m.name, where)] - POKE_MARGIN_M
+        m
+        for m in _ground_attacks(fighter)
+        if distance <= mine[(m.name, where)] - POKE_MARGIN_M + misjudged
     ]
     poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
     their_reach = max((theirs[(m.name, "stand")] for m in _ground_attacks(opponent)), default=0.0)
