@@ -6,63 +6,208 @@ of its recorded inputs needs no CPU at all. Plans that must last a while ("walk 
 a moment", "guard this attack or not") are drawn from the RNG state at the start of a
 time window or of the opponent's move, which the state lets us recover exactly.
 
-The levels differ in how quickly and how often it sees an attack coming, how often it
-punishes a whiffed or blocked move, and how willing it is to attack.
+What it sees. A move the opponent started (an attack, a walk, a jump) it knows only once
+that move is `reaction_frames` old: until then it sees the fighter as it stood when the
+move began (the lunge, the steps, the take-off taken back), so a quick jab is never
+blocked on sight, only guarded against by anticipation, or kept out of by spacing. A
+jump's age is read from its arc, so an attack thrown in a jump too young to be seen is
+not seen either. Stance (standing or crouching) it sees at once, as the posture the move
+left; a landing too, the end of a jump begun long before.
+
+How it decides, by the move data (AttackData frame data, and how far each move reaches
+against each stance, worked out once per fighter pair from the hitboxes and hurt
+volumes):
+- block an attack it has seen if the shield can rise before the move's last active
+  frame, crouching against lows (`is_low`);
+- punish a move still recovering (after a block, or a whiff) when one of its own moves
+  reaches and lands before the opponent can act again;
+- keep its distance: hover just outside the opponent's reach, step in with a move that
+  reaches from there, step back out of contact;
+- against a fighter who keeps guarding, keep the pressure on and mix in lows
+  (overheads against a crouching guard), and throw once throws exist (`_throw_option`).
+
+The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
+they guard, anticipate and punish, how well they keep their distance and how willing
+they are to attack; never by damage or speed.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from game.sim import inputs, rng
-from game.sim.components import Action, Controls, Motion, Transform
-from game.sim.fighters import AttackData, FighterDef, Move
-from game.sim.geometry import floor_distance
-from game.sim.kinds import ATTACK, BLOCKSTUN, JUMP, LAND, RULES
+from game.sim.actions import stance
+from game.sim.components import Action, Controls, Motion, Shield, Transform
+from game.sim.constants import GRAVITY_MPS2, TICK_HZ
+from game.sim.fighters import AttackData, FighterDef, JumpData, Move
+from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
+from game.sim.kinds import AIRBORNE, ATTACK, BLOCKSTUN, GUARD, JUMP, LAND, RULES, WALK
 from game.sim.state import GameState
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
 KNOCKDOWN_WEIGHT = 0.3
+# An attack whose hitboxes come lower than this is a low: crouch-guard it. (One test in
+# one place: when attacks get a `level` field, `is_low` reads it instead.)
+LOW_ATTACK_M = 0.3
+# A blow coming down at least this steeply is an overhead.
+OVERHEAD_BLOW_Y = -0.5
+# The shield rises the tick after guard is pressed, and blocks from the tick after that.
+GUARD_RISE_TICKS = 2
+# Presses this many ticks before it can act come out the first tick it can (the input
+# buffer, constants.INPUT_BUFFER_TICKS, less a tick of margin).
+BUFFER_AHEAD_TICKS = 4
+# A fighter guarding this long (after the reaction delay) is "only guarding".
+TURTLE_TICKS = 30
+# Slack on reach tables (metres): pokes from a little inside their range, and
+# hovering a little outside the opponent's.
+POKE_MARGIN_M = 0.04
+HOVER_MARGIN_M = 0.06
+REACH_STEP_M = 0.02
+REACH_MAX_M = 2.0
+STANCES = ("stand", "crouch")
+# An opponent in the air this close may come down on it with a jump attack.
+ANTI_AIR_M = 1.4
+# Gravity as the motion system applies it (metres per tick per tick).
+GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
+MAX_AIR_TICKS = 120
+
+# Where a fighter stands to work out reaches: at the origin, facing +x.
+_ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
 
 # Salts: each decision draws from its own stream.
-_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _RANGE = range(6)
+_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER, _MISJUDGE = range(8)
 
 
 @dataclass(frozen=True, slots=True)
 class CpuLevel:
     name: str
-    reaction_frames: int  # how many frames of an attack pass before it is seen
-    guard_chance: float  # chance it guards an attack it has seen
-    punish_chance: float  # chance it punishes a move still recovering in range
+    reaction_frames: int  # how old the opponent's move must be before it is seen
+    guard_chance: float  # guards an attack it has seen and can still block
+    anticipate_chance: float  # share of windows in the opponent's reach spent guarding
+    punish_chance: float  # punishes a move still recovering within its reach
     aggression: float  # share of plan windows spent attacking when in range
+    spacing: float  # share of windows it steps back to just outside the opponent's reach
+    pressure: float  # share of windows it attacks a fighter who only guards
+    caution: float  # how much it avoids pokes unsafe on block (0: not at all, 1: never)
+    reach_error_m: float  # up to how far beyond a blow's reach it may think it lands
     jump_chance: float  # share of approach windows that become a jump-in
-    preferred_range_m: float
 
 
-LEVELS: dict[str, CpuLevel] = {
-    "easy": CpuLevel("easy", 14, 0.20, 0.15, 0.30, 0.10, 0.50),
-    "normal": CpuLevel("normal", 9, 0.45, 0.45, 0.45, 0.12, 0.45),
-    "hard": CpuLevel("hard", 5, 0.75, 0.85, 0.55, 0.10, 0.42),
-}
+def _level(number: int) -> CpuLevel:
+    """Level 1 to 8, each parameter moving evenly from level 1's value to level 8's."""
+    t = (number - 1) / (LEVEL_COUNT - 1)
+
+    def between(low: float, high: float) -> float:
+        return round(low + (high - low) * t, 3)
+
+    return CpuLevel(
+        name=str(number),
+        reaction_frames=round(between(30, 10)),
+        guard_chance=between(0.25, 0.97),
+        anticipate_chance=between(0.10, 0.45),
+        punish_chance=between(0.15, 0.97),
+        aggression=between(0.40, 0.30),
+        spacing=between(0.10, 0.25),
+        pressure=between(0.30, 0.90),
+        caution=between(0.0, 0.8),
+        reach_error_m=between(0.2, 0.0),
+        jump_chance=between(0.12, 0.05),
+    )
+
+
+LEVEL_COUNT = 8
+LEVELS: dict[str, CpuLevel] = {str(n): _level(n) for n in range(1, LEVEL_COUNT + 1)}
+# The old names, kept: easy, normal and hard are levels 2, 4 and 6.
+LEVEL_ALIASES: dict[str, str] = {"easy": "2", "normal": "4", "hard": "6"}
+
+
+def level_named(name: str) -> CpuLevel:
+    """A level by its number ("1" to "8") or name (easy, normal, hard); KeyError if none."""
+    return LEVELS[LEVEL_ALIASES.get(name, name)]
+
+
+def is_low(attack: AttackData) -> bool:
+    """Whether an attack must be crouch-guarded (the one place that decides it)."""
+    return attack.low_m < LOW_ATTACK_M
+
+
+def is_overhead(attack: AttackData) -> bool:
+    """Whether an attack comes down from above (the answer to a crouching guard)."""
+    return attack.blow[1] <= OVERHEAD_BLOW_Y
+
+
+# (attacker's id and digest, defender's id and digest) -> (move, stance) -> metres.
+_REACH_CACHE: dict[tuple[str, str, str, str], dict[tuple[str, str], float]] = {}
+
+
+def hit_distances(attacker: FighterDef, defender: FighterDef) -> Mapping[tuple[str, str], float]:
+    """How far apart (feet centre to feet centre) each of the attacker's ground attacks
+    still strikes the defender standing or crouching: (move, stance) -> metres, 0.0 if
+    never. Worked out from the hitboxes on their live frames (the lunge taken as even over
+    the move) against the stance's hurt volumes, once per pair of fighter data: it is a
+    pure function of immutable data, so the cache changes no result."""
+    key = (attacker.id, attacker.digest, defender.id, defender.digest)
+    table = _REACH_CACHE.get(key)
+    if table is None:
+        table = {
+            (move.name, where): _farthest_hit(move, defender, where)
+            for move in _ground_attacks(attacker)
+            for where in STANCES
+        }
+        _REACH_CACHE[key] = table
+    return table
+
+
+def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
+    attack = move.attack
+    volumes = defender.hurt[where]
+    # Nothing can strike farther than the hitboxes' own reach plus the defender's
+    # deepest volume: start the scan there.
+    depth = max(max(abs(v.a[2]), abs(v.b[2])) + v.radius for v in volumes)
+    farthest = min(REACH_MAX_M, attack.reach_m + depth + REACH_STEP_M)
+    for i in range(round(farthest / REACH_STEP_M), 0, -1):
+        distance = i * REACH_STEP_M
+        target = Transform(distance, 0.0, 0.0, -1.0, 0.0)
+        for box in attack.hitboxes:
+            for frame in range(box.first_frame, box.last_frame + 1):
+                me = Transform(attack.lunge_per_tick * frame, 0.0, 0.0, 1.0, 0.0)
+                center = to_world(me, box.centers[frame - box.first_frame])
+                if any(sphere_hits_volume(center, box.radius, target, v) for v in volumes):
+                    return distance
+    return 0.0
 
 
 def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     """This tick's buttons for the CPU playing `player` (0 or 1)."""
+    if state.match.phase != "fight":
+        if state.match.phase == "intro":
+            # Work out the reach tables while the round is announced, not on its
+            # first fighting tick (once per pair of fighter data; cached after).
+            me, them = state.fighters[player], state.fighters[1 - player]
+            hit_distances(state.fighter_def(me), state.fighter_def(them))
+            hit_distances(state.fighter_def(them), state.fighter_def(me))
+        return 0
     world = state.world
-    me = state.fighters[player]
-    them = state.fighters[1 - player]
+    me, them = state.fighters[player], state.fighters[1 - player]
     my_action = world.component(me, Action)
     their_action = world.component(them, Action)
     fighter = state.fighter_def(me)
     opponent = state.fighter_def(them)
     held_before = world.component(me, Controls).held
     tm, tt = world.component(me, Transform), world.component(them, Transform)
-    distance = floor_distance(tm.x, tm.z, tt.x, tt.z)
-    gap = distance - opponent.push_radius_m  # from my feet to their body's edge
-
-    def chance(*salt: int) -> float:
-        return rng.draw(state.rng, player, *salt)
+    their_motion = world.component(them, Motion)
+    seen = their_action.frame >= level.reaction_frames
+    # Where it sees them: where they stood before a move it has not seen yet.
+    seen_x, seen_z, airborne = _seen_place(
+        their_action, opponent, tt, their_motion, level.reaction_frames
+    )
+    distance = floor_distance(tm.x, tm.z, seen_x, seen_z)
+    their_shield = world.component(them, Shield)
+    their_stance = stance(their_action, opponent, their_shield.crouching)
+    mine = hit_distances(fighter, opponent)
+    theirs = hit_distances(opponent, fighter)
 
     def window_chance(salt: int, window: int = PLAN_WINDOW_TICKS) -> float:
         # The RNG state at the start of this window: the same for every tick in it.
@@ -70,97 +215,384 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         start = (state.rng - back * rng.GOLDEN) & rng.MASK64
         return rng.draw(start, player, salt, state.tick - back)
 
-    if state.match.phase != "fight":
-        return 0
+    def their_move_chance(salt: int) -> float:
+        # Drawn when the opponent's current action began: one answer per move.
+        started = state.tick - their_action.frame
+        start = (state.rng - their_action.frame * rng.GOLDEN) & rng.MASK64
+        return rng.draw(start, player, salt, started)
 
-    # A jump in progress: kick on the way down once close enough.
+    # A jump in progress: strike on the way down once close enough.
     if my_action.kind is JUMP and not world.component(me, Motion).grounded:
         air = [m for m in fighter.attacks if m.command is not None and m.command.air]
-        if air and gap < 0.9 and world.component(me, Motion).vy < 0.02:
+        if air and distance < 1.2 and world.component(me, Motion).vy < 0.02:
             pick = air[int(window_chance(_JUMP_ATTACK) * len(air)) % len(air)]
             return _press(pick, held_before)
         return 0
 
     free = RULES[my_action.kind].can_act
     # Guard held while blocking or landing counts too: it holds or rises as they end.
-    can_act = free or my_action.kind in (BLOCKSTUN, LAND)
+    can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
+    attack = opponent.moves[their_action.name].attack if their_action.kind is ATTACK else None
 
-    # Defence: an attack coming that it has noticed.
-    threat = _threat(their_action, opponent, gap, level)
-    if threat is not None and can_act:
-        started = state.tick - their_action.frame
-        if rng.draw(state.rng - their_action.frame * rng.GOLDEN, player, _GUARD, started) < (
-            level.guard_chance
-        ):
-            low = threat.low_m < 0.25
-            return inputs.GUARD | (inputs.DOWN if low else 0)
+    # Defence by sight: an attack it has seen, that can still hit, and that it can
+    # still block (the shield is up before the move's last active frame).
+    if attack is not None and seen and can_guard and not their_action.connected:
+        reach = theirs.get((their_action.name, "stand"), attack.reach_m + 0.3)
+        in_time = their_action.frame + GUARD_RISE_TICKS <= attack.last_active
+        close = distance <= reach + HOVER_MARGIN_M
+        if in_time and close and their_move_chance(_GUARD) < level.guard_chance:
+            return _guard(attack)
+
+    # Anti-air: a fighter in the air close by comes down with a jump attack. Knock it
+    # out of the air with a blow that meets its arc (any blow that lands on a fighter
+    # in the air knocks it down), or guard it.
+    if airborne and distance < ANTI_AIR_M:
+        roll = window_chance(_ANTI_AIR, 2 * PLAN_WINDOW_TICKS)
+        # Strike only a jump that has thrown nothing yet (or nothing left): into a
+        # jump attack on its way, guard.
+        striking = their_action.kind is ATTACK and not (
+            seen and their_action.frame > opponent.moves[their_action.name].attack.last_active
+        )
+        if free and not striking and roll < level.punish_chance:
+            # A jump that can still throw an attack: strike before one could come out.
+            spent = their_action.kind is not JUMP
+            within = MAX_AIR_TICKS if spent else _fastest_air_startup(opponent)
+            blow = _anti_air(fighter, tm, opponent, tt, their_motion, within)
+            if blow is not None:
+                return _press(blow, held_before)
+        if can_guard and roll < level.guard_chance:
+            return inputs.GUARD
+
+    # Punish: a move it has seen still recovering (blocked, or whiffed out of reach),
+    # and a move of its own that lands before the opponent can act again: after its
+    # own blockstun if it is blocking, after a few steps in if it is out of reach.
+    recovering = attack is not None and their_action.frame > attack.last_active
+    if attack is not None and seen and (recovering or their_action.connected):
+        left = attack.duration - their_action.frame
+        busy = 0 if free else _ticks_until_free(my_action)
+        if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
+            step = fighter.moves["walk_forward"].walk.speed_per_tick if free else 0.0
+            punish = _best_punish(fighter, mine, distance, their_stance, left - busy, step)
+            if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
+                if distance > mine[(punish.name, their_stance)]:
+                    return inputs.FORWARD  # in reach in a step or two
+                return _press(punish, held_before)
+    # A jump's arc is seen, not read: where and when a fighter in the air comes down,
+    # and the landing frames after it, are a punish window like a move's recovery.
+    landing = _landing_window(state, them, opponent, their_action, seen)
+    if landing is not None:
+        lands_in, open_for, where_x, where_z = landing
+        busy = 0 if free else _ticks_until_free(my_action)
+        if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
+            at = floor_distance(tm.x, tm.z, where_x, where_z)
+            punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for)
+            # A landing is long in view (the jump began well before): easier to punish
+            # than a recovery read off a move.
+            easy = level.punish_chance**0.5
+            if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
+                return _press(punish, held_before)
+    if my_action.kind is BLOCKSTUN:
+        # Hold the shield through blockstun (it stays up, crouching as it was).
+        crouching = world.component(me, Shield).crouching
+        return inputs.GUARD | (inputs.DOWN if crouching else 0)
     if not free:
         return 0
 
-    # Punish: the opponent is stuck in recovery within reach.
-    if _recovering(their_action, opponent):
-        started = state.tick - their_action.frame
-        lucky = rng.draw(state.rng - their_action.frame * rng.GOLDEN, player, _PUNISH, started)
-        quick = _moves_in_range(fighter, gap, fastest=True)
-        if quick and lucky < level.punish_chance:
-            return _press(quick[0], held_before)
-
-    # Neutral: a plan per window.
     plan = window_chance(_PLAN)
-    in_range = _moves_in_range(fighter, gap)
     half = state.config.ring_half_size_m
-    my_back_to_edge = _near_edge_behind(tm, half)
-    if in_range and plan < level.aggression:
-        return _press(_pick(in_range, chance(_MOVE)), held_before)
-    # How close it wants to be this window: in jab range sometimes, at kick range others.
-    wanted = level.preferred_range_m * (0.55 + 0.5 * window_chance(_RANGE, 2 * PLAN_WINDOW_TICKS))
-    if gap > wanted:
-        if plan > 1.0 - level.jump_chance and gap < 2.0:
+    back_to_edge = _near_edge_behind(tm, half)
+    where = their_stance if their_stance in STANCES else "stand"
+    # Lower levels misjudge their reach a little, and whiff.
+    misjudged = level.reach_error_m * window_chance(_MISJUDGE)
+    pokes = [
+        m
+        for m in _ground_attacks(fighter)
+        if distance <= mine[(m.name, where)] - POKE_MARGIN_M + misjudged
+    ]
+    poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
+    their_reach = max((theirs[(m.name, "stand")] for m in _ground_attacks(opponent)), default=0.0)
+
+    # Someone who only guards: press in, mix lows (overheads against a crouching guard),
+    # and throw once throws exist.
+    turtling = their_action.kind in (GUARD, BLOCKSTUN) and their_action.frame >= max(
+        TURTLE_TICKS, level.reaction_frames
+    )
+    if turtling and plan < level.pressure:
+        throw = _throw_option(state, player)
+        if throw is not None:
+            return throw
+        if pokes:
+            mix = _mixups(pokes, crouching=their_shield.crouching)
+            return _press(
+                _pick(mix or pokes, window_chance(_MOVE, 3), opponent, level.caution), held_before
+            )
+        return inputs.FORWARD
+
+    # Neutral: one plan per window.
+    if plan < level.aggression:
+        if pokes:
+            pick = _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution)
+            return _press(pick, held_before)
+        if plan > level.aggression * (1.0 - level.jump_chance) and distance < 2.0:
             return inputs.UP | inputs.FORWARD
-        # Walk in most of the time; sometimes wait and watch.
-        return inputs.FORWARD if plan < 0.85 or my_back_to_edge else 0
-    if my_back_to_edge:
-        return inputs.FORWARD if plan < 0.6 else inputs.UP | inputs.FORWARD
-    if plan > 0.8:
-        return inputs.BACK  # step out and make them whiff
-    if plan > 0.7:
-        return inputs.DOWN  # duck under high blows
+        return inputs.FORWARD
+    plan -= level.aggression
+    if plan < level.spacing:
+        # Hover just outside its reach, ready to step in.
+        hover = max(their_reach, poke_range) + HOVER_MARGIN_M * window_chance(_HOVER)
+        if distance < hover and not back_to_edge:
+            return inputs.BACK
+        if back_to_edge and distance <= their_reach + HOVER_MARGIN_M:
+            # No room to step back: a blow that lands here rings it out, a blocked one
+            # cannot. Guard, and let the punishes win the ground back.
+            return _guard_against(opponent)
+        return inputs.FORWARD if distance > hover + 0.15 else 0
+    plan -= level.spacing
+    if plan < level.anticipate_chance and distance <= _jump_in_reach(opponent, their_reach):
+        return _guard_against(opponent)
+    # The rest: walk in to poking range, or wait and watch.
+    if distance > poke_range - POKE_MARGIN_M:
+        return inputs.FORWARD if plan < 0.6 or back_to_edge else 0
+    if back_to_edge:
+        return inputs.FORWARD
     return 0
 
 
-def _threat(action: Action, opponent: FighterDef, gap: float, level: CpuLevel) -> AttackData | None:
-    if action.kind is not ATTACK:
-        return None
-    attack = opponent.moves[action.name].attack
-    if not level.reaction_frames <= action.frame <= attack.last_active:
-        return None
-    return attack if gap < attack.reach_m + 0.35 else None
+def _throw_option(state: GameState, player: int) -> int | None:
+    """The buttons of a throw on a fighter who keeps guarding, or None. Throws are not
+    in the rules yet: this is where the CPU will take them (in range, P+G)."""
+    return None
 
 
-def _recovering(action: Action, opponent: FighterDef) -> bool:
+def _guard(attack: AttackData) -> int:
+    return inputs.GUARD | (inputs.DOWN if is_low(attack) else 0)
+
+
+def _guard_against(opponent: FighterDef) -> int:
+    """Guard without having seen what comes: standing (it covers the most moves)."""
+    return inputs.GUARD
+
+
+def _ticks_until_free(action: Action) -> int:
+    return max(0, action.duration - action.frame) if action.duration else 0
+
+
+def _ground_attacks(fighter: FighterDef) -> list[Move]:
+    return [m for m in fighter.attacks if m.command is not None and not m.command.air]
+
+
+def _best_punish(
+    fighter: FighterDef,
+    reach: Mapping[tuple[str, str], float],
+    distance: float,
+    where: str,
+    window: int,
+    step_m: float,
+) -> Move | None:
+    """The most damaging move that strikes within `window` ticks: from here, or after
+    walking into its reach at `step_m` a tick (0: it cannot walk)."""
+    if where not in STANCES:
+        return None
+    best: Move | None = None
+    for move in _ground_attacks(fighter):
+        attack = move.attack
+        short = distance - reach[(move.name, where)]
+        if short > 0.0 and step_m <= 0.0:
+            continue
+        walk = 0 if short <= 0.0 else int(short / step_m) + 1
+        if walk + attack.startup_frames + 1 > window:
+            continue
+        if best is None or attack.damage > best.attack.damage:
+            best = move
+    return best
+
+
+def _seen_place(
+    action: Action, fighter: FighterDef, t: Transform, motion: Motion, reaction: int
+) -> tuple[float, float, bool]:
+    """Where the CPU sees a fighter (x, z) and whether in the air: where it is, except
+    that a move it has not seen yet has not moved it (its lunge, walk or jump taken back:
+    the fighter as it stood when the move began). So the CPU answers nothing less than
+    `reaction_frames` old, and a rollback that corrects fewer ticks of a remote player's
+    input than that leaves its choices as they were."""
+    in_air = not motion.grounded and action.kind in (JUMP, ATTACK)
+    if action.frame >= reaction:
+        return t.x, t.z, in_air
+    moved = 0.0
+    move = fighter.moves.get(action.name)
+    if move is None:
+        return t.x, t.z, in_air  # a built-in state: nothing it chose
+    if in_air and action.kind is ATTACK:
+        # An attack thrown in a jump: the jump is seen if it began long enough ago
+        # (its age read from the arc), the attack not yet.
+        jump = _jump_of(fighter)
+        if jump is None:
+            return t.x, t.z, in_air
+        airtime = max(0, round((jump.rise_per_tick - motion.vy) / GRAVITY_PER_TICK2))
+        if airtime + jump.startup_frames >= reaction:
+            return t.x, t.z, True
+        return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
+    if action.kind is ATTACK and motion.grounded:
+        moved = move.attack.lunge_per_tick * min(action.frame, move.attack.last_active)
+    elif action.kind is WALK:
+        moved = move.walk.speed_per_tick * action.frame
+    elif action.kind is JUMP:
+        takeoff = move.jump.startup_frames
+        # Back to the take-off spot (the travel is along the velocity, not the facing).
+        airtime = max(0, action.frame - takeoff)
+        return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
+    return t.x - t.facing_x * moved, t.z - t.facing_z * moved, in_air
+
+
+def _jump_in_reach(fighter: FighterDef, ground_reach: float) -> float:
+    """How far away a jump-in can still strike: its travel over the whole flight, then a
+    ground blow's reach (a fair stand-in for an air attack's)."""
+    jump = _jump_of(fighter)
+    if jump is None:
+        return ground_reach
+    flight = 2.0 * jump.rise_per_tick / GRAVITY_PER_TICK2
+    return ground_reach + jump.travel_per_tick * flight
+
+
+def _jump_of(fighter: FighterDef) -> JumpData | None:
+    return next((m.jump for m in fighter.moves.values() if m.kind is JUMP), None)
+
+
+def _fastest_air_startup(fighter: FighterDef) -> int:
+    air = [m.attack.startup_frames for m in fighter.attacks if m.command and m.command.air]
+    return min(air, default=MAX_AIR_TICKS)
+
+
+def _anti_air(
+    fighter: FighterDef,
+    me: Transform,
+    opponent: FighterDef,
+    them: Transform,
+    motion: Motion,
+    within: int,
+) -> Move | None:
+    """The quickest ground attack that, pressed now, meets the airborne fighter on its
+    arc during its live frames, at most `within` ticks from now: their flight predicted
+    tick by tick (gravity, and the push that keeps two fighters' bodies apart), along
+    the line between the two."""
+    volumes = opponent.hurt["air"]
+    apart = fighter.push_radius_m + opponent.push_radius_m
+    gap = floor_distance(me.x, me.z, them.x, them.z)
+    # Their speed towards me, along my facing.
+    closing = -(motion.vx * me.facing_x + motion.vz * me.facing_z)
+    moves = sorted(_ground_attacks(fighter), key=lambda m: (m.attack.startup_frames, m.name))
+    for move in moves:
+        attack = move.attack
+        for box in attack.hitboxes:
+            for frame in range(box.first_frame, min(box.last_frame, within) + 1):
+                y, vy = them.y, motion.vy
+                for _ in range(frame):
+                    vy -= GRAVITY_PER_TICK2
+                    y += vy
+                if y <= 0.0:
+                    break  # landed by then: the landing punish's business
+                lunge = attack.lunge_per_tick * frame
+                ahead = max(apart, gap - closing * frame - lunge)
+                target = Transform(ahead, y, 0.0, -1.0, 0.0)
+                center = to_world(_ORIGIN, box.centers[frame - box.first_frame])
+                if any(sphere_hits_volume(center, box.radius, target, v) for v in volumes):
+                    return move
+    return None
+
+
+def _landing_window(
+    state: GameState, them: int, opponent: FighterDef, action: Action, seen: bool
+) -> tuple[int, int, float, float] | None:
+    """For a fighter coming down from a jump with no attack left to throw (or landing
+    now): (ticks until it lands, ticks it stays stuck after, and where it lands), else
+    None."""
+    landing_frames = max(
+        (m.jump.landing_frames for m in opponent.moves.values() if m.kind is JUMP), default=0
+    )
     if action.kind is LAND:
-        return True
-    if action.kind is not ATTACK:
-        return False
-    attack = opponent.moves[action.name].attack
-    return action.frame > attack.last_active and attack.duration - action.frame > 6
+        return 0, max(0, action.duration - action.frame), *_floor_xz(state, them)
+    motion = state.world.component(them, Motion)
+    if motion.grounded:
+        return None
+    spent = action.kind is AIRBORNE or (
+        action.kind is ATTACK
+        and seen
+        and action.frame > opponent.moves[action.name].attack.last_active
+    )
+    if not spent:
+        return None
+    t = state.world.component(them, Transform)
+    y, vy = t.y, motion.vy
+    for ticks in range(1, MAX_AIR_TICKS):
+        vy -= GRAVITY_PER_TICK2
+        y += vy
+        if y <= 0.0:
+            return ticks, landing_frames, t.x + motion.vx * ticks, t.z + motion.vz * ticks
+    return None
 
 
-def _moves_in_range(fighter: FighterDef, gap: float, *, fastest: bool = False) -> list[Move]:
-    moves = [
-        m
-        for m in fighter.attacks
-        if m.command is not None and not m.command.air and m.attack.reach_m + 0.05 >= gap
+def _floor_xz(state: GameState, entity: int) -> tuple[float, float]:
+    t = state.world.component(entity, Transform)
+    return t.x, t.z
+
+
+def _landing_punish(
+    fighter: FighterDef,
+    reach: Mapping[tuple[str, str], float],
+    distance: float,
+    lands_in: int,
+    open_for: int,
+) -> Move | None:
+    """The most damaging move pressed now whose first active frame comes after the
+    landing, while the lander is still stuck, and reaches where it lands."""
+    best: Move | None = None
+    for move in _ground_attacks(fighter):
+        attack = move.attack
+        hits_at = attack.startup_frames + 1
+        if not lands_in < hits_at <= lands_in + open_for:
+            continue
+        if distance > reach[(move.name, "stand")] - POKE_MARGIN_M:
+            continue
+        if best is None or attack.damage > best.attack.damage:
+            best = move
+    return best
+
+
+def block_disadvantage(attack: AttackData) -> int:
+    """Ticks the attacker is still recovering once the defender's blockstun ends, when
+    the first active frame is blocked (hitstop freezes both alike)."""
+    return attack.active_frames - 1 + attack.recovery_frames - attack.blockstun_frames
+
+
+def fastest_startup(fighter: FighterDef) -> int:
+    return min((m.attack.startup_frames for m in _ground_attacks(fighter)), default=99)
+
+
+def unsafe_on_block(attack: AttackData, opponent: FighterDef) -> bool:
+    """Whether the opponent's fastest attack lands in the time the attacker is still
+    recovering after blockstun: a move to punish, and one to poke with only carefully."""
+    return block_disadvantage(attack) > fastest_startup(opponent)
+
+
+def _mixups(moves: list[Move], *, crouching: bool) -> list[Move]:
+    """Against a crouching guard the overheads; against a standing one the lows."""
+    if crouching:
+        return [m for m in moves if is_overhead(m.attack)]
+    return [m for m in moves if is_low(m.attack)]
+
+
+def _pick(moves: list[Move], roll: float, opponent: FighterDef, caution: float) -> Move:
+    """A move at random; the slow, risky knockdown blow comes out less often, and slow
+    moves and moves unsafe on block less often the more cautious the level."""
+    quickest = min(m.attack.startup_frames for m in moves)
+    weights = [
+        (KNOCKDOWN_WEIGHT if m.attack.knockdown else 1.0)
+        * (1.0 - caution if unsafe_on_block(m.attack, opponent) else 1.0)
+        # Slow pokes get stuffed: the more cautious, the more it keeps to quick ones.
+        * (quickest / m.attack.startup_frames) ** (2.0 * caution)
+        + 1e-6
+        for m in moves
     ]
-    if fastest:
-        moves.sort(key=lambda m: (m.attack.startup_frames, m.name))
-        return moves[:1]
-    return moves
-
-
-def _pick(moves: list[Move], roll: float) -> Move:
-    """A move at random; the slow, risky knockdown blow comes out less often."""
-    weights = [KNOCKDOWN_WEIGHT if m.attack.knockdown else 1.0 for m in moves]
     target = roll * sum(weights)
     for move, weight in zip(moves, weights, strict=True):
         target -= weight
