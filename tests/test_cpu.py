@@ -160,8 +160,8 @@ def test_levels_are_ordered() -> None:
 
 
 def test_low_attacks_are_the_ones_under_the_guard(roster: Roster) -> None:
-    """The one test of what is low (until attacks carry a level): the low kick and the
-    low punch, not the punches to the head or the overhead."""
+    """What the CPU crouch-guards is the attack's level: the low kick and the low punch,
+    not the punches to the head or the overhead."""
     moves = roster["kiko"].moves
     assert is_low(moves["low_kick"].attack) and is_low(moves["low_punch"].attack)
     for name in ("jab_punch", "straight_punch", "axe_kick", "double_palm_punch"):
@@ -266,3 +266,50 @@ def test_balance_script_prints_patterns_and_the_ladder() -> None:
         check=False,
     )
     assert bad.returncode == 2 and "--patterns" in bad.stderr
+
+
+def _against_pattern(roster: Roster, pattern: str, level: str, seed: int) -> MatchRun:
+    from game.controllers import PatternController
+    from game.runner import run_match
+    from game.session import MatchSession
+
+    sides = [PatternController.looping(pattern), CpuController(level)]
+    session = MatchSession(roster, ("kiko", "tetsu"), sides, seed=seed, views=False)
+    return run_match(session, max_ticks=20_000)
+
+
+@pytest.mark.parametrize("level", ["normal", "8"])
+def test_holding_guard_loses_to_throws_and_mids(roster: Roster, level: str) -> None:
+    """Holding a standing guard loses the match to throws; holding a crouching guard
+    loses it to the mids a crouching guard does not stop."""
+    standing = _against_pattern(roster, "G*1", level, seed=3)
+    assert standing.state.match.winner == "p2"
+    events = standing.session.events.all_events()
+    assert any(isinstance(e, ev.Throw) and e.attacker == 1 for e in events)
+    crouching = _against_pattern(roster, "DG*1", level, seed=3)
+    assert crouching.state.match.winner == "p2"
+    landed = [e.move for e in crouching.session.events.all_events() if isinstance(e, ev.Hit)]
+    assert landed and all(roster["tetsu"].moves[m].attack.level == "mid" for m in landed)
+
+
+def test_the_cpu_escapes_throws_more_the_higher_its_level(roster: Roster) -> None:
+    """Thrown from close range on the first fight tick, over 20 RNG states: level 8
+    breaks free of most grabs, level 1 of few."""
+    from game.sim.inputs import GUARD, PUNCH
+    from game.sim.rng import seed_state
+    from tests.scenario import fight_state
+
+    rates = {}
+    for level in ("1", "8"):
+        grabs = escapes = 0
+        for seed in range(20):
+            state = fight_state(roster, distance=0.55)
+            state.rng = seed_state(seed)
+            events = step(state, (PUNCH | GUARD, 0))
+            for _ in range(40):
+                events += step(state, (0, cpu_input(state, 1, LEVELS[level])))
+            grabs += sum(isinstance(e, ev.Throw) for e in events)
+            escapes += sum(isinstance(e, ev.ThrowEscape) for e in events)
+        assert grabs >= 5, (level, grabs)
+        rates[level] = escapes / grabs
+    assert rates["8"] > 0.3 and rates["1"] < 0.15, rates

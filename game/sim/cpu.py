@@ -18,13 +18,14 @@ How it decides, by the move data (AttackData frame data, and how far each move r
 against each stance, worked out once per fighter pair from the hitboxes and hurt
 volumes):
 - block an attack it has seen if the shield can rise before the move's last active
-  frame, crouching against lows (`is_low`);
+  frame, at the attack's level (crouching against lows, standing against highs and mids);
 - punish a move still recovering (after a block, or a whiff) when one of its own moves
   reaches and lands before the opponent can act again;
 - keep its distance: hover just outside the opponent's reach, step in with a move that
   reaches from there, step back out of contact;
-- against a fighter who keeps guarding, keep the pressure on and mix in lows
-  (overheads against a crouching guard), and throw once throws exist (`_throw_option`).
+- against a fighter who keeps guarding, keep the pressure on: throw when in a throw's
+  range, else mix in lows against a standing guard and mids against a crouching one;
+- when thrown, break free (P+G within the throw's escape window) at its level's rate.
 
 The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
 they guard, anticipate and punish, how well they keep their distance and how willing
@@ -40,19 +41,25 @@ from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Motion, Shield, Transform
 from game.sim.constants import GRAVITY_MPS2, TICK_HZ
-from game.sim.fighters import AttackData, FighterDef, JumpData, Move
+from game.sim.fighters import AttackData, FighterDef, JumpData, Level, Move
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
-from game.sim.kinds import AIRBORNE, ATTACK, BLOCKSTUN, GUARD, JUMP, LAND, RULES, WALK
+from game.sim.kinds import (
+    AIRBORNE,
+    ATTACK,
+    BLOCKSTUN,
+    GUARD,
+    JUMP,
+    LAND,
+    RULES,
+    THROW,
+    THROWN,
+    WALK,
+)
 from game.sim.state import GameState
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
 KNOCKDOWN_WEIGHT = 0.3
-# An attack whose hitboxes come lower than this is a low: crouch-guard it. (One test in
-# one place: when attacks get a `level` field, `is_low` reads it instead.)
-LOW_ATTACK_M = 0.3
-# A blow coming down at least this steeply is an overhead.
-OVERHEAD_BLOW_Y = -0.5
 # The shield rises the tick after guard is pressed, and blocks from the tick after that.
 GUARD_RISE_TICKS = 2
 # Presses this many ticks before it can act come out the first tick it can (the input
@@ -77,7 +84,11 @@ MAX_AIR_TICKS = 120
 _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
 
 # Salts: each decision draws from its own stream.
-_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER, _MISJUDGE = range(8)
+_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER, _MISJUDGE, _ESCAPE, _THROW = range(
+    10
+)
+# Stepping in to throw: a throw's range less this margin counts as in range.
+THROW_MARGIN_M = 0.03
 
 
 @dataclass(frozen=True, slots=True)
@@ -93,6 +104,7 @@ class CpuLevel:
     caution: float  # how much it avoids pokes unsafe on block (0: not at all, 1: never)
     reach_error_m: float  # up to how far beyond a blow's reach it may think it lands
     jump_chance: float  # share of approach windows that become a jump-in
+    escape_chance: float  # breaks free of a throw (a guess: escapes are faster than sight)
 
 
 def _level(number: int) -> CpuLevel:
@@ -114,6 +126,7 @@ def _level(number: int) -> CpuLevel:
         caution=between(0.0, 0.8),
         reach_error_m=between(0.2, 0.0),
         jump_chance=between(0.12, 0.05),
+        escape_chance=between(0.05, 0.6),
     )
 
 
@@ -129,13 +142,8 @@ def level_named(name: str) -> CpuLevel:
 
 
 def is_low(attack: AttackData) -> bool:
-    """Whether an attack must be crouch-guarded (the one place that decides it)."""
-    return attack.low_m < LOW_ATTACK_M
-
-
-def is_overhead(attack: AttackData) -> bool:
-    """Whether an attack comes down from above (the answer to a crouching guard)."""
-    return attack.blow[1] <= OVERHEAD_BLOW_Y
+    """Whether an attack must be crouch-guarded: its level, from the move data."""
+    return attack.level is Level.LOW
 
 
 # (attacker's id and digest, defender's id and digest) -> (move, stance) -> metres.
@@ -229,6 +237,9 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
             return _press(pick, held_before)
         return 0
 
+    if my_action.kind is THROWN:
+        return _escape(state, player, my_action, opponent, held_before, level)
+
     free = RULES[my_action.kind].can_act
     # Guard held while blocking or landing counts too: it holds or rises as they end.
     can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
@@ -318,7 +329,7 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         TURTLE_TICKS, level.reaction_frames
     )
     if turtling and plan < level.pressure:
-        throw = _throw_option(state, player)
+        throw = _throw_option(fighter, distance, window_chance(_THROW, 3), held_before)
         if throw is not None:
             return throw
         if pokes:
@@ -358,10 +369,38 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     return 0
 
 
-def _throw_option(state: GameState, player: int) -> int | None:
-    """The buttons of a throw on a fighter who keeps guarding, or None. Throws are not
-    in the rules yet: this is where the CPU will take them (in range, P+G)."""
-    return None
+def _throw_option(fighter: FighterDef, distance: float, roll: float, held: int) -> int | None:
+    """The buttons of a throw (P+G, or B+P+G) on a fighter who keeps guarding, when it is
+    within a throw's range; None when none reaches."""
+    throws = sorted(
+        (m for m in fighter.moves.values() if m.kind is THROW and m.command is not None),
+        key=lambda m: m.name,
+    )
+    reach = [m for m in throws if distance <= m.throw.range_m - THROW_MARGIN_M]
+    if not reach:
+        return None
+    return _press(reach[int(roll * len(reach)) % len(reach)], held)
+
+
+def _escape(
+    state: GameState,
+    player: int,
+    action: Action,
+    thrower: FighterDef,
+    held: int,
+    level: CpuLevel,
+) -> int:
+    """Thrown: press P+G within the escape window at the level's rate (one guess per
+    throw, drawn when the grab began), releasing first what is still held."""
+    move = thrower.moves.get(action.cause)
+    if move is None or move.kind is not THROW or action.frame > move.throw.escape_frames:
+        return 0
+    began = state.tick - action.frame
+    start = (state.rng - action.frame * rng.GOLDEN) & rng.MASK64
+    if rng.draw(start, player, _ESCAPE, began) >= level.escape_chance:
+        return 0
+    both = inputs.PUNCH | inputs.GUARD
+    return 0 if held & both else both
 
 
 def _guard(attack: AttackData) -> int:
@@ -575,9 +614,10 @@ def unsafe_on_block(attack: AttackData, opponent: FighterDef) -> bool:
 
 
 def _mixups(moves: list[Move], *, crouching: bool) -> list[Move]:
-    """Against a crouching guard the overheads; against a standing one the lows."""
+    """What each guard does not stop: mids against a crouching guard (the overhead among
+    them), lows against a standing one."""
     if crouching:
-        return [m for m in moves if is_overhead(m.attack)]
+        return [m for m in moves if m.attack.level is Level.MID]
     return [m for m in moves if is_low(m.attack)]
 
 
