@@ -313,3 +313,16 @@ def test_the_cpu_escapes_throws_more_the_higher_its_level(roster: Roster) -> Non
         assert grabs >= 5, (level, grabs)
         rates[level] = escapes / grabs
     assert rates["8"] > 0.3 and rates["1"] < 0.15, rates
+
+
+def test_a_repeated_jump_in_loses_to_level_8(roster: Roster) -> None:
+    """Jump-in kicks over and over: level 8 guards each jump it has seen through to its
+    end (one answer per jump), leaves a spent jump unguarded, and punishes the landing,
+    with a throw where the lander is in range."""
+    throws = 0
+    for seed in (1, 2, 3):
+        run = _against_pattern(roster, "UF*10,K*2,.*30", "8", seed=seed)
+        assert run.state.match.winner == "p2", seed
+        events = run.session.events.all_events()
+        throws += sum(isinstance(e, ev.Throw) and e.attacker == 1 for e in events)
+    assert throws > 0

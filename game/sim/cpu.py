@@ -21,6 +21,9 @@ volumes):
   frame, at the attack's level (crouching against lows, standing against highs and mids);
 - punish a move still recovering (after a block, or a whiff) when one of its own moves
   reaches and lands before the opponent can act again;
+- guard a jump it has seen (one answer per jump, drawn when it began, so the guard is
+  held until it comes down), leave one whose attack is spent unguarded, and punish the
+  landing: with a throw when the lander comes down in a throw's range;
 - keep its distance: hover just outside the opponent's reach, step in with a move that
   reaches from there, step back out of contact;
 - against a fighter who keeps guarding, keep the pressure on: throw when in a throw's
@@ -258,7 +261,11 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     # out of the air with a blow that meets its arc (any blow that lands on a fighter
     # in the air knocks it down), or guard it.
     if airborne and distance < ANTI_AIR_M:
-        roll = window_chance(_ANTI_AIR, 2 * PLAN_WINDOW_TICKS)
+        # One answer per jump, drawn when it began (its age read from the arc): a guard
+        # chosen against it is held until it comes down, not dropped mid-flight.
+        age = _jump_age(their_action, opponent, their_motion)
+        start = (state.rng - age * rng.GOLDEN) & rng.MASK64
+        roll = rng.draw(start, player, _ANTI_AIR, state.tick - age)
         # Strike only a jump that has thrown nothing yet (or nothing left): into a
         # jump attack on its way, guard.
         striking = their_action.kind is ATTACK and not (
@@ -271,7 +278,12 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
             blow = _anti_air(fighter, tm, opponent, tt, their_motion, within)
             if blow is not None:
                 return _press(blow, held_before)
-        if can_guard and roll < level.guard_chance:
+        # A jump with its attack spent cannot strike again: leave its landing to the
+        # landing punish below rather than guard it.
+        spent_attack = their_action.kind is AIRBORNE or (
+            their_action.kind is ATTACK and not striking
+        )
+        if can_guard and roll < level.guard_chance and not spent_attack:
             return inputs.GUARD
 
     # Punish: a move it has seen still recovering (blocked, or whiffed out of reach),
@@ -291,12 +303,20 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     # A jump's arc is seen, not read: where and when a fighter in the air comes down,
     # and the landing frames after it, are a punish window like a move's recovery.
     landing = _landing_window(state, them, opponent, their_action, seen)
+    half = state.config.ring_half_size_m
     if landing is not None:
         lands_in, open_for, where_x, where_z = landing
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             at = floor_distance(tm.x, tm.z, where_x, where_z)
             punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for)
+            # A lander is on its feet and not attacking: a throw grabs it, and slams it
+            # away from the edge behind (over the shoulder when that is the edge's side).
+            grab = _landing_throw(
+                fighter, at, lands_in - busy, open_for, _near_edge_behind(tm, half)
+            )
+            if grab is not None and (punish is None or grab.throw.damage > punish.attack.damage):
+                punish = grab
             # A landing is long in view (the jump began well before): easier to punish
             # than a recovery read off a move.
             easy = level.punish_chance**0.5
@@ -310,7 +330,6 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         return 0
 
     plan = window_chance(_PLAN)
-    half = state.config.ring_half_size_m
     back_to_edge = _near_edge_behind(tm, half)
     where = their_stance if their_stance in STANCES else "stand"
     # Lower levels misjudge their reach a little, and whiff.
@@ -483,6 +502,18 @@ def _seen_place(
     return t.x - t.facing_x * moved, t.z - t.facing_z * moved, in_air
 
 
+def _jump_age(action: Action, fighter: FighterDef, motion: Motion) -> int:
+    """Ticks since a fighter in the air pressed jump: its action's age while still in the
+    jump, else read from its arc (take-off speed less what gravity has taken since)."""
+    if action.kind is JUMP:
+        return action.frame
+    jump = _jump_of(fighter)
+    if jump is None:
+        return action.frame
+    airtime = max(0, round((jump.rise_per_tick - motion.vy) / GRAVITY_PER_TICK2))
+    return airtime + jump.startup_frames
+
+
 def _jump_in_reach(fighter: FighterDef, ground_reach: float) -> float:
     """How far away a jump-in can still strike: its travel over the whole flight, then a
     ground blow's reach (a fair stand-in for an air attack's)."""
@@ -593,6 +624,29 @@ def _landing_punish(
         if distance > reach[(move.name, "stand")] - POKE_MARGIN_M:
             continue
         if best is None or attack.damage > best.attack.damage:
+            best = move
+    return best
+
+
+def _landing_throw(
+    fighter: FighterDef, distance: float, lands_in: int, open_for: int, edge_behind: bool
+) -> Move | None:
+    """A throw pressed now that grabs the lander on the ground by the first tick it can
+    act again (a lander who waits is still there; one who acts at once escapes it), when
+    it lands within the throw's range: over the shoulder with the edge behind (the lander
+    lands past it), else in front."""
+    best: Move | None = None
+    for move in sorted(fighter.moves.values(), key=lambda m: m.name):
+        if move.kind is not THROW or move.command is None:
+            continue
+        throw = move.throw
+        first, last = throw.startup_frames + 1, throw.startup_frames + throw.active_frames
+        if not (last > lands_in and first <= lands_in + open_for + 1):
+            continue
+        if distance > throw.range_m - THROW_MARGIN_M:
+            continue
+        behind = throw.land_offset_m[1] < 0.0
+        if best is None or behind == edge_behind:
             best = move
     return best
 
