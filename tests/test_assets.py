@@ -82,13 +82,10 @@ def _section(text: str, header: str) -> str:
 @pytest.fixture
 def assets(tmp_path: Path) -> Assets:
     fighters = tmp_path / "fighters"
-    movesets = tmp_path / "movesets"
     fighters.mkdir()
-    movesets.mkdir()
     fighter = fighters / "kiko.toml"
-    moveset = movesets / "standard.toml"
     shutil.copyfile(fixtures.FIGHTERS_DIR / "kiko.toml", fighter)
-    shutil.copyfile(fixtures.MOVESETS_DIR / "standard.toml", moveset)
+    movesets, moveset = fixtures.copy_moveset(tmp_path)
     return Assets(fighter=fighter, moveset_dir=movesets, moveset=moveset)
 
 

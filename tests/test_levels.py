@@ -3,7 +3,6 @@ data must say about it."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
@@ -129,16 +128,8 @@ def test_every_fighter_has_a_move_of_each_level(roster: dict[str, FighterDef]) -
         assert levels == set(Level), fid
 
 
-def _copy_moveset(tmp_path: Path) -> tuple[Path, Path]:
-    movesets = tmp_path / "movesets"
-    movesets.mkdir()
-    moveset = movesets / "standard.toml"
-    shutil.copyfile(fixtures.MOVESETS_DIR / "standard.toml", moveset)
-    return movesets, moveset
-
-
 def test_a_fighter_with_no_low_attack_is_refused(tmp_path: Path) -> None:
-    movesets, moveset = _copy_moveset(tmp_path)
+    movesets, moveset = fixtures.copy_moveset(tmp_path)
     text = moveset.read_text(encoding="utf-8")
     assert text.count('level = "low"') == 2
     moveset.write_text(text.replace('level = "low"', 'level = "mid"'), encoding="utf-8")

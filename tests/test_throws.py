@@ -3,7 +3,6 @@ who is down, can be broken with P+G in time, and ends in a slam (or a ring-out).
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
@@ -205,14 +204,6 @@ def test_a_throw_resimulated_from_a_snapshot_gives_the_same_states(
             assert checksum(again) == marks[i], (start, i)
 
 
-def _moveset_copy(tmp_path: Path) -> tuple[Path, Path]:
-    movesets = tmp_path / "movesets"
-    movesets.mkdir()
-    moveset = movesets / "standard.toml"
-    shutil.copyfile(fixtures.MOVESETS_DIR / "standard.toml", moveset)
-    return movesets, moveset
-
-
 @pytest.mark.parametrize(
     ("old", "new", "field"),
     [
@@ -229,7 +220,7 @@ def _moveset_copy(tmp_path: Path) -> tuple[Path, Path]:
 def test_bad_throw_data_names_file_and_field(
     tmp_path: Path, old: str, new: str, field: str
 ) -> None:
-    movesets, moveset = _moveset_copy(tmp_path)
+    movesets, moveset = fixtures.copy_moveset(tmp_path)
     text = moveset.read_text(encoding="utf-8")
     assert text.count(old) == 1, old
     moveset.write_text(text.replace(old, new), encoding="utf-8")
