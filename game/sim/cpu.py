@@ -50,7 +50,9 @@ from game.sim.kinds import (
     AIRBORNE,
     ATTACK,
     BLOCKSTUN,
+    GETUP,
     GUARD,
+    HITSTUN,
     JUMP,
     LAND,
     RULES,
@@ -59,6 +61,7 @@ from game.sim.kinds import (
     WALK,
 )
 from game.sim.state import GameState
+from game.sim.systems.moves import THROW_PAIR_TICKS
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
@@ -87,9 +90,22 @@ MAX_AIR_TICKS = 120
 _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
 
 # Salts: each decision draws from its own stream.
-_GUARD, _PLAN, _MOVE, _PUNISH, _JUMP_ATTACK, _ANTI_AIR, _HOVER, _MISJUDGE, _ESCAPE, _THROW = range(
-    10
-)
+(
+    _GUARD,
+    _PLAN,
+    _MOVE,
+    _PUNISH,
+    _JUMP_ATTACK,
+    _ANTI_AIR,
+    _HOVER,
+    _MISJUDGE,
+    _ESCAPE,
+    _THROW,
+    _RECOVER,
+) = range(11)
+# Coming out of hitstun or a get-up, it decides this many ticks before it can act
+# whether to come out guarding (G held as the stun ends raises the shield at once).
+RECOVER_GUARD_TICKS = 2
 # Stepping in to throw: a throw's range less this margin counts as in range.
 THROW_MARGIN_M = 0.03
 
@@ -192,6 +208,27 @@ def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
 
 def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     """This tick's buttons for the CPU playing `player` (0 or 1)."""
+    buttons = _decide(state, player, level)
+    controls = state.world.component(state.fighters[player], Controls)
+    return _apart_from_throw(buttons, controls, state.tick)
+
+
+def _apart_from_throw(buttons: int, controls: Controls, tick: int) -> int:
+    """P and G pressed a tick apart are a throw (or an escape) by the rules: a punch
+    pressed just after a guard was, or a guard just after a punch, waits a tick, so a
+    guard dropped for a jab never turns into a throw. P and G pressed together (a throw
+    it chose) are left as they are."""
+    fresh = buttons & ~controls.held
+    if fresh & inputs.PUNCH and not fresh & inputs.GUARD:
+        if tick - controls.guard_tick <= THROW_PAIR_TICKS:
+            return buttons & ~inputs.PUNCH
+    if fresh & inputs.GUARD and not fresh & inputs.PUNCH:
+        if tick - controls.punch_tick <= THROW_PAIR_TICKS:
+            return buttons & ~inputs.GUARD
+    return buttons
+
+
+def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     if state.match.phase != "fight":
         if state.match.phase == "intro":
             # Work out the reach tables while the round is announced, not on its
@@ -219,6 +256,9 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     their_stance = stance(their_action, opponent, their_shield.crouching)
     mine = hit_distances(fighter, opponent)
     theirs = hit_distances(opponent, fighter)
+    their_reach = max((theirs[(m.name, "stand")] for m in _ground_attacks(opponent)), default=0.0)
+    # Within this the opponent can strike before the CPU could see it start.
+    danger = _jump_in_reach(opponent, their_reach)
 
     def window_chance(salt: int, window: int = PLAN_WINDOW_TICKS) -> float:
         # The RNG state at the start of this window: the same for every tick in it.
@@ -295,7 +335,9 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             step = fighter.moves["walk_forward"].walk.speed_per_tick if free else 0.0
-            punish = _best_punish(fighter, mine, distance, their_stance, left - busy, step)
+            punish = _best_punish(
+                fighter, mine, distance, their_stance, left - busy, step, held_before
+            )
             if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
                 if distance > mine[(punish.name, their_stance)]:
                     return inputs.FORWARD  # in reach in a step or two
@@ -309,12 +351,11 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             at = floor_distance(tm.x, tm.z, where_x, where_z)
-            punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for)
+            punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for, held_before)
             # A lander is on its feet and not attacking: a throw grabs it, and slams it
             # away from the edge behind (over the shoulder when that is the edge's side).
-            grab = _landing_throw(
-                fighter, at, lands_in - busy, open_for, _near_edge_behind(tm, half)
-            )
+            edge_behind = _near_edge_behind(tm, half)
+            grab = _landing_throw(fighter, at, lands_in - busy, open_for, edge_behind, held_before)
             if grab is not None and (punish is None or grab.throw.damage > punish.attack.damage):
                 punish = grab
             # A landing is long in view (the jump began well before): easier to punish
@@ -322,12 +363,33 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
             easy = level.punish_chance**0.5
             if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
                 return _press(punish, held_before)
+    crouching = world.component(me, Shield).crouching
     if my_action.kind is BLOCKSTUN:
         # Hold the shield through blockstun (it stays up, crouching as it was).
-        crouching = world.component(me, Shield).crouching
         return inputs.GUARD | (inputs.DOWN if crouching else 0)
+    if my_action.kind in (HITSTUN, GETUP):
+        # Coming out of a blow, or getting up, next to the one who struck it: what they
+        # do meanwhile it sees too late, so it may come out guarding (one answer per
+        # stun, drawn as it ends; G held then raises the shield on its first free tick).
+        left = _ticks_until_free(my_action)
+        if 0 < left <= RECOVER_GUARD_TICKS and distance <= danger:
+            ends = state.tick + left
+            start = (state.rng + left * rng.GOLDEN) & rng.MASK64
+            if rng.draw(start, player, _RECOVER, ends) < level.guard_chance:
+                return inputs.GUARD
+        return 0
     if not free:
         return 0
+    if (
+        my_action.kind is GUARD
+        and not seen
+        and their_action.frame <= my_action.frame <= 2 * level.reaction_frames
+        and distance <= danger
+    ):
+        # A guard it holds it keeps until it can see what the opponent has begun since
+        # (for a while: a guard is not a home): dropped blind, a jump-in or a quick poke
+        # lands.
+        return inputs.GUARD | (inputs.DOWN if crouching else 0)
 
     plan = window_chance(_PLAN)
     back_to_edge = _near_edge_behind(tm, half)
@@ -340,7 +402,6 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
         if distance <= mine[(m.name, where)] - POKE_MARGIN_M + misjudged
     ]
     poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
-    their_reach = max((theirs[(m.name, "stand")] for m in _ground_attacks(opponent)), default=0.0)
 
     # Someone who only guards: press in, mix lows (overheads against a crouching guard),
     # and throw once throws exist.
@@ -378,7 +439,7 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
             return _guard_against(opponent)
         return inputs.FORWARD if distance > hover + 0.15 else 0
     plan -= level.spacing
-    if plan < level.anticipate_chance and distance <= _jump_in_reach(opponent, their_reach):
+    if plan < level.anticipate_chance and distance <= danger:
         return _guard_against(opponent)
     # The rest: walk in to poking range, or wait and watch.
     if distance > poke_range - POKE_MARGIN_M:
@@ -446,9 +507,11 @@ def _best_punish(
     where: str,
     window: int,
     step_m: float,
+    held: int,
 ) -> Move | None:
     """The most damaging move that strikes within `window` ticks: from here, or after
-    walking into its reach at `step_m` a tick (0: it cannot walk)."""
+    walking into its reach at `step_m` a tick (0: it cannot walk); a press of a button
+    still held takes a tick more (`_press` lets go first)."""
     if where not in STANCES:
         return None
     best: Move | None = None
@@ -458,7 +521,7 @@ def _best_punish(
         if short > 0.0 and step_m <= 0.0:
             continue
         walk = 0 if short <= 0.0 else int(short / step_m) + 1
-        if walk + attack.startup_frames + 1 > window:
+        if walk + _release_ticks(move, held) + attack.startup_frames + 1 > window:
             continue
         if best is None or attack.damage > best.attack.damage:
             best = move
@@ -612,13 +675,14 @@ def _landing_punish(
     distance: float,
     lands_in: int,
     open_for: int,
+    held: int,
 ) -> Move | None:
     """The most damaging move pressed now whose first active frame comes after the
     landing, while the lander is still stuck, and reaches where it lands."""
     best: Move | None = None
     for move in _ground_attacks(fighter):
         attack = move.attack
-        hits_at = attack.startup_frames + 1
+        hits_at = _release_ticks(move, held) + attack.startup_frames + 1
         if not lands_in < hits_at <= lands_in + open_for:
             continue
         if distance > reach[(move.name, "stand")] - POKE_MARGIN_M:
@@ -629,7 +693,12 @@ def _landing_punish(
 
 
 def _landing_throw(
-    fighter: FighterDef, distance: float, lands_in: int, open_for: int, edge_behind: bool
+    fighter: FighterDef,
+    distance: float,
+    lands_in: int,
+    open_for: int,
+    edge_behind: bool,
+    held: int,
 ) -> Move | None:
     """A throw pressed now that grabs the lander on the ground by the first tick it can
     act again (a lander who waits is still there; one who acts at once escapes it), when
@@ -640,7 +709,8 @@ def _landing_throw(
         if move.kind is not THROW or move.command is None:
             continue
         throw = move.throw
-        first, last = throw.startup_frames + 1, throw.startup_frames + throw.active_frames
+        first = _release_ticks(move, held) + throw.startup_frames + 1
+        last = first + throw.active_frames - 1
         if not (last > lands_in and first <= lands_in + open_for + 1):
             continue
         if distance > throw.range_m - THROW_MARGIN_M:
@@ -699,6 +769,12 @@ def _near_edge_behind(t: Transform, half: float) -> bool:
     # Behind me is -facing: would a step back take me near the edge?
     bx, bz = t.x - t.facing_x * EDGE_MARGIN_M, t.z - t.facing_z * EDGE_MARGIN_M
     return abs(bx) > half or abs(bz) > half
+
+
+def _release_ticks(move: Move, held: int) -> int:
+    """Ticks before `_press` can press the move's buttons: one if some are still held."""
+    assert move.command is not None
+    return 1 if held & move.command.buttons else 0
 
 
 def _press(move: Move, held_before: int) -> int:
