@@ -319,16 +319,31 @@ def test_ring_out_by_the_knockdown_blow(roster: Roster) -> None:
     assert state.match.wins == (1, 0)
 
 
-def test_ring_out_by_repeated_blows(roster: Roster) -> None:
+def test_repeated_blows_drive_a_fighter_to_the_edge_and_a_knockdown_rings_it_out(
+    roster: Roster,
+) -> None:
     state = fight_state(roster, ("kiko", "tetsu"))
     half = state.config.ring_half_size_m
     place(state, half - 1.5, half - 0.7)
-    events = play(state, (jabber(), idle), until=round_ended, max_ticks=2000)
+    # Jabs drive p2 back to the edge and keep it there: never over it.
+    events = play(
+        state,
+        (jabber(), idle),
+        until=lambda s, _: transform(s, 1).x >= half,
+        max_ticks=2000,
+    )
+    jab = jabber()
+    for _ in range(120):
+        events += step(state, (jab(state, 0), 0))
+    assert not of_type(events, ev.RingOut)
+    assert transform(state, 1).x == half
+    # The double palm (P+K) knocks it down and over.
+    play(state, (idle, idle), until=lambda s, _: action(s, 0).kind is ActionKind.IDLE, max_ticks=60)
+    events = play(state, (lambda s, p: PUNCH | KICK, idle), until=round_ended, max_ticks=300)
     (end,) = of_type(events, ev.RoundEnd)
     assert (end.winner, end.reason) == ("p1", "ring_out")
     assert of_type(events, ev.RingOut) == [ev.RingOut(end.tick, 1)]
     assert health(state, 1).hp > 0
-    assert all(h.attacker == 0 for h in of_type(events, ev.Hit))
 
 
 def test_walking_into_the_edge_is_no_ring_out(roster: Roster) -> None:

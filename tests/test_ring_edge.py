@@ -1,7 +1,8 @@
 """The ring's edge: a fighter is in the ring or out of it, never half-sunk into it.
 
-Rules (README, "How a fight works"): walking and guarding stop at the edge; crossing it by
-a blow or a throw is a ring-out; a fighter lying across the edge is in while its centre is
+Rules (README, "How a fight works"): walking, guarding and reeling from a blow that does
+not knock down stop at the edge; crossing it by a knockdown blow's flight or a throw is a
+ring-out; a fighter lying across the edge is in while its centre is
 on the ring (and is slid in until all of it lies on the ring), out once its centre is past
 it; a fighter out of the ring falls to the outside floor clear of the ring's wall.
 """
@@ -68,14 +69,30 @@ def test_walking_stops_at_the_edge(roster: dict[str, FighterDef]) -> None:
     assert t_of(state, 0).x <= half
 
 
-def test_a_blow_that_pushes_a_reeling_fighter_past_the_edge_is_a_ring_out(
+def test_a_blow_that_does_not_knock_down_stops_a_reeling_fighter_at_the_edge(
     roster: dict[str, FighterDef],
 ) -> None:
     state = fight_state(roster)
     half = state.config.ring_half_size_m
     place(state, half - 0.62, half - 0.01)
-    events = hold(state, KICK, 0, 1) + hold(state, 0, 0, 30)
+    events = hold(state, KICK, 0, 1)
+    for _ in range(30):
+        events += hold(state, 0, 0, 1)
+        assert in_or_out(state, 1) == "in", f"tick {state.tick}"
     assert of_type(events, ev.Hit)
+    assert not of_type(events, ev.RingOut)
+    assert t_of(state, 1).x == half  # pushed back onto the edge, not over it
+
+
+def test_a_knockdown_blow_carries_a_fighter_over_the_edge(
+    roster: dict[str, FighterDef],
+) -> None:
+    state = fight_state(roster)
+    half = state.config.ring_half_size_m
+    place(state, half - 0.62, half - 0.01)
+    events = hold(state, PUNCH | KICK, 0, 1) + hold(state, 0, 0, 60)
+    (hit,) = of_type(events, ev.Hit)
+    assert hit.knockdown
     assert [e.player for e in of_type(events, ev.RingOut)] == [1]
     assert in_or_out(state, 1) == "out"
 

@@ -12,7 +12,10 @@ move began (the lunge, the steps, the take-off taken back), so a quick jab is ne
 blocked on sight, only guarded against by anticipation, or kept out of by spacing. A
 jump's age is read from its arc, so an attack thrown in a jump too young to be seen is
 not seen either. Stance (standing or crouching) it sees at once, as the posture the move
-left; a landing too, the end of a jump begun long before.
+left; a landing too, the end of a jump begun long before. A blow that touched it
+(blocked, or struck) it knows from the blow's FELT_FRAMES-th frame: it felt it. Nothing it
+reads about the opponent is fresher than that, so a rollback correcting up to 8 ticks
+of a remote player's input leaves its choices as they were.
 
 How it decides, by the move data (AttackData frame data, and how far each move reaches
 against each stance, worked out once per fighter pair from the hitboxes and hurt
@@ -24,11 +27,19 @@ volumes):
 - guard a jump it has seen (one answer per jump, drawn when it began, so the guard is
   held until it comes down), leave one whose attack is spent unguarded, and punish the
   landing: with a throw when the lander comes down in a throw's range;
+- take its turn after a block that leaves the attacker recovering last: a blow that
+  lands before the attacker's quickest could (with the edge behind, a throw over the
+  shoulder as it recovers);
+- guard blind by the posture it sees (low against a crouch), come out of a stun guarding
+  (low if a low or a high put it there), and hold a guard it raised until it could see
+  what the opponent began since;
 - keep its distance: hover just outside the opponent's reach, step in with a move that
-  reaches from there, step back out of contact;
+  reaches from there, step back out of contact while there is room behind it;
 - against a fighter who keeps guarding, keep the pressure on: throw when in a throw's
   range, else mix in lows against a standing guard and mids against a crouching one;
-- when thrown, break free (P+G within the throw's escape window) at its level's rate.
+- when thrown, break free (P+G within the throw's escape window) at its level's rate;
+- behind on health late in the round, press in and strike;
+- never press P a tick after G or G a tick after P unless it means a throw.
 
 The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
 they guard, anticipate and punish, how well they keep their distance and how willing
@@ -42,7 +53,7 @@ from dataclasses import dataclass
 
 from game.sim import inputs, rng
 from game.sim.actions import stance
-from game.sim.components import Action, Controls, Motion, Shield, Transform
+from game.sim.components import Action, Controls, Health, Motion, Shield, Transform
 from game.sim.constants import GRAVITY_MPS2, TICK_HZ
 from game.sim.fighters import AttackData, FighterDef, JumpData, Level, Move
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
@@ -65,6 +76,8 @@ from game.sim.systems.moves import THROW_PAIR_TICKS
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
+# It steps back to keep its distance only with at least this much ring behind it.
+ROOM_BEHIND_M = 1.2
 KNOCKDOWN_WEIGHT = 0.3
 # The shield rises the tick after guard is pressed, and blocks from the tick after that.
 GUARD_RISE_TICKS = 2
@@ -102,7 +115,18 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _ESCAPE,
     _THROW,
     _RECOVER,
-) = range(11)
+    _TURN,
+    _HOLD,
+) = range(13)
+# A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
+# however slow its reaction: never sooner, as online play may correct a remote player's
+# input up to 8 ticks late, and a move settles what it is by its second frame.
+FELT_FRAMES = 10
+# How much it keeps to quick blows when it must strike now.
+HURRY_CAUTION = 0.8
+# With this little of the round left and less health than the opponent (time-over's
+# measure), it stops waiting: no blind guarding or stepping back, it presses in.
+LATE_TICKS = 12 * TICK_HZ
 # Coming out of hitstun or a get-up, it decides this many ticks before it can act
 # whether to come out guarding (G held as the stun ends raises the shield at once).
 RECOVER_GUARD_TICKS = 2
@@ -189,6 +213,8 @@ def hit_distances(attacker: FighterDef, defender: FighterDef) -> Mapping[tuple[s
 
 def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
     attack = move.attack
+    if attack.level is Level.HIGH and where == "crouch":
+        return 0.0  # the rules' duck: a high blow passes over a crouch
     volumes = defender.hurt[where]
     # Nothing can strike farther than the hitboxes' own reach plus the defender's
     # deepest volume: start the scan there.
@@ -219,12 +245,11 @@ def _apart_from_throw(buttons: int, controls: Controls, tick: int) -> int:
     guard dropped for a jab never turns into a throw. P and G pressed together (a throw
     it chose) are left as they are."""
     fresh = buttons & ~controls.held
-    if fresh & inputs.PUNCH and not fresh & inputs.GUARD:
-        if tick - controls.guard_tick <= THROW_PAIR_TICKS:
-            return buttons & ~inputs.PUNCH
-    if fresh & inputs.GUARD and not fresh & inputs.PUNCH:
-        if tick - controls.punch_tick <= THROW_PAIR_TICKS:
-            return buttons & ~inputs.GUARD
+    punch, guard = fresh & inputs.PUNCH, fresh & inputs.GUARD
+    if punch and not guard and tick - controls.guard_tick <= THROW_PAIR_TICKS:
+        return buttons & ~inputs.PUNCH
+    if guard and not punch and tick - controls.punch_tick <= THROW_PAIR_TICKS:
+        return buttons & ~inputs.GUARD
     return buttons
 
 
@@ -266,6 +291,12 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         start = (state.rng - back * rng.GOLDEN) & rng.MASK64
         return rng.draw(start, player, salt, state.tick - back)
 
+    def my_move_chance(salt: int) -> float:
+        # Drawn when its own current action began: one answer per action.
+        started = state.tick - my_action.frame
+        start = (state.rng - my_action.frame * rng.GOLDEN) & rng.MASK64
+        return rng.draw(start, player, salt, started)
+
     def their_move_chance(salt: int) -> float:
         # Drawn when the opponent's current action began: one answer per move.
         started = state.tick - their_action.frame
@@ -287,6 +318,8 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # Guard held while blocking or landing counts too: it holds or rises as they end.
     can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
     attack = opponent.moves[their_action.name].attack if their_action.kind is ATTACK else None
+    # A blow that touched it it knows sooner than it sees one start: it felt it.
+    felt = attack is not None and their_action.connected and their_action.frame >= FELT_FRAMES
 
     # Defence by sight: an attack it has seen, that can still hit, and that it can
     # still block (the shield is up before the move's last active frame).
@@ -329,8 +362,8 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # Punish: a move it has seen still recovering (blocked, or whiffed out of reach),
     # and a move of its own that lands before the opponent can act again: after its
     # own blockstun if it is blocking, after a few steps in if it is out of reach.
-    recovering = attack is not None and their_action.frame > attack.last_active
-    if attack is not None and seen and (recovering or their_action.connected):
+    recovering = attack is not None and seen and their_action.frame > attack.last_active
+    if attack is not None and (recovering or felt):
         left = attack.duration - their_action.frame
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
@@ -342,6 +375,19 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 if distance > mine[(punish.name, their_stance)]:
                     return inputs.FORWARD  # in reach in a step or two
                 return _press(punish, held_before)
+            if felt and their_move_chance(_TURN) < level.punish_chance:
+                # Nothing lands before they can act again, but it recovers first: its
+                # turn. A blow that lands before their quickest could, pressed the
+                # moment they can; with the edge behind, a throw over the shoulder
+                # grabbing them as they recover (it wins the ground back).
+                reply = left - busy + fastest_startup(opponent)
+                back = _near_edge_behind(tm, state.config.ring_half_size_m)
+                grab = _turn_throw(fighter, distance, left - busy, held_before) if back else None
+                turn = grab or _best_punish(
+                    fighter, mine, distance, their_stance, reply, 0.0, held_before
+                )
+                if turn is not None:
+                    return _press(turn, held_before)
     # A jump's arc is seen, not read: where and when a fighter in the air comes down,
     # and the landing frames after it, are a punish window like a move's recovery.
     landing = _landing_window(state, them, opponent, their_action, seen)
@@ -364,6 +410,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
                 return _press(punish, held_before)
     crouching = world.component(me, Shield).crouching
+    losing_on_time = _behind_late(state, player)
     if my_action.kind is BLOCKSTUN:
         # Hold the shield through blockstun (it stays up, crouching as it was).
         return inputs.GUARD | (inputs.DOWN if crouching else 0)
@@ -372,24 +419,34 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         # do meanwhile it sees too late, so it may come out guarding (one answer per
         # stun, drawn as it ends; G held then raises the shield on its first free tick).
         left = _ticks_until_free(my_action)
-        if 0 < left <= RECOVER_GUARD_TICKS and distance <= danger:
+        if left < RECOVER_GUARD_TICKS and distance <= danger:
             ends = state.tick + left
             start = (state.rng + left * rng.GOLDEN) & rng.MASK64
-            if rng.draw(start, player, _RECOVER, ends) < level.guard_chance:
-                return inputs.GUARD
+            if rng.draw(start, player, _RECOVER, ends) < level.guard_chance**2:
+                # The same blow again is the likeliest: crouching against a low (it
+                # blocks it) or a high (it ducks it), standing against a mid.
+                struck_by = opponent.moves.get(my_action.cause)
+                crouch = (
+                    struck_by is not None
+                    and struck_by.kind is ATTACK
+                    and struck_by.attack.level is not Level.MID
+                )
+                return inputs.GUARD | (inputs.DOWN if crouch else 0)
         return 0
     if not free:
         return 0
     if (
         my_action.kind is GUARD
-        and not seen
-        and their_action.frame <= my_action.frame <= 2 * level.reaction_frames
+        and not losing_on_time
+        and (my_action.frame <= level.reaction_frames or felt)
         and distance <= danger
+        and my_move_chance(_HOLD) < level.guard_chance
     ):
-        # A guard it holds it keeps until it can see what the opponent has begun since
-        # (for a while: a guard is not a home): dropped blind, a jump-in or a quick poke
-        # lands.
-        return inputs.GUARD | (inputs.DOWN if crouching else 0)
+        # A guard it raised it holds until it could see what the opponent has begun
+        # since, and through the rest of a blow it felt: dropped blind, a jump-in or a
+        # quick poke lands. Low or high by the posture it sees, as the opponent drops
+        # into a crouch or rises from one.
+        return _guard_against(their_stance)
 
     plan = window_chance(_PLAN)
     back_to_edge = _near_edge_behind(tm, half)
@@ -402,6 +459,18 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if distance <= mine[(m.name, where)] - POKE_MARGIN_M + misjudged
     ]
     poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
+    caution = level.caution
+    if losing_on_time:
+        # Striking now, slow blows get stuffed: quick ones, from a crouch where it can
+        # (under a high; a low must be guarded low).
+        pokes = [m for m in pokes if m.stance == "crouch"] or pokes
+        caution = max(caution, HURRY_CAUTION)
+
+    if losing_on_time:
+        # Behind as the clock runs out: press in and strike.
+        if pokes:
+            return _press(_pick(pokes, window_chance(_MOVE, 3), opponent, caution), held_before)
+        return inputs.FORWARD
 
     # Someone who only guards: press in, mix lows (overheads against a crouching guard),
     # and throw once throws exist.
@@ -415,14 +484,14 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if pokes:
             mix = _mixups(pokes, crouching=their_shield.crouching)
             return _press(
-                _pick(mix or pokes, window_chance(_MOVE, 3), opponent, level.caution), held_before
+                _pick(mix or pokes, window_chance(_MOVE, 3), opponent, caution), held_before
             )
         return inputs.FORWARD
 
     # Neutral: one plan per window.
     if plan < level.aggression:
         if pokes:
-            pick = _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution)
+            pick = _pick(pokes, window_chance(_MOVE, 3), opponent, caution)
             return _press(pick, held_before)
         if plan > level.aggression * (1.0 - level.jump_chance) and distance < 2.0:
             return inputs.UP | inputs.FORWARD
@@ -431,22 +500,41 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     if plan < level.spacing:
         # Hover just outside its reach, ready to step in.
         hover = max(their_reach, poke_range) + HOVER_MARGIN_M * window_chance(_HOVER)
-        if distance < hover and not back_to_edge:
+        room = not _near_edge_behind(tm, half, ROOM_BEHIND_M)
+        if distance < hover and room:
             return inputs.BACK
-        if back_to_edge and distance <= their_reach + HOVER_MARGIN_M:
-            # No room to step back: a blow that lands here rings it out, a blocked one
-            # cannot. Guard, and let the punishes win the ground back.
-            return _guard_against(opponent)
+        if not room and distance <= their_reach + HOVER_MARGIN_M:
+            # No room to step back: a blow that lands here soon rings it out. Win the
+            # ground back: strike first, or guard and let the punishes do it.
+            if pokes:
+                return _press(_pick(pokes, window_chance(_MOVE, 3), opponent, caution), held_before)
+            return _guard_against(their_stance)
         return inputs.FORWARD if distance > hover + 0.15 else 0
     plan -= level.spacing
     if plan < level.anticipate_chance and distance <= danger:
-        return _guard_against(opponent)
+        return _guard_against(their_stance)
     # The rest: walk in to poking range, or wait and watch.
     if distance > poke_range - POKE_MARGIN_M:
         return inputs.FORWARD if plan < 0.6 or back_to_edge else 0
     if back_to_edge:
         return inputs.FORWARD
     return 0
+
+
+def _behind_late(state: GameState, player: int) -> bool:
+    """Whether `player` would lose a time-over now, with little of the round left. Not
+    while either is reeling or blocking: a blow just landed or blocked is news it takes
+    in once both are free (by then the blow is older than online play corrects)."""
+    if state.match.timer_ticks > LATE_TICKS:
+        return False
+    for entity in state.fighters:
+        if RULES[state.world.component(entity, Action).kind].reeling or (
+            state.world.component(entity, Action).kind is BLOCKSTUN
+        ):
+            return False
+    mine = state.world.component(state.fighters[player], Health)
+    theirs = state.world.component(state.fighters[1 - player], Health)
+    return mine.hp * theirs.max_hp < theirs.hp * mine.max_hp
 
 
 def _throw_option(fighter: FighterDef, distance: float, roll: float, held: int) -> int | None:
@@ -487,9 +575,11 @@ def _guard(attack: AttackData) -> int:
     return inputs.GUARD | (inputs.DOWN if is_low(attack) else 0)
 
 
-def _guard_against(opponent: FighterDef) -> int:
-    """Guard without having seen what comes: standing (it covers the most moves)."""
-    return inputs.GUARD
+def _guard_against(their_stance: str) -> int:
+    """Guard without having seen what comes, by the posture it sees: low against a
+    crouching fighter (its blows from a crouch are lows), else standing (it stops highs
+    and mids, the overhead among them)."""
+    return inputs.GUARD | (inputs.DOWN if their_stance == "crouch" else 0)
 
 
 def _ticks_until_free(action: Action) -> int:
@@ -721,6 +811,21 @@ def _landing_throw(
     return best
 
 
+def _turn_throw(fighter: FighterDef, distance: float, free_in: int, held: int) -> Move | None:
+    """A throw over the shoulder (its victim lands behind the thrower) pressed now that
+    grabs the opponent on the first ticks it is free again, `free_in` ticks from now,
+    when it stands within the throw's range."""
+    for move in sorted(fighter.moves.values(), key=lambda m: m.name):
+        if move.kind is not THROW or move.command is None or move.throw.land_offset_m[1] >= 0:
+            continue
+        throw = move.throw
+        first = _release_ticks(move, held) + throw.startup_frames + 1
+        last = first + throw.active_frames - 1
+        if first > free_in and last <= free_in + 2 and distance <= throw.range_m - THROW_MARGIN_M:
+            return move
+    return None
+
+
 def block_disadvantage(attack: AttackData) -> int:
     """Ticks the attacker is still recovering once the defender's blockstun ends, when
     the first active frame is blocked (hitstop freezes both alike)."""
@@ -765,9 +870,9 @@ def _pick(moves: list[Move], roll: float, opponent: FighterDef, caution: float) 
     return moves[-1]
 
 
-def _near_edge_behind(t: Transform, half: float) -> bool:
-    # Behind me is -facing: would a step back take me near the edge?
-    bx, bz = t.x - t.facing_x * EDGE_MARGIN_M, t.z - t.facing_z * EDGE_MARGIN_M
+def _near_edge_behind(t: Transform, half: float, margin: float = EDGE_MARGIN_M) -> bool:
+    # Behind me is -facing: is the edge within `margin` of me?
+    bx, bz = t.x - t.facing_x * margin, t.z - t.facing_z * margin
     return abs(bx) > half or abs(bz) > half
 
 

@@ -167,8 +167,9 @@ RULES: Mapping[ActionKind, KindRules] = {
     ActionKind.IDLE: KindRules(
         StanceRule.STAND, can_act=True, kept_in_ring=True, tracks_opponent=True, throwable=True
     ),
-    # Not kept in the ring: a blow's push-back may send the fighter out.
-    ActionKind.HITSTUN: KindRules(StanceRule.STAND, reeling=True),
+    # Kept in the ring: a blow that does not knock down stops a fighter at the edge
+    # (only a knockdown's flight or a throw carries it over).
+    ActionKind.HITSTUN: KindRules(StanceRule.STAND, reeling=True, kept_in_ring=True),
     ActionKind.BLOCKSTUN: KindRules(
         StanceRule.SHIELD, kept_in_ring=True, tracks_opponent=True, guarding=True
     ),

@@ -3,8 +3,9 @@ pushing each other apart, and turning to face each other.
 
 The ring's edge: a fighter is in the ring while its centre (the point between its feet)
 is on the ring, out of it once the centre is past the edge, never in between:
-- a fighter in the ring in a kind kept there (walking, guarding, attacking...) stops at
-  the edge; only a reeling or flying one (a blow, a throw) crosses it, and then falls;
+- a fighter in the ring in a kind kept there (walking, guarding, attacking, reeling
+  from a blow that does not knock down...) stops at the edge; only a flying one (a
+  knockdown blow, a throw) crosses it, and then falls;
 - out of the ring, below the ring's surface, it is moved clear of the ring's side wall
   (by its push radius standing, by its lying length lying down) as it falls, and lies
   and gets up there;
