@@ -8,7 +8,15 @@ import math
 import re
 from pathlib import Path
 
-from game.render.presentation import MAX_OFF_SIDE_DEG, CameraRig, Presentation, camera_target
+from game.render.presentation import (
+    CAPTION_TICKS,
+    ESCAPE_WORD,
+    MAX_OFF_SIDE_DEG,
+    THROW_WORD,
+    CameraRig,
+    Presentation,
+    camera_target,
+)
 from game.sim import events as ev
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
@@ -52,6 +60,30 @@ def test_a_re_fired_event_spawns_afresh_after_its_cancel(roster: dict[str, Fight
     presentation.update(view, [blow], [blow])
     assert len(presentation.particles) == count
     assert all(p.age == 1 for p in presentation.particles)
+
+
+def test_a_throw_and_an_escape_are_captioned_on_their_players_sides(
+    roster: dict[str, FighterDef],
+) -> None:
+    view = extract(new_game(roster, ("kiko", "bonbon")))
+    presentation = Presentation()
+    grab = ev.Throw(50, 1, 0, "throw", (0.0, 0.0, 0.0))
+    presentation.update(view, [grab], ())
+    assert [(c.text, c.player) for c in presentation.captions] == [(THROW_WORD, 1)]
+    broke = ev.ThrowEscape(55, 1, 0, "throw")
+    presentation.update(view, [broke], ())
+    words = {(c.text, c.player) for c in presentation.captions}
+    assert words == {(THROW_WORD, 1), (ESCAPE_WORD, 0)}
+    # A rollback that takes the escape back takes its word; the throw's fades out.
+    presentation.update(view, (), [broke])
+    assert [(c.text, c.player) for c in presentation.captions] == [(THROW_WORD, 1)]
+    alphas = []
+    for _ in range(CAPTION_TICKS):
+        alphas += [c.alpha() for c in presentation.captions]
+        presentation.update(view, (), ())
+    assert presentation.captions == []
+    assert alphas[0] == 1.0 and alphas[-1] < 1.0
+    assert alphas == sorted(alphas, reverse=True)
 
 
 def test_render_and_app_never_read_sim_components() -> None:

@@ -90,6 +90,28 @@ def banner(view: MatchView) -> tuple[str, Color]:
     return view.banner, TONE_COLORS[view.banner_tone]
 
 
+def draw_captions(
+    batch: OverlayBatch, captions: tuple[tuple[str, int, float], ...], width: int, height: int
+) -> None:
+    """Each (word, player, alpha) under that player's health bar and name, in the
+    player's colour: what a throw did (THROW, ESCAPE!)."""
+    unit = height / 720.0
+    margin = 40 * unit
+    y = 34 * unit + 26 * unit + 52 * unit
+    for text, player, alpha in captions:
+        r, g, b, _ = PLAYER_COLORS[player]
+        x = margin if player == 0 else width - margin
+        batch.text(
+            text,
+            x,
+            y,
+            40 * unit,
+            (r, g, b, alpha),
+            align="left" if player == 0 else "right",
+            shadow=(0.0, 0.0, 0.0, 0.8 * alpha),
+        )
+
+
 def draw_markers(
     batch: OverlayBatch, spots: tuple[tuple[float, float] | None, ...], height: int
 ) -> None:

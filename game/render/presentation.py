@@ -51,6 +51,12 @@ SHAKE_DECAY = 0.82
 STAR_TICKS = 26
 DUST_TICKS = 34
 SPARK_TICKS = 14
+# A throw's caption (THROW, ESCAPE) stays this long, under its player's health bar.
+CAPTION_TICKS = 60
+CAPTION_FADE_TICKS = 15
+# What a throw event says, and on whose side (the thrower's, the one who broke free).
+THROW_WORD = "THROW"
+ESCAPE_WORD = "ESCAPE!"
 
 Vec3 = tuple[float, float, float]
 
@@ -68,6 +74,26 @@ class Particle:
     lifetime: int = STAR_TICKS
     # The event that spawned it: a rollback that removes the event removes the particle.
     key: EventKey = (0, "", 0)
+
+
+@dataclass
+class Caption:
+    """A word shown for a moment under one player's health bar (the event's key, as a
+    particle's: a rollback that removes the event removes the word)."""
+
+    text: str
+    player: int
+    key: EventKey
+    age: int = 0
+    lifetime: int = CAPTION_TICKS
+
+    def alpha(self) -> float:
+        """Opacity, fading out over the last CAPTION_FADE_TICKS (in steps of a quarter,
+        so the overlay is rebuilt only a few times as it fades)."""
+        left = self.lifetime - self.age
+        if left >= CAPTION_FADE_TICKS:
+            return 1.0
+        return max(0.25, round(4.0 * left / CAPTION_FADE_TICKS) / 4.0)
 
 
 @dataclass
@@ -111,6 +137,7 @@ class CameraShot:
 @dataclass
 class Presentation:
     particles: list[Particle] = field(default_factory=list)
+    captions: list[Caption] = field(default_factory=list)
     camera: CameraRig | None = None
     shot: CameraShot | None = None
     shake: float = 0.0
@@ -132,6 +159,7 @@ class Presentation:
         if cancelled:
             gone = {e.key for e in cancelled}
             self.particles = [p for p in self.particles if p.key not in gone]
+            self.captions = [c for c in self.captions if c.key not in gone]
         for e in fired:
             self._spawn(e)
         for p in self.particles:
@@ -145,6 +173,9 @@ class Presentation:
             p.velocity = (vx * drag, vy * drag, vz * drag)
             p.spin += p.spin_rate
         self.particles = [p for p in self.particles if p.age < p.lifetime]
+        for c in self.captions:
+            c.age += 1
+        self.captions = [c for c in self.captions if c.age < c.lifetime]
         self.shake *= SHAKE_DECAY
         goal = camera_shot(view)
         self.shot = goal if self.shot is None else self.shot.toward(goal, CAMERA_FOLLOW)
@@ -201,6 +232,10 @@ class Presentation:
                         key,
                     )
                 )
+        elif isinstance(e, ev.Throw):
+            self._caption(Caption(THROW_WORD, e.attacker, key))
+        elif isinstance(e, ev.ThrowEscape):
+            self._caption(Caption(ESCAPE_WORD, e.defender, key))
         elif isinstance(e, ev.Knockdown):
             x, y, z = e.point
             for i in range(10):
@@ -220,6 +255,11 @@ class Presentation:
                     )
                 )
             self.shake = max(self.shake, 0.08)
+
+    def _caption(self, caption: Caption) -> None:
+        # One word a side: a newer one replaces the last.
+        self.captions = [c for c in self.captions if c.player != caption.player]
+        self.captions.append(caption)
 
 
 def camera_target(view: MatchView) -> CameraRig:

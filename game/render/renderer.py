@@ -26,7 +26,7 @@ from pyglm import glm
 from game.looks import look_of
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
-from game.render.hud import PLAYER_COLORS, draw_hud, draw_markers, hud_key
+from game.render.hud import PLAYER_COLORS, draw_captions, draw_hud, draw_markers, hud_key
 from game.render.model import FighterModel, FloatArray, load_model, recolored
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import FOV_DEG, CameraRig, Presentation, camera_target
@@ -83,6 +83,7 @@ class Renderer:
         self.overlay = OverlayRenderer(ctx)
         # The P1 / P2 markers move every frame: their own overlay, so the HUD's stays cached.
         self.markers = OverlayRenderer(ctx, self.overlay.atlas)
+        self.captions = OverlayRenderer(ctx, self.overlay.atlas)
         self._models: dict[tuple[str, int], tuple[moderngl.VertexArray, FighterModel]] = {}
         self._pose_cache: dict[tuple[str, str, float], FloatArray] = {}
         self._shields: dict[ShieldShape, tuple[moderngl.VertexArray, int]] = {}
@@ -257,6 +258,14 @@ class Renderer:
             self.overlay.draw(
                 hud_key(view, width, height),
                 lambda batch: draw_hud(batch, view, width, height),
+                width,
+                height,
+            )
+        if options.overlay and presentation is not None and presentation.captions:
+            words = tuple((c.text, c.player, c.alpha()) for c in presentation.captions)
+            self.captions.draw(
+                (words, width, height),
+                lambda batch: draw_captions(batch, words, width, height),
                 width,
                 height,
             )
