@@ -14,6 +14,9 @@ from game.sim.view import MatchView
 WHITE: Color = (1.0, 1.0, 1.0, 1.0)
 GOLD: Color = (1.0, 0.84, 0.2, 1.0)
 RED: Color = (0.92, 0.16, 0.18, 1.0)
+# The health bars' top and height (at 720 lines).
+BAR_TOP_PX = 34
+BAR_HEIGHT_PX = 26
 # The big banner's top, as a share of the frame's height: below the fighters' feet.
 BANNER_TOP = 0.79
 # The highest a P1 / P2 marker goes (at 720 lines): just under the HUD.
@@ -34,8 +37,8 @@ TONE_COLORS: dict[str, Color] = {
 def draw_hud(batch: OverlayBatch, view: MatchView, width: int, height: int) -> None:
     unit = height / 720.0
     margin = 40 * unit
-    bar_w, bar_h = width * 0.36, 26 * unit
-    top = 34 * unit
+    bar_w, bar_h = width * 0.36, BAR_HEIGHT_PX * unit
+    top = BAR_TOP_PX * unit
     for player, fighter in enumerate(view.fighters):
         share = fighter.health / fighter.max_health
         x = margin if player == 0 else width - margin - bar_w
@@ -97,7 +100,7 @@ def draw_captions(
     player's colour: what a throw did (THROW, ESCAPE!)."""
     unit = height / 720.0
     margin = 40 * unit
-    y = 34 * unit + 26 * unit + 52 * unit
+    y = (BAR_TOP_PX + BAR_HEIGHT_PX + 52) * unit  # under the name
     for text, player, alpha in captions:
         r, g, b, _ = PLAYER_COLORS[player]
         x = margin if player == 0 else width - margin

@@ -459,17 +459,14 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if distance <= mine[(m.name, where)] - POKE_MARGIN_M + misjudged
     ]
     poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
-    caution = level.caution
     if losing_on_time:
-        # Striking now, slow blows get stuffed: quick ones, from a crouch where it can
-        # (under a high; a low must be guarded low).
-        pokes = [m for m in pokes if m.stance == "crouch"] or pokes
-        caution = max(caution, HURRY_CAUTION)
-
-    if losing_on_time:
-        # Behind as the clock runs out: press in and strike.
-        if pokes:
-            return _press(_pick(pokes, window_chance(_MOVE, 3), opponent, caution), held_before)
+        # Behind as the clock runs out: press in and strike. Slow blows get stuffed:
+        # quick ones, from a crouch where it can (under a high; a low must be guarded low).
+        quick = [m for m in pokes if m.stance == "crouch"] or pokes
+        if quick:
+            return _press(
+                _pick(quick, window_chance(_MOVE, 3), opponent, HURRY_CAUTION), held_before
+            )
         return inputs.FORWARD
 
     # Someone who only guards: press in, mix lows (overheads against a crouching guard),
@@ -484,14 +481,14 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if pokes:
             mix = _mixups(pokes, crouching=their_shield.crouching)
             return _press(
-                _pick(mix or pokes, window_chance(_MOVE, 3), opponent, caution), held_before
+                _pick(mix or pokes, window_chance(_MOVE, 3), opponent, level.caution), held_before
             )
         return inputs.FORWARD
 
     # Neutral: one plan per window.
     if plan < level.aggression:
         if pokes:
-            pick = _pick(pokes, window_chance(_MOVE, 3), opponent, caution)
+            pick = _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution)
             return _press(pick, held_before)
         if plan > level.aggression * (1.0 - level.jump_chance) and distance < 2.0:
             return inputs.UP | inputs.FORWARD
@@ -504,10 +501,12 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if distance < hover and room:
             return inputs.BACK
         if not room and distance <= their_reach + HOVER_MARGIN_M:
-            # No room to step back: a blow that lands here soon rings it out. Win the
-            # ground back: strike first, or guard and let the punishes do it.
+            # No room to step back: pinned at the edge, a knockdown or a throw rings it
+            # out. Win the ground back: strike first, or guard and let the punishes do it.
             if pokes:
-                return _press(_pick(pokes, window_chance(_MOVE, 3), opponent, caution), held_before)
+                return _press(
+                    _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution), held_before
+                )
             return _guard_against(their_stance)
         return inputs.FORWARD if distance > hover + 0.15 else 0
     plan -= level.spacing
@@ -528,9 +527,8 @@ def _behind_late(state: GameState, player: int) -> bool:
     if state.match.timer_ticks > LATE_TICKS:
         return False
     for entity in state.fighters:
-        if RULES[state.world.component(entity, Action).kind].reeling or (
-            state.world.component(entity, Action).kind is BLOCKSTUN
-        ):
+        kind = state.world.component(entity, Action).kind
+        if RULES[kind].reeling or kind is BLOCKSTUN:
             return False
     mine = state.world.component(state.fighters[player], Health)
     theirs = state.world.component(state.fighters[1 - player], Health)
