@@ -21,7 +21,16 @@ import pytest
 from game.controllers import CpuController
 from game.runner import MatchRun
 from game.sim import events as ev
-from game.sim.cpu import LEVEL_ALIASES, LEVELS, cpu_input, is_low, level_named
+from game.sim.cpu import (
+    LEVEL_ALIASES,
+    LEVELS,
+    cpu_input,
+    frame_reaches,
+    hit_distances,
+    is_low,
+    lands_after,
+    level_named,
+)
 from game.sim.fighters import FighterDef
 from game.sim.inputs import ALL_BUTTONS
 from game.sim.state import checksum, new_game, save
@@ -143,6 +152,9 @@ def test_levels_are_ordered() -> None:
     assert levels[0].reaction_frames == 30 and levels[-1].reaction_frames == 10
     for lower, upper in itertools.pairwise(levels):
         assert lower.reaction_frames > upper.reaction_frames >= 10
+        # A jump is seen sooner than a blow, never sooner than 10 ticks (rollback-safe).
+        assert lower.jump_sight_frames >= upper.jump_sight_frames >= 10
+        assert upper.jump_sight_frames <= upper.reaction_frames
         assert lower.guard_chance < upper.guard_chance <= 1.0
         assert lower.anticipate_chance < upper.anticipate_chance
         assert lower.punish_chance < upper.punish_chance <= 1.0
@@ -166,6 +178,33 @@ def test_low_attacks_are_the_ones_under_the_guard(roster: Roster) -> None:
     assert is_low(moves["low_kick"].attack) and is_low(moves["low_punch"].attack)
     for name in ("jab_punch", "straight_punch", "axe_kick", "double_palm_punch"):
         assert not is_low(moves[name].attack), name
+
+
+def test_a_lunging_blow_reaches_farther_on_its_later_frames(roster: Roster) -> None:
+    """The reach table is kept frame by frame: the straight punch lunges, so it strikes
+    from farther on its last live frame than on its first; the farthest of any frame is
+    the reach the CPU pokes from; a high strikes a crouch on no frame."""
+    kiko = roster["kiko"]
+    frames = frame_reaches(kiko, kiko)[("straight_punch", "stand")]
+    first, last = frames[0], frames[-1]
+    assert first[0] < last[0] and 0.0 < first[1] < last[1]
+    assert hit_distances(kiko, kiko)[("straight_punch", "stand")] == max(m for _, m in frames)
+    assert all(m == 0.0 for _, m in frame_reaches(kiko, kiko)[("straight_punch", "crouch")])
+
+
+def test_a_punish_is_timed_by_the_first_frame_that_reaches(roster: Roster) -> None:
+    """How soon a blow lands at a distance: on its first frame when that reaches, on a
+    later frame when only the lunge gets there, after steps in when none does, and not
+    at all past its reach when it cannot walk."""
+    kiko = roster["kiko"]
+    frames = frame_reaches(kiko, kiko)[("straight_punch", "stand")]
+    (f0, near), (f1, far) = frames[0], frames[-1]
+    assert lands_after(frames, near, 0.0) == (0, f0)
+    walk, later = lands_after(frames, (near + far) / 2.0, 0.0) or (-1, 0)
+    assert walk == 0 and f0 < later <= f1
+    assert lands_after(frames, far + 0.05, 0.0) is None
+    walk, frame = lands_after(frames, far + 0.05, 0.02) or (0, 0)
+    assert walk >= 1 and walk + frame <= 3 + f1
 
 
 @pytest.mark.parametrize("level", sorted(LEVELS))

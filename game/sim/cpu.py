@@ -10,12 +10,14 @@ What it sees. A move the opponent started (an attack, a walk, a jump) it knows o
 that move is `reaction_frames` old: until then it sees the fighter as it stood when the
 move began (the lunge, the steps, the take-off taken back), so a quick jab is never
 blocked on sight, only guarded against by anticipation, or kept out of by spacing. A
-jump's age is read from its arc, so an attack thrown in a jump too young to be seen is
-not seen either. Stance (standing or crouching) it sees at once, as the posture the move
-left; a landing too, the end of a jump begun long before. A blow that touched it
-(blocked, or struck) it knows from the blow's FELT_FRAMES-th frame: it felt it. Nothing it
-reads about the opponent is fresher than that, so a rollback correcting up to 8 ticks
-of a remote player's input leaves its choices as they were.
+jump, the biggest motion there is, it sees sooner (`jump_sight_frames` old: 16 ticks
+at level 1 down to 10 at 8); its age is read from its arc, so an attack thrown in a
+jump too young to be seen is not seen either. Stance (standing or crouching) it sees
+at once, as the posture the move left; a landing too, the end of a jump begun long
+before. A blow that touched it (blocked, or struck) it knows from the blow's
+FELT_FRAMES-th frame: it felt it. Nothing it reads about the opponent is fresher than
+that, so a rollback correcting up to 8 ticks of a remote player's input leaves its
+choices as they were.
 
 How it decides, by the move data (AttackData frame data, and how far each move reaches
 against each stance, worked out once per fighter pair from the hitboxes and hurt
@@ -23,7 +25,9 @@ volumes):
 - block an attack it has seen if the shield can rise before the move's last active
   frame, at the attack's level (crouching against lows, standing against highs and mids);
 - punish a move still recovering (after a block, or a whiff) when one of its own moves
-  reaches and lands before the opponent can act again;
+  reaches and lands before the opponent can act again, with PUNISH_SLACK_TICKS to spare
+  (timed by the first frame of the move that reaches that far: a lunge reaches farther
+  on its later frames);
 - guard a jump it has seen (one answer per jump, drawn when it began, so the guard is
   held until it comes down), leave one whose attack is spent unguarded, and punish the
   landing: with a throw when the lander comes down in a throw's range;
@@ -43,7 +47,10 @@ volumes):
 
 The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
 they guard, anticipate and punish, how well they keep their distance and how willing
-they are to attack; never by damage or speed.
+they are to attack (the low levels wait more: a beginner's CPU that kept pressing in
+beat the level two above it in a third of matches); never by damage or speed. Each
+player's plan windows start half a window apart, so two CPUs never decide on the
+same tick.
 """
 
 from __future__ import annotations
@@ -122,6 +129,12 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
 FELT_FRAMES = 10
+# A blow meant to land before the opponent can act (or answer) it presses only with
+# this many ticks to spare: a fighter pushed back by a block is still sliding, and a
+# blow timed to the last frame of a recovery is as often a whiff; without the slack the
+# quicker-sighted levels chose tight punishes that failed (level 8 beat level 6 in 72 %
+# of 160 matches with none, 93 % with two ticks).
+PUNISH_SLACK_TICKS = 2
 # How much it keeps to quick blows when it must strike now.
 HURRY_CAUTION = 0.8
 # With this little of the round left and less health than the opponent (time-over's
@@ -138,6 +151,7 @@ THROW_MARGIN_M = 0.03
 class CpuLevel:
     name: str
     reaction_frames: int  # how old the opponent's move must be before it is seen
+    jump_sight_frames: int  # how old a jump must be before it is seen (it is big: sooner)
     guard_chance: float  # guards an attack it has seen and can still block
     anticipate_chance: float  # share of windows in the opponent's reach spent guarding
     punish_chance: float  # punishes a move still recovering within its reach
@@ -160,10 +174,11 @@ def _level(number: int) -> CpuLevel:
     return CpuLevel(
         name=str(number),
         reaction_frames=round(between(30, 10)),
+        jump_sight_frames=round(between(16, FELT_FRAMES)),
         guard_chance=between(0.25, 0.97),
         anticipate_chance=between(0.10, 0.45),
         punish_chance=between(0.15, 0.97),
-        aggression=between(0.40, 0.30),
+        aggression=between(0.10, 0.30),
         spacing=between(0.10, 0.25),
         pressure=between(0.30, 0.90),
         caution=between(0.0, 0.8),
@@ -189,47 +204,97 @@ def is_low(attack: AttackData) -> bool:
     return attack.level is Level.LOW
 
 
-# (attacker's id and digest, defender's id and digest) -> (move, stance) -> metres.
-_REACH_CACHE: dict[tuple[str, str, str, str], dict[tuple[str, str], float]] = {}
+# A move's reach frame by frame: (frame of the move, metres apart it still strikes at
+# on that frame, 0.0 if not at all), for each frame a hitbox is live, in frame order.
+FrameReach = tuple[tuple[int, float], ...]
+# (attacker's id and digest, defender's id and digest) -> ((move, stance) -> reach frame
+# by frame, (move, stance) -> farthest reach on any frame).
+_REACH_CACHE: dict[
+    tuple[str, str, str, str],
+    tuple[dict[tuple[str, str], FrameReach], dict[tuple[str, str], float]],
+] = {}
 
 
 def hit_distances(attacker: FighterDef, defender: FighterDef) -> Mapping[tuple[str, str], float]:
     """How far apart (feet centre to feet centre) each of the attacker's ground attacks
-    still strikes the defender standing or crouching: (move, stance) -> metres, 0.0 if
-    never. Worked out from the hitboxes on their live frames (the lunge taken as even over
-    the move) against the stance's hurt volumes, once per pair of fighter data: it is a
-    pure function of immutable data, so the cache changes no result."""
+    still strikes the defender standing or crouching, on any of its live frames:
+    (move, stance) -> metres, 0.0 if never."""
+    return _reaches(attacker, defender)[1]
+
+
+def frame_reaches(
+    attacker: FighterDef, defender: FighterDef
+) -> Mapping[tuple[str, str], FrameReach]:
+    """How far apart each of the attacker's ground attacks strikes the defender standing
+    or crouching on each of its live frames (the lunge counted to that frame)."""
+    return _reaches(attacker, defender)[0]
+
+
+def _reaches(
+    attacker: FighterDef, defender: FighterDef
+) -> tuple[dict[tuple[str, str], FrameReach], dict[tuple[str, str], float]]:
+    """Both reach tables, worked out from the hitboxes against the stance's hurt volumes
+    once per pair of fighter data: a pure function of immutable data, so the cache
+    changes no result."""
     key = (attacker.id, attacker.digest, defender.id, defender.digest)
-    table = _REACH_CACHE.get(key)
-    if table is None:
-        table = {
-            (move.name, where): _farthest_hit(move, defender, where)
+    tables = _REACH_CACHE.get(key)
+    if tables is None:
+        frames = {
+            (move.name, where): _frame_reach(move, defender, where)
             for move in _ground_attacks(attacker)
             for where in STANCES
         }
-        _REACH_CACHE[key] = table
-    return table
+        farthest = {k: max((m for _, m in f), default=0.0) for k, f in frames.items()}
+        tables = _REACH_CACHE[key] = (frames, farthest)
+    return tables
 
 
-def _farthest_hit(move: Move, defender: FighterDef, where: str) -> float:
+def _frame_reach(move: Move, defender: FighterDef, where: str) -> FrameReach:
     attack = move.attack
+    frames = sorted(
+        {f for box in attack.hitboxes for f in range(box.first_frame, box.last_frame + 1)}
+    )
     if attack.level is Level.HIGH and where == "crouch":
-        return 0.0  # the rules' duck: a high blow passes over a crouch
+        return tuple((f, 0.0) for f in frames)  # the rules' duck: a high passes over a crouch
     volumes = defender.hurt[where]
     # Nothing can strike farther than the hitboxes' own reach plus the defender's
-    # deepest volume: start the scan there.
+    # deepest volume: start each scan there.
     depth = max(max(abs(v.a[2]), abs(v.b[2])) + v.radius for v in volumes)
     farthest = min(REACH_MAX_M, attack.reach_m + depth + REACH_STEP_M)
-    for i in range(round(farthest / REACH_STEP_M), 0, -1):
-        distance = i * REACH_STEP_M
-        target = Transform(distance, 0.0, 0.0, -1.0, 0.0)
-        for box in attack.hitboxes:
-            for frame in range(box.first_frame, box.last_frame + 1):
-                me = Transform(attack.lunge_per_tick * frame, 0.0, 0.0, 1.0, 0.0)
-                center = to_world(me, box.centers[frame - box.first_frame])
-                if any(sphere_hits_volume(center, box.radius, target, v) for v in volumes):
-                    return distance
-    return 0.0
+    steps = round(farthest / REACH_STEP_M)
+    reaches = []
+    for frame in frames:
+        me = Transform(attack.lunge_per_tick * frame, 0.0, 0.0, 1.0, 0.0)
+        centers = [
+            (to_world(me, box.centers[frame - box.first_frame]), box.radius)
+            for box in attack.hitboxes
+            if box.first_frame <= frame <= box.last_frame
+        ]
+        metres = 0.0
+        for i in range(steps, 0, -1):
+            target = Transform(i * REACH_STEP_M, 0.0, 0.0, -1.0, 0.0)
+            if any(sphere_hits_volume(c, r, target, v) for c, r in centers for v in volumes):
+                metres = i * REACH_STEP_M
+                break
+        reaches.append((frame, metres))
+    return tuple(reaches)
+
+
+def lands_after(frames: FrameReach, distance: float, step_m: float) -> tuple[int, int] | None:
+    """The soonest a move strikes a fighter `distance` away: (ticks walked in first at
+    `step_m` a tick, the frame of the move that strikes), the fewest ticks in all; None
+    if it cannot (out of its reach, and no walking)."""
+    best: tuple[int, int] | None = None
+    for frame, metres in frames:
+        if metres <= 0.0:
+            continue
+        short = distance - metres
+        if short > 0.0 and step_m <= 0.0:
+            continue
+        walk = 0 if short <= 0.0 else int(short / step_m) + 1
+        if best is None or walk + frame < sum(best):
+            best = (walk, frame)
+    return best
 
 
 def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
@@ -274,11 +339,12 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     seen = their_action.frame >= level.reaction_frames
     # Where it sees them: where they stood before a move it has not seen yet.
     seen_x, seen_z, airborne = _seen_place(
-        their_action, opponent, tt, their_motion, level.reaction_frames
+        their_action, opponent, tt, their_motion, level.reaction_frames, level.jump_sight_frames
     )
     distance = floor_distance(tm.x, tm.z, seen_x, seen_z)
     their_shield = world.component(them, Shield)
     their_stance = stance(their_action, opponent, their_shield.crouching)
+    my_frames = frame_reaches(fighter, opponent)
     mine = hit_distances(fighter, opponent)
     theirs = hit_distances(opponent, fighter)
     their_reach = max((theirs[(m.name, "stand")] for m in _ground_attacks(opponent)), default=0.0)
@@ -287,7 +353,9 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
 
     def window_chance(salt: int, window: int = PLAN_WINDOW_TICKS) -> float:
         # The RNG state at the start of this window: the same for every tick in it.
-        back = state.tick % window
+        # Each player's windows start half a window apart: two CPUs do not decide
+        # on the same ticks, so neither is always answering the other's fresh plan.
+        back = (state.tick + player * (window // 2)) % window
         start = (state.rng - back * rng.GOLDEN) & rng.MASK64
         return rng.draw(start, player, salt, state.tick - back)
 
@@ -369,12 +437,13 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             step = fighter.moves["walk_forward"].walk.speed_per_tick if free else 0.0
             punish = _best_punish(
-                fighter, mine, distance, their_stance, left - busy, step, held_before
+                fighter, my_frames, distance, their_stance, left - busy, step, held_before
             )
             if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
-                if distance > mine[(punish.name, their_stance)]:
+                blow, walk = punish
+                if walk:
                     return inputs.FORWARD  # in reach in a step or two
-                return _press(punish, held_before)
+                return _press(blow, held_before)
             if felt and their_move_chance(_TURN) < level.punish_chance:
                 # Nothing lands before they can act again, but it recovers first: its
                 # turn. A blow that lands before their quickest could, pressed the
@@ -383,9 +452,10 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 reply = left - busy + fastest_startup(opponent)
                 back = _near_edge_behind(tm, state.config.ring_half_size_m)
                 grab = _turn_throw(fighter, distance, left - busy, held_before) if back else None
-                turn = grab or _best_punish(
-                    fighter, mine, distance, their_stance, reply, 0.0, held_before
+                answer = _best_punish(
+                    fighter, my_frames, distance, their_stance, reply, 0.0, held_before
                 )
+                turn = grab or (answer[0] if answer is not None else None)
                 if turn is not None:
                     return _press(turn, held_before)
     # A jump's arc is seen, not read: where and when a fighter in the air comes down,
@@ -397,18 +467,22 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             at = floor_distance(tm.x, tm.z, where_x, where_z)
-            punish = _landing_punish(fighter, mine, at, lands_in - busy, open_for, held_before)
+            on_landing = _landing_punish(
+                fighter, my_frames, at, lands_in - busy, open_for, held_before
+            )
             # A lander is on its feet and not attacking: a throw grabs it, and slams it
             # away from the edge behind (over the shoulder when that is the edge's side).
             edge_behind = _near_edge_behind(tm, half)
             grab = _landing_throw(fighter, at, lands_in - busy, open_for, edge_behind, held_before)
-            if grab is not None and (punish is None or grab.throw.damage > punish.attack.damage):
-                punish = grab
+            if grab is not None and (
+                on_landing is None or grab.throw.damage > on_landing.attack.damage
+            ):
+                on_landing = grab
             # A landing is long in view (the jump began well before): easier to punish
             # than a recovery read off a move.
             easy = level.punish_chance**0.5
-            if punish is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
-                return _press(punish, held_before)
+            if on_landing is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
+                return _press(on_landing, held_before)
     crouching = world.component(me, Shield).crouching
     losing_on_time = _behind_late(state, player)
     if my_action.kind is BLOCKSTUN:
@@ -590,42 +664,47 @@ def _ground_attacks(fighter: FighterDef) -> list[Move]:
 
 def _best_punish(
     fighter: FighterDef,
-    reach: Mapping[tuple[str, str], float],
+    reach: Mapping[tuple[str, str], FrameReach],
     distance: float,
     where: str,
     window: int,
     step_m: float,
     held: int,
-) -> Move | None:
-    """The most damaging move that strikes within `window` ticks: from here, or after
-    walking into its reach at `step_m` a tick (0: it cannot walk); a press of a button
-    still held takes a tick more (`_press` lets go first)."""
+) -> tuple[Move, int] | None:
+    """The most damaging move that strikes within `window` ticks, and the ticks to walk
+    in first: from here, or after walking into its reach at `step_m` a tick (0: it
+    cannot walk), on the first frame of the move that reaches; a press of a button still
+    held takes a tick more (`_press` lets go first)."""
     if where not in STANCES:
         return None
-    best: Move | None = None
+    best: tuple[Move, int] | None = None
     for move in _ground_attacks(fighter):
-        attack = move.attack
-        short = distance - reach[(move.name, where)]
-        if short > 0.0 and step_m <= 0.0:
+        soonest = lands_after(reach[(move.name, where)], distance, step_m)
+        if soonest is None:
             continue
-        walk = 0 if short <= 0.0 else int(short / step_m) + 1
-        if walk + _release_ticks(move, held) + attack.startup_frames + 1 > window:
+        walk, frame = soonest
+        if walk + _release_ticks(move, held) + frame + PUNISH_SLACK_TICKS > window:
             continue
-        if best is None or attack.damage > best.attack.damage:
-            best = move
+        if best is None or move.attack.damage > best[0].attack.damage:
+            best = (move, walk)
     return best
 
 
 def _seen_place(
-    action: Action, fighter: FighterDef, t: Transform, motion: Motion, reaction: int
+    action: Action,
+    fighter: FighterDef,
+    t: Transform,
+    motion: Motion,
+    reaction: int,
+    jump_reaction: int,
 ) -> tuple[float, float, bool]:
     """Where the CPU sees a fighter (x, z) and whether in the air: where it is, except
     that a move it has not seen yet has not moved it (its lunge, walk or jump taken back:
     the fighter as it stood when the move began). So the CPU answers nothing less than
-    `reaction_frames` old, and a rollback that corrects fewer ticks of a remote player's
-    input than that leaves its choices as they were."""
+    `reaction_frames` old (a jump, `jump_reaction` old), and a rollback that corrects
+    fewer ticks of a remote player's input than that leaves its choices as they were."""
     in_air = not motion.grounded and action.kind in (JUMP, ATTACK)
-    if action.frame >= reaction:
+    if action.frame >= (jump_reaction if action.kind is JUMP else reaction):
         return t.x, t.z, in_air
     moved = 0.0
     move = fighter.moves.get(action.name)
@@ -638,7 +717,7 @@ def _seen_place(
         if jump is None:
             return t.x, t.z, in_air
         airtime = max(0, round((jump.rise_per_tick - motion.vy) / GRAVITY_PER_TICK2))
-        if airtime + jump.startup_frames >= reaction:
+        if airtime + jump.startup_frames >= jump_reaction:
             return t.x, t.z, True
         return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
     if action.kind is ATTACK and motion.grounded:
@@ -759,23 +838,23 @@ def _floor_xz(state: GameState, entity: int) -> tuple[float, float]:
 
 def _landing_punish(
     fighter: FighterDef,
-    reach: Mapping[tuple[str, str], float],
+    reach: Mapping[tuple[str, str], FrameReach],
     distance: float,
     lands_in: int,
     open_for: int,
     held: int,
 ) -> Move | None:
-    """The most damaging move pressed now whose first active frame comes after the
-    landing, while the lander is still stuck, and reaches where it lands."""
+    """The most damaging move pressed now that strikes where the lander comes down on a
+    frame after the landing, while the lander is still stuck."""
     best: Move | None = None
     for move in _ground_attacks(fighter):
-        attack = move.attack
-        hits_at = _release_ticks(move, held) + attack.startup_frames + 1
-        if not lands_in < hits_at <= lands_in + open_for:
+        release = _release_ticks(move, held)
+        if not any(
+            lands_in < release + frame <= lands_in + open_for and distance <= metres - POKE_MARGIN_M
+            for frame, metres in reach[(move.name, "stand")]
+        ):
             continue
-        if distance > reach[(move.name, "stand")] - POKE_MARGIN_M:
-            continue
-        if best is None or attack.damage > best.attack.damage:
+        if best is None or move.attack.damage > best.attack.damage:
             best = move
     return best
 
