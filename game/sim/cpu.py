@@ -178,7 +178,7 @@ def _level(number: int) -> CpuLevel:
         guard_chance=between(0.25, 0.97),
         anticipate_chance=between(0.10, 0.45),
         punish_chance=between(0.15, 0.97),
-        aggression=between(0.10, 0.30),
+        aggression=between(0.25, 0.30),
         spacing=between(0.10, 0.25),
         pressure=between(0.30, 0.90),
         caution=between(0.0, 0.8),
