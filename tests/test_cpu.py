@@ -21,6 +21,7 @@ import pytest
 from game.controllers import CpuController
 from game.runner import MatchRun
 from game.sim import events as ev
+from game.sim.components import Motion, Struck, Transform
 from game.sim.cpu import (
     LEVEL_ALIASES,
     LEVELS,
@@ -30,12 +31,15 @@ from game.sim.cpu import (
     is_low,
     lands_after,
     level_named,
+    stopped_distance,
 )
 from game.sim.fighters import FighterDef
-from game.sim.inputs import ALL_BUTTONS
-from game.sim.state import checksum, new_game, save
+from game.sim.inputs import ALL_BUTTONS, BACK, DOWN, GUARD, KICK, PUNCH
+from game.sim.kinds import ActionKind
+from game.sim.rng import seed_state
+from game.sim.state import GameState, checksum, new_game, save
 from game.sim.step import step
-from tests.scenario import play_cpu
+from tests.scenario import fight_state, hold, play_cpu
 
 Roster = Mapping[str, FighterDef]
 ROOT = Path(__file__).resolve().parent.parent
@@ -159,6 +163,7 @@ def test_levels_are_ordered() -> None:
         assert lower.anticipate_chance < upper.anticipate_chance
         assert lower.punish_chance < upper.punish_chance <= 1.0
         assert lower.spacing < upper.spacing
+        assert lower.read_chance < upper.read_chance < 1.0
     assert {name: level_named(name) for name in LEVEL_ALIASES} == {
         "easy": LEVELS["2"],
         "normal": LEVELS["4"],
@@ -365,3 +370,79 @@ def test_a_repeated_jump_in_loses_to_level_8(roster: Roster) -> None:
         events = run.session.events.all_events()
         throws += sum(isinstance(e, ev.Throw) and e.attacker == 1 for e in events)
     assert throws > 0
+
+
+def _struck_lately(
+    roster: Roster, move: str, streak: int, distance: float, seed: int
+) -> tuple[GameState, int]:
+    """Player 2 touched by `move` `streak` times in a row, the last 20 ticks ago, player 1
+    standing `distance` away; the RNG state drawn from `seed`."""
+    state = fight_state(roster, distance=distance)
+    step(state, (0, 0))  # both stand idle, the shields down
+    struck = state.world.component(state.fighters[1], Struck)
+    data = roster["kiko"].moves[move]
+    level = "throw" if data.kind is ActionKind.THROW else data.attack.level.value
+    struck.move, struck.level, struck.tick, struck.streak = move, level, state.tick - 20, streak
+    state.rng = seed_state(seed)
+    return state, 1
+
+
+@pytest.mark.parametrize(("move", "guard"), [("straight_punch", GUARD), ("low_kick", GUARD | DOWN)])
+def test_a_blow_thrown_again_and_again_is_guarded_at_its_level(
+    roster: Roster, move: str, guard: int
+) -> None:
+    """Level 4, touched by the same blow three times in a row lately, the opponent in its
+    reach: it guards that blow at its level in most plan windows (standing against the
+    high straight, crouching against the low kick); after a single one, far less often."""
+    shares = {}
+    for streak in (1, 3):
+        picks = Counter(
+            cpu_input(*_struck_lately(roster, move, streak, 0.55, seed), LEVELS["4"])
+            for seed in range(60)
+        )
+        shares[streak] = picks[guard] / 60
+    assert shares[3] >= 0.7 and shares[1] <= 0.4, shares
+
+
+def test_a_throw_gone_for_again_and_again_is_struck_first_or_escaped(roster: Roster) -> None:
+    """Thrown three times in a row lately, with the thrower in throw range, level 4 mostly
+    strikes first (a throw whiffs on a fighter attacking) or steps out of range, and
+    guards (what a throw beats) far less than it would without the habit. Grabbed by
+    that throw once more, it breaks free far more often than its level's rate."""
+    picks = {
+        streak: Counter(
+            cpu_input(*_struck_lately(roster, "throw", streak, 0.6, seed), LEVELS["4"])
+            for seed in range(60)
+        )
+        for streak in (0, 3)
+    }
+    answered = sum(n for buttons, n in picks[3].items() if buttons & (PUNCH | KICK | BACK))
+    assert answered >= 45, picks
+    assert picks[3][GUARD] * 4 <= picks[0][GUARD], picks
+    escapes = {}
+    for streak in (0, 3):
+        grabs = escaped = 0
+        for seed in range(60):
+            state, _ = _struck_lately(roster, "throw", streak, 0.55, seed)
+            events = step(state, (PUNCH | GUARD, 0))
+            for _ in range(40):
+                events += step(state, (0, cpu_input(state, 1, LEVELS["4"])))
+            # (A grab it saw coming it may have struck first: the throw whiffed.)
+            grabs += sum(isinstance(e, ev.Throw) for e in events)
+            escaped += sum(isinstance(e, ev.ThrowEscape) for e in events)
+        assert grabs >= 8, (streak, grabs)
+        escapes[streak] = escaped / grabs
+    assert escapes[3] >= 0.6 and escapes[0] <= 0.45, escapes
+
+
+def test_a_punish_is_measured_from_where_the_push_back_stops(roster: Roster) -> None:
+    """A fighter sliding on the floor (pushed back by a block) comes to rest where the CPU
+    measures its punishes from."""
+    state = fight_state(roster, distance=1.0)
+    t1, t2 = (state.world.component(e, Transform) for e in state.fighters)
+    motion = state.world.component(state.fighters[1], Motion)
+    motion.vx = 0.04
+    expected = stopped_distance(t2, motion, t1.x, t1.z)
+    assert expected > 1.1
+    hold(state, 0, 0, 60)
+    assert abs(expected - abs(t2.x - t1.x)) < 1e-6

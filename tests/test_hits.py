@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 from game.sim import events as ev
-from game.sim.components import Action, Shock, Transform
+from game.sim.components import Action, Shock, Struck, Transform
 from game.sim.fighters import FighterDef
-from game.sim.inputs import BACK, DOWN, FORWARD, KICK, PUNCH, UP
+from game.sim.inputs import BACK, DOWN, FORWARD, GUARD, KICK, PUNCH, UP
 from game.sim.kinds import ActionKind
 from game.sim.shock import FIG6_SIGNS, dominant_axis
-from tests.scenario import fight_state, hold, of_type
+from tests.scenario import fight_state, hold, of_type, place, press
 
 
 def sign_row(v0: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -143,3 +143,34 @@ def test_punch_and_kick_a_tick_apart_count_as_pressed_together(
     hold(state, PUNCH, 0, 3)
     hold(state, PUNCH | KICK, 0, 1)
     assert state.world.component(state.fighters[0], Action).name == "jab_punch"
+
+
+def test_the_defender_remembers_what_touched_it_and_how_often_in_a_row(
+    roster: dict[str, FighterDef],
+) -> None:
+    """Each blow struck or blocked, and each throw that grabs, is remembered by the one it
+    touched: the move, the tick, and how many in a row the same defence stops (highs,
+    mids, lows or throws: what the CPU reads a habit by)."""
+    state = fight_state(roster, distance=0.7)
+    struck = state.world.component(state.fighters[1], Struck)
+    assert (struck.move, struck.streak) == ("", 0)
+    hits = of_type(press(state, FORWARD | PUNCH, 0), ev.Hit)
+    assert [h.move for h in hits] == ["straight_punch"]
+    assert (struck.move, struck.level, struck.tick) == ("straight_punch", "high", hits[0].tick)
+    assert struck.streak == 1
+    place(state, -0.35, 0.35)
+    hold(state, 0, GUARD, 5)
+    blocks = of_type(hold(state, FORWARD | PUNCH, GUARD, 1) + hold(state, 0, GUARD, 40), ev.Block)
+    assert blocks and (struck.move, struck.streak) == ("straight_punch", 2)
+    place(state, -0.3, 0.3)
+    assert of_type(press(state, PUNCH, 0), ev.Hit)  # the jab: a high too
+    assert (struck.move, struck.level, struck.streak) == ("jab_punch", "high", 3)
+    place(state, -0.3, 0.3)
+    assert of_type(press(state, DOWN | KICK, 0), ev.Hit)
+    assert (struck.move, struck.level, struck.streak) == ("low_kick", "low", 1)
+    place(state, -0.3, 0.3)
+    grabs = of_type(press(state, PUNCH | GUARD, 0, ticks=90), ev.Throw)
+    assert grabs and (struck.move, struck.level, struck.tick) == ("throw", "throw", grabs[0].tick)
+    assert struck.streak == 1
+    # The attacker remembers nothing of its own blows.
+    assert state.world.component(state.fighters[0], Struck).streak == 0

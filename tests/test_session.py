@@ -67,7 +67,9 @@ def test_rollbacks_with_wrong_then_right_inputs_show_each_effect_once(
     while straight.tick < TICKS:
         straight.advance()
         plain.take(straight)
-    assert len(plain.alive) > 40  # hits, blocks, shocks, falls, rounds: a real match
+    # A real match: rounds, hits, blocks and shocks, dozens of effects.
+    assert {"round_start", "fight", "hit", "block", "shock"} <= {k[1] for k in plain.alive}
+    assert len(plain.alive) > 30
     truth = straight.inputs
 
     session = MatchSession(

@@ -138,6 +138,24 @@ class Shield:
     shake_ticks: int = 0
 
 
+@dataclass(slots=True)
+class Struck:
+    """The last move that touched the fighter (a blow struck or blocked, a throw that
+    grabbed it): its name and the tick it touched, and how many moves in a row touched
+    it that the same defence stops, by `level` (a blow's "high", "mid" or "low"; a
+    throw's "throw"). What a player remembers of the opponent's habit ("he keeps going
+    high"), and what the CPU reads it by."""
+
+    move: str = ""
+    level: str = ""
+    tick: int = NEVER
+    streak: int = 0
+
+    def remember(self, move: str, level: str, tick: int) -> None:
+        self.streak = self.streak + 1 if level == self.level else 1
+        self.move, self.level, self.tick = move, level, tick
+
+
 # Each component's name in the state's canonical encoding (`state.checksum`): stable
 # names, so renaming or moving a class changes no checksum. Every component the world
 # holds must have one; the encoding refuses one that does not.
@@ -151,4 +169,5 @@ STATE_NAMES: dict[type, str] = {
     Freeze: "freeze",
     Shock: "shock",
     Shield: "shield",
+    Struck: "struck",
 }

@@ -60,8 +60,8 @@ from dataclasses import dataclass
 
 from game.sim import inputs, rng
 from game.sim.actions import stance
-from game.sim.components import Action, Controls, Health, Motion, Shield, Transform
-from game.sim.constants import GRAVITY_MPS2, TICK_HZ
+from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
+from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, TICK_HZ
 from game.sim.fighters import AttackData, FighterDef, JumpData, Level, Move
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
 from game.sim.kinds import (
@@ -124,7 +124,8 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _RECOVER,
     _TURN,
     _HOLD,
-) = range(13)
+    _HABIT,
+) = range(14)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -143,6 +144,11 @@ LATE_TICKS = 12 * TICK_HZ
 # Coming out of hitstun or a get-up, it decides this many ticks before it can act
 # whether to come out guarding (G held as the stun ends raises the shield at once).
 RECOVER_GUARD_TICKS = 2
+# A habit: this many moves in a row touching it that the same defence stops (highs,
+# mids, lows, throws: components.Struck), the last no longer ago than HABIT_TICKS and at
+# least FELT_FRAMES ago (so a rollback never changes the read).
+HABIT_STREAK = 2
+HABIT_TICKS = 2 * TICK_HZ
 # Stepping in to throw: a throw's range less this margin counts as in range.
 THROW_MARGIN_M = 0.03
 
@@ -162,6 +168,7 @@ class CpuLevel:
     reach_error_m: float  # up to how far beyond a blow's reach it may think it lands
     jump_chance: float  # share of approach windows that become a jump-in
     escape_chance: float  # breaks free of a throw (a guess: escapes are faster than sight)
+    read_chance: float  # share of windows it answers a habit (two in a row; more, more often)
 
 
 def _level(number: int) -> CpuLevel:
@@ -185,6 +192,7 @@ def _level(number: int) -> CpuLevel:
         reach_error_m=between(0.2, 0.0),
         jump_chance=between(0.12, 0.05),
         escape_chance=between(0.05, 0.6),
+        read_chance=between(0.1, 0.9),
     )
 
 
@@ -436,8 +444,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
             step = fighter.moves["walk_forward"].walk.speed_per_tick if free else 0.0
+            # Measured from where its block's push-back stops it: a punish chosen
+            # mid-slide stays the same one (a kick pressed, then a punch, is P+K).
+            stopped = stopped_distance(tm, world.component(me, Motion), seen_x, seen_z)
             punish = _best_punish(
-                fighter, my_frames, distance, their_stance, left - busy, step, held_before
+                fighter, my_frames, stopped, their_stance, left - busy, step, held_before
             )
             if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
                 blow, walk = punish
@@ -453,7 +464,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 back = _near_edge_behind(tm, state.config.ring_half_size_m)
                 grab = _turn_throw(fighter, distance, left - busy, held_before) if back else None
                 answer = _best_punish(
-                    fighter, my_frames, distance, their_stance, reply, 0.0, held_before
+                    fighter, my_frames, stopped, their_stance, reply, 0.0, held_before
                 )
                 turn = grab or (answer[0] if answer is not None else None)
                 if turn is not None:
@@ -543,6 +554,25 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             )
         return inputs.FORWARD
 
+    # What they keep using at it: expected again the likelier the longer the habit.
+    habit = _habit(state, me, opponent)
+    expects = 0.0 if habit is None else _expectation(level, habit[1])
+    if habit is not None and window_chance(_HABIT) < expects:
+        move = habit[0]
+        if move.kind is THROW:
+            # A throw they keep going for: strike first where a quick blow reaches (a
+            # throw whiffs on a fighter attacking), else keep out of its range.
+            if distance <= move.throw.range_m + HOVER_MARGIN_M:
+                first = _quickest(pokes)
+                if first is not None:
+                    return _press(first, held_before)
+                if not back_to_edge:
+                    return inputs.BACK
+        elif distance <= theirs[(move.name, "stand")] + HOVER_MARGIN_M:
+            # The blow they keep throwing, from within its reach: guard it before it
+            # comes, at its level (blocked, it is punished; a guard can be thrown).
+            return _guard(move.attack)
+
     # Someone who only guards: press in, mix lows (overheads against a crouching guard),
     # and throw once throws exist.
     turtling = their_action.kind in (GUARD, BLOCKSTUN) and their_action.frame >= max(
@@ -594,6 +624,32 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     return 0
 
 
+def _habit(state: GameState, me: int, opponent: FighterDef) -> tuple[Move, int] | None:
+    """What the opponent keeps using at it: the last of HABIT_STREAK or more moves in a
+    row, lately, that the same defence stops (highs, mids, lows or throws), and how many
+    in a row; None when there is no such habit, or the last was thrown in the air."""
+    struck = state.world.component(me, Struck)
+    if struck.streak < HABIT_STREAK or not FELT_FRAMES <= state.tick - struck.tick <= HABIT_TICKS:
+        return None
+    move = opponent.moves.get(struck.move)
+    if move is None or move.command is None or move.command.air:
+        return None
+    if move.kind is not ATTACK and move.kind is not THROW:
+        return None
+    return move, struck.streak
+
+
+def _quickest(moves: list[Move]) -> Move | None:
+    """The move that strikes soonest (by name among equals), or None."""
+    return min(moves, key=lambda m: (m.attack.first_active, m.name), default=None)
+
+
+def _expectation(level: CpuLevel, streak: int) -> float:
+    """How likely it expects a move that touched it `streak` times in a row: read_chance
+    at HABIT_STREAK, and each one more takes away that share of what is left."""
+    return 1.0 - (1.0 - level.read_chance) ** (streak - HABIT_STREAK + 1)
+
+
 def _behind_late(state: GameState, player: int) -> bool:
     """Whether `player` would lose a time-over now, with little of the round left. Not
     while either is reeling or blocking: a blow just landed or blocked is news it takes
@@ -631,13 +687,19 @@ def _escape(
     level: CpuLevel,
 ) -> int:
     """Thrown: press P+G within the escape window at the level's rate (one guess per
-    throw, drawn when the grab began), releasing first what is still held."""
+    throw, drawn when the grab began), releasing first what is still held. A throw that
+    grabbed it before, again and again, it expects: it escapes that one at least as
+    often as it would expect it."""
     move = thrower.moves.get(action.cause)
     if move is None or move.kind is not THROW or action.frame > move.throw.escape_frames:
         return 0
+    struck = state.world.component(state.fighters[player], Struck)
+    chance = level.escape_chance
+    if struck.level == "throw" and struck.streak >= HABIT_STREAK:
+        chance = max(chance, _expectation(level, struck.streak))
     began = state.tick - action.frame
     start = (state.rng - action.frame * rng.GOLDEN) & rng.MASK64
-    if rng.draw(start, player, _ESCAPE, began) >= level.escape_chance:
+    if rng.draw(start, player, _ESCAPE, began) >= chance:
         return 0
     both = inputs.PUNCH | inputs.GUARD
     return 0 if held & both else both
@@ -829,6 +891,16 @@ def _landing_window(
         if y <= 0.0:
             return ticks, landing_frames, t.x + motion.vx * ticks, t.z + motion.vz * ticks
     return None
+
+
+def stopped_distance(t: Transform, motion: Motion, x: float, z: float) -> float:
+    """The floor distance to (x, z) from where a fighter sliding on the ground (pushed
+    back) comes to rest: friction keeps GROUND_FRICTION_PER_TICK of the speed each tick,
+    so it slides on by speed * f / (1 - f)."""
+    if not motion.grounded:
+        return floor_distance(t.x, t.z, x, z)
+    on = GROUND_FRICTION_PER_TICK / (1.0 - GROUND_FRICTION_PER_TICK)
+    return floor_distance(t.x + motion.vx * on, t.z + motion.vz * on, x, z)
 
 
 def _floor_xz(state: GameState, entity: int) -> tuple[float, float]:

@@ -24,6 +24,7 @@ from game.sim.components import (
     Motion,
     Shield,
     Shock,
+    Struck,
     Transform,
 )
 from game.sim.constants import (
@@ -132,6 +133,7 @@ def new_game(
                 Freeze(),
                 Shock(),
                 Shield(),
+                Struck(),
             )
         )
     state = GameState(world, roster, cfg, (entities[0], entities[1]), rng=seed_state(seed))
@@ -154,6 +156,7 @@ def start_round(state: GameState) -> None:
         world.add_component(entity, Freeze())
         world.add_component(entity, Shock())
         world.add_component(entity, Shield())
+        world.add_component(entity, Struck())
     state.match.phase = "intro"
     state.match.phase_ticks = 0
     state.match.attacks_started = (0, 0)

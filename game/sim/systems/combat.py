@@ -19,6 +19,7 @@ from game.sim.components import (
     Motion,
     Shield,
     Shock,
+    Struck,
     Transform,
     Vec3,
 )
@@ -152,6 +153,7 @@ def _apply_hit(
             head_dir, attack.shock_strength, d_fighter.material.volume_keeping
         )
     shock.pending_cause = "blow"
+    world.component(defender, Struck).remember(move.name, attack.level.value, state.tick)
     p_att, p_def = _player(state, attacker), _player(state, defender)
     events.append(
         Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, attack.damage, knockdown)
@@ -194,6 +196,7 @@ def _apply_block(
     world.component(defender, Shield).shake_ticks = (
         d_fighter.head_shake_swings * d_fighter.head_shake_swing_frames
     )
+    world.component(defender, Struck).remember(move.name, attack.level.value, state.tick)
     events.append(
         Block(state.tick, _player(state, attacker), _player(state, defender), move.name, point)
     )

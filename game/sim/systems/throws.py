@@ -25,6 +25,7 @@ from game.sim.components import (
     Health,
     Motion,
     Shield,
+    Struck,
     Transform,
 )
 from game.sim.events import KO, Event, Throw, ThrowEscape
@@ -107,6 +108,7 @@ def _grab(state: GameState, thrower: int, victim: int, events: list[Event]) -> N
     world.component(victim, Shield).up = False
     controls = world.component(victim, Controls)
     controls.buffered = controls.buffer_ticks = 0
+    world.component(victim, Struck).remember(action.name, "throw", state.tick)
     tv = world.component(victim, Transform)
     events.append(
         Throw(
