@@ -11,26 +11,41 @@ import argparse
 import gc
 import json
 import logging
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 from game import __version__
 from game.bench import bench_sim
 from game.controllers import CpuController
-from game.replay import Replay, ReplayError, check_fighters, load_replay, save_replay
+from game.replay import (
+    Replay,
+    ReplayError,
+    check_fighters,
+    config_problem,
+    load_replay,
+    save_replay,
+)
 from game.runner import SIDE_VALUES, controller_for, run_match
 from game.session import Controller, MatchSession, replay_session
 from game.sim.fighters import FighterDef, load_roster
-from game.sim.state import MatchConfig
-from game.sim.tables import AssetError
+from game.sim.state import MAX_MATCH_TICKS, MatchConfig
+from game.sim.tables import AssetError, clip
 from game.sim.trace import shock_trace, trace_list
 
 if TYPE_CHECKING:
     from game.app.flow import Side
 
 DEFAULT_FIGHTERS = "bonbon,tetsu"
+# Sane maxima for the counts the commands take.
+MAX_TRACE_TICKS = 60 * 60  # a minute of one head's wobble
+MAX_BENCH_TICKS = 60 * 60 * 10
+MAX_BENCH_FRAMES = 10_000
+SEED_BITS = 64
+# Paths in error lines are clipped only past this (a real path is shorter).
+PATH_CHARS = 240
 T = TypeVar("T")
 
 
@@ -38,7 +53,38 @@ class CliError(Exception):
     """A bad argument or file: printed as one line, exit status 2."""
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with every error on one line (`chibi-shock: error: ...`, a hint to
+    `--help` after it), never a usage block over several."""
+
+    def error(self, message: str) -> NoReturn:
+        hint = f"see {self.prog} --help"
+        self.exit(2, f"chibi-shock: error: {_one_line(message)} ({hint})\n")
+
+
+# An error line longer than this is cut in the middle (file names, flags and reasons
+# stay readable; the user input in it is clipped where it is quoted).
+MAX_ERROR_CHARS = 400
+
+
+def _one_line(message: str) -> str:
+    line = " ".join(message.split())
+    if len(line) > MAX_ERROR_CHARS:
+        half = MAX_ERROR_CHARS // 2 - 10
+        line = f"{line[:half]} ... {line[-half:]}"
+    return line
+
+
+def _exit_on_signal(signum: int, _frame: object) -> None:
+    """SIGTERM or SIGHUP: exit the way Ctrl+C does, through every `finally` (a write in
+    progress removes its temporary file), with the shell's status for the signal."""
+    raise SystemExit(128 + signum)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), _exit_on_signal)
     parser = build_parser()
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="chibi-shock: %(message)s")
@@ -48,14 +94,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         code: int = args.func(args)
         return code
     except (CliError, AssetError, ReplayError) as exc:
-        print(f"chibi-shock: error: {exc}", file=sys.stderr)
+        print(f"chibi-shock: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="chibi-shock",
         description="Chibi Shock: a 3D fighting game whose big-headed fighters feel every "
         "blow (the shock scale and mesh shield of Sega's 1996 patent JP H9-231409).",
@@ -225,17 +271,46 @@ def _load_roster() -> dict[str, FighterDef]:
 def _fighter_pair(text: str, roster: dict[str, FighterDef]) -> tuple[str, str]:
     names = [n.strip() for n in text.split(",")]
     if len(names) != 2:
-        raise CliError(f"--fighters: expected two ids like bonbon,tetsu, got {text!r}")
+        raise CliError(f"--fighters: expected two ids like bonbon,tetsu, got {clip(text)!r}")
     for name in names:
         if name not in roster:
-            raise CliError(f"--fighters: no fighter {name!r} (known: {', '.join(roster)})")
+            raise CliError(f"--fighters: no fighter {clip(name)!r} (known: {', '.join(roster)})")
     return names[0], names[1]
 
 
-def _positive(value: int, flag: str) -> int:
-    if value <= 0:
-        raise CliError(f"{flag}: must be a positive integer, got {value}")
+def _positive(value: int, flag: str, maximum: int) -> int:
+    """A count from the command line, 1 to `maximum` (every count has a sane maximum:
+    none can make a command run for hours or take unbounded memory)."""
+    if not 0 < value <= maximum:
+        raise CliError(f"{flag}: must be an integer from 1 to {maximum}, got {clip(str(value))}")
     return value
+
+
+def _seed(value: int) -> int:
+    if not 0 <= value < 1 << SEED_BITS:
+        raise CliError(f"--seed: must be from 0 to 2**{SEED_BITS} - 1, got {clip(str(value))}")
+    return value
+
+
+def _rule(value: int, flag: str, name: str) -> int:
+    """A match rule from the command line, in the same range a replay's config must be."""
+    problem = config_problem(name, value)
+    if problem:
+        raise CliError(f"{flag}: {problem}")
+    return value
+
+
+def _output(path: Path, flag: str) -> Path:
+    """A file to write, checked before any work starts: a file name (not `.`, `/` or
+    empty), not a directory, in a folder that exists. A symlink is written through."""
+    shown = clip(str(path), PATH_CHARS)
+    if not path.name or path.name == "..":
+        raise CliError(f"{flag}: {shown!r} is not a file name")
+    if path.is_dir():
+        raise CliError(f"{flag}: {shown} is a directory, not a file")
+    if not path.parent.is_dir():
+        raise CliError(f"{flag}: {shown}: no such folder")
+    return path
 
 
 def cmd_sim(args: argparse.Namespace) -> int:
@@ -243,16 +318,21 @@ def cmd_sim(args: argparse.Namespace) -> int:
     fighters = _fighter_pair(args.fighters, roster)
     controllers = (_controller(args.p1, "--p1"), _controller(args.p2, "--p2"))
     config = MatchConfig(
-        round_seconds=_positive(args.round_seconds, "--round-seconds"),
-        rounds_to_win=_positive(args.rounds_to_win, "--rounds-to-win"),
+        round_seconds=_rule(args.round_seconds, "--round-seconds", "round_seconds"),
+        rounds_to_win=_rule(args.rounds_to_win, "--rounds-to-win", "rounds_to_win"),
     )
+    ticks = _positive(args.ticks, "--ticks", MAX_MATCH_TICKS)
+    record = None if args.record is None else _output(args.record, "--record")
     session = MatchSession(
-        roster, fighters, controllers, seed=args.seed, config=config, views=False
+        roster, fighters, controllers, seed=_seed(args.seed), config=config, views=False
     )
-    run = run_match(session, max_ticks=_positive(args.ticks, "--ticks"))
+    run = run_match(session, max_ticks=ticks)
     summary = run.summary()
-    if args.record is not None:
-        save_replay(args.record, session.to_replay())
+    if record is not None:
+        try:
+            save_replay(record, session.to_replay())
+        except OSError as exc:
+            raise CliError(f"{record}: cannot write: {exc.strerror}") from None
     print(json.dumps(summary))
     return 0
 
@@ -286,13 +366,14 @@ def cmd_shock_trace(args: argparse.Namespace) -> int:
     if not args.fighter or not args.move:
         raise CliError("shock-trace: give --fighter and --move (or --list)")
     if args.fighter not in roster:
-        raise CliError(f"--fighter: no fighter {args.fighter!r} (known: {', '.join(roster)})")
+        raise CliError(f"--fighter: no fighter {clip(args.fighter)!r} (known: {', '.join(roster)})")
     attacks = [m.name for m in roster[args.fighter].attacks]
     if args.move not in attacks:
         raise CliError(
-            f"--move: {args.fighter} has no attack {args.move!r} (known: {', '.join(attacks)})"
+            f"--move: {args.fighter} has no attack {clip(args.move)!r} "
+            f"(known: {', '.join(attacks)})"
         )
-    ticks = _positive(args.ticks, "--ticks")
+    ticks = _positive(args.ticks, "--ticks", MAX_TRACE_TICKS)
     if args.rehit is not None and not 0 < args.rehit < ticks:
         raise CliError(f"--rehit: must be between 1 and {ticks - 1}, got {args.rehit}")
     trace = shock_trace(roster, args.fighter, args.move, args.from_axis, ticks, args.rehit)
@@ -306,11 +387,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
     roster = _load_roster()
     result: dict[str, Any] = {}
     if args.sim:
-        result.update(bench_sim(roster, ticks=_positive(args.ticks, "--ticks")))
+        result.update(bench_sim(roster, ticks=_positive(args.ticks, "--ticks", MAX_BENCH_TICKS)))
     if args.render:
         from game.render.bench import bench_render  # GL only when asked for
 
-        frames = _positive(args.frames, "--frames")
+        frames = _positive(args.frames, "--frames", MAX_BENCH_FRAMES)
         result.update(_gl(lambda: bench_render(roster, frames=frames)))
     if args.latency:
         result.update(_latency(roster))
@@ -377,7 +458,7 @@ def _size(text: str, flag: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise CliError(f"{flag}: expected WIDTHxHEIGHT like 1280x720, got {text!r}") from None
+        raise CliError(f"{flag}: expected WIDTHxHEIGHT like 1280x720, got {clip(text)!r}") from None
     if not (16 <= w <= 7680 and 16 <= h <= 4320):
         raise CliError(f"{flag}: {w}x{h} is out of range (16x16 to 7680x4320)")
     return w, h
@@ -402,9 +483,10 @@ def cmd_render(args: argparse.Namespace) -> int:
         print("\n".join(SCENES))
         return 0
     if args.scene not in SCENES:
-        raise CliError(f"--scene: expected one of {', '.join(SCENES)}, got {args.scene!r}")
+        raise CliError(f"--scene: expected one of {', '.join(SCENES)}, got {clip(args.scene)!r}")
     if args.out is None:
         raise CliError("render: give --out FILE.png")
+    out = _output(args.out, "--out")
     size = _size(args.size, "--size")
     roster = _load_roster()
     director = SCENES[args.scene](roster)
@@ -417,9 +499,9 @@ def cmd_render(args: argparse.Namespace) -> int:
         finally:
             target.release()
         try:
-            save_png(image, args.out)
+            save_png(image, out)
         except OSError as exc:
-            raise CliError(f"{args.out}: cannot write: {exc.strerror}") from None
+            raise CliError(f"{out}: cannot write: {exc.strerror}") from None
 
     _gl(draw)
     return 0
@@ -437,6 +519,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         return _window(args, "attract")
     if args.out is None:
         raise CliError("demo: give --out FILE.gif")
+    _output(args.out, "--out")
     if args.seconds is None:
         args.seconds = 20.0
     if not 0 < args.seconds <= 600:
@@ -460,7 +543,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
                 seconds=args.seconds,
                 out=args.out,
                 size=size,
-                seed=args.seed,
+                seed=_seed(args.seed),
                 progress=progress,
             )
         except OSError as exc:
@@ -526,6 +609,8 @@ def _window(
     for warning in warnings:
         logging.warning("%s", warning)
     size = _size(getattr(args, "size", None) or "1280x720", "--size")
+    if args.capture is not None:
+        _output(args.capture, "--capture")
     options = RunOptions(
         size=size, fullscreen=args.fullscreen, quit_after_s=args.quit_after, capture=args.capture
     )

@@ -16,6 +16,7 @@ from game.sim import inputs
 from game.sim.cpu import LEVEL_ALIASES, LEVELS, cpu_input, level_named
 from game.sim.inputs import TickInput
 from game.sim.state import GameState
+from game.sim.tables import clip
 
 PATTERN_LETTERS = {
     "U": inputs.UP,
@@ -39,7 +40,7 @@ class CpuController:
     def __post_init__(self) -> None:
         if self.level not in LEVELS and self.level not in LEVEL_ALIASES:
             known = ", ".join([*LEVELS, *LEVEL_ALIASES])
-            raise ValueError(f"unknown CPU level {self.level!r} (known: {known})")
+            raise ValueError(f"unknown CPU level {clip(self.level)!r} (known: {known})")
 
     @property
     def label(self) -> str:
@@ -108,21 +109,23 @@ def parse_pattern(text: str) -> tuple[tuple[int, int], ...]:
     """`DK*2,D*12` -> ((DOWN | KICK, 2), (DOWN, 12)). Raises ValueError saying what is wrong."""
     parts = text.split(",")
     if not text or len(parts) > MAX_PATTERN_STEPS:
-        raise ValueError(f"expected 1 to {MAX_PATTERN_STEPS} steps like P*2,.*8, got {text!r}")
+        raise ValueError(
+            f"expected 1 to {MAX_PATTERN_STEPS} steps like P*2,.*8, got {clip(text)!r}"
+        )
     steps = []
     for part in parts:
         letters, star, count = part.partition("*")
         if not star or not letters or not count.isdecimal():
-            raise ValueError(f"step {part!r}: expected BUTTONS*TICKS like P*2 or .*8")
+            raise ValueError(f"step {clip(part)!r}: expected BUTTONS*TICKS like P*2 or .*8")
         ticks = int(count)
         if not 1 <= ticks <= MAX_STEP_TICKS:
-            raise ValueError(f"step {part!r}: ticks must be 1 to {MAX_STEP_TICKS}")
+            raise ValueError(f"step {clip(part)!r}: ticks must be 1 to {MAX_STEP_TICKS}")
         buttons = 0
         if letters != ".":
             for letter in letters:
                 if letter not in PATTERN_LETTERS:
                     raise ValueError(
-                        f"step {part!r}: {letter!r} is not a button (use U D B F P K G, "
+                        f"step {clip(part)!r}: {letter!r} is not a button (use U D B F P K G, "
                         "or . for nothing)"
                     )
                 buttons |= PATTERN_LETTERS[letter]

@@ -4,11 +4,14 @@ Replays, the default controls file, rendered PNGs and GIFs all go through
 `atomic_write`: the bytes go to a temporary file of its own beside the target (so two
 writers never share one), are flushed to the disk, and the file is renamed over the
 target. A crash, a full disk or a kill leaves the old file or the new one, never half of
-either, and the temporary file is removed when the write fails.
+either, and the temporary file is removed when the write fails (or is interrupted:
+`python -m game` turns SIGTERM and SIGHUP into an exit that runs the clean-up, as Ctrl+C
+does).
 """
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import tempfile
@@ -19,7 +22,13 @@ NEW_FILE_MODE = 0o666  # before the umask, as open() would create it
 
 def atomic_write(path: Path, data: bytes) -> None:
     """Replace `path` with `data`, whole or not at all. Raises OSError. An existing
-    file keeps its permission bits; a new one gets the usual ones (not mkstemp's 0600)."""
+    file keeps its permission bits; a new one gets the usual ones (not mkstemp's 0600).
+    A symlink is written through (the file it points to is replaced, the link stays); a
+    directory is refused before anything is written."""
+    if path.is_symlink():
+        path = path.resolve()
+    if path.is_dir():
+        raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
     directory = path.parent if str(path.parent) else Path(".")
     try:
         mode = stat.S_IMODE(path.stat().st_mode)

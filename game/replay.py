@@ -30,29 +30,28 @@ leaves half a replay.
 from __future__ import annotations
 
 import json
+import re
 import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from game.files import atomic_write
-from game.sim.constants import START_DISTANCE_M
 from game.sim.encoding import digest
 from game.sim.fighters import FighterDef
 from game.sim.inputs import TickInput
-from game.sim.state import MatchConfig
+from game.sim.state import CONFIG_RANGES, MAX_MATCH_TICKS, MatchConfig
 from game.sim.step import COMMANDS
+from game.sim.tables import clip
 
 FORMAT = "chibi-shock-replay"
 VERSION = 2
-# Bounds on what a replay may say: a real match is far inside all of them (an hour of
-# inputs is under 1 MiB).
-MAX_BYTES = 64 << 20
-MAX_ROUND_SECONDS = 3600
-MAX_ROUNDS_TO_WIN = 99
-# The fighters start START_DISTANCE_M apart: a smaller ring would start them out of it.
-MIN_RING_HALF_SIZE_M = START_DISTANCE_M / 2.0 + 0.5
-MAX_RING_HALF_SIZE_M = 100.0
+# A replay of the longest match (state.MAX_MATCH_TICKS, 4 hex digits a tick) and its
+# other fields fit in this with room to spare; a bigger file is refused before it is read.
+MAX_BYTES = 4 << 20
+
+
+_HEX = re.compile(r"[0-9a-fA-F]*")
 
 
 class ReplayError(ValueError):
@@ -125,7 +124,8 @@ def load_replay(path: Path) -> Replay:
     version = data.get("version")
     if version != VERSION:
         raise ReplayError(
-            f"{path}: replay version {version!r} is not supported (this game reads {VERSION})"
+            f"{path}: replay version {clip(repr(version))} is not supported "
+            f"(this game reads {VERSION})"
         )
 
     def field(name: str, kind: type | tuple[type, ...]) -> Any:
@@ -151,18 +151,17 @@ def load_replay(path: Path) -> Replay:
             raise ReplayError(f"{path}: {name}: expected two strings")
     config = _config(path, field("config", dict))
     ticks = field("ticks", int)
-    if ticks < 0:
-        raise ReplayError(f"{path}: ticks: {ticks} is negative")
+    if not 0 <= ticks <= MAX_MATCH_TICKS:
+        raise ReplayError(f"{path}: ticks: {clip(str(ticks))} is outside 0..{MAX_MATCH_TICKS}")
     hex_inputs = field("inputs", str)
     if len(hex_inputs) != ticks * 4:
         raise ReplayError(
             f"{path}: inputs: {ticks} ticks recorded but {len(hex_inputs) // 4} present "
             "(truncated or corrupt)"
         )
-    try:
-        raw = bytes.fromhex(hex_inputs)
-    except ValueError:
-        raise ReplayError(f"{path}: inputs: not hexadecimal (corrupt)") from None
+    if not _HEX.fullmatch(hex_inputs):  # (bytes.fromhex would skip spaces)
+        raise ReplayError(f"{path}: inputs: not hexadecimal (corrupt)")
+    raw = bytes.fromhex(hex_inputs)
     inputs = tuple((raw[i], raw[i + 1]) for i in range(0, len(raw), 2))
     commands = []
     for i, entry in enumerate(field("commands", list)):
@@ -215,9 +214,9 @@ def _read_text(path: Path) -> str:
 
 
 def _config(path: Path, cfg: dict[str, Any]) -> MatchConfig:
-    """The match rules, in the ranges the `sim` command accepts them."""
+    """The match rules, in the ranges the `sim` command accepts them (CONFIG_RANGES)."""
 
-    def number(name: str, kind: type[int] | type[float], low: float, high: float) -> float:
+    def number(name: str, kind: type[int] | type[float]) -> float:
         value = cfg.get(name)
         if value is None:
             raise ReplayError(f"{path}: config.{name}: missing")
@@ -225,20 +224,31 @@ def _config(path: Path, cfg: dict[str, Any]) -> MatchConfig:
         # bool, which JSON's true/false would otherwise pass as 1/0.
         accepted = int if kind is int else (int, float)
         if not isinstance(value, accepted) or isinstance(value, bool):
+            expected = "an integer" if kind is int else "a number"
             raise ReplayError(
-                f"{path}: config.{name}: expected a {kind.__name__}, got {type(value).__name__}"
+                f"{path}: config.{name}: expected {expected}, got {type(value).__name__}"
             )
-        if not low <= value <= high:  # (False for NaN)
-            raise ReplayError(f"{path}: config.{name}: {value} is outside {low:g}..{high:g}")
+        problem = config_problem(name, value)
+        if problem:
+            raise ReplayError(f"{path}: config.{name}: {problem}")
         return value
 
+    unknown = sorted(set(cfg) - set(CONFIG_RANGES))
+    if unknown:
+        raise ReplayError(f"{path}: config.{clip(unknown[0])}: unknown field")
     return MatchConfig(
-        round_seconds=int(number("round_seconds", int, 1, MAX_ROUND_SECONDS)),
-        rounds_to_win=int(number("rounds_to_win", int, 1, MAX_ROUNDS_TO_WIN)),
-        ring_half_size_m=float(
-            number("ring_half_size_m", float, MIN_RING_HALF_SIZE_M, MAX_RING_HALF_SIZE_M)
-        ),
+        round_seconds=int(number("round_seconds", int)),
+        rounds_to_win=int(number("rounds_to_win", int)),
+        ring_half_size_m=float(number("ring_half_size_m", float)),
     )
+
+
+def config_problem(name: str, value: float) -> str | None:
+    """What is wrong with a match rule's value (None: nothing), by CONFIG_RANGES."""
+    low, high = CONFIG_RANGES[name]
+    if not low <= value <= high:  # (False for NaN)
+        return f"{clip(str(value))} is outside {low:g}..{high:g}"
+    return None
 
 
 def check_fighters(path: Path, replay: Replay, roster: dict[str, FighterDef]) -> None:
@@ -247,14 +257,14 @@ def check_fighters(path: Path, replay: Replay, roster: dict[str, FighterDef]) ->
         replay.fighters, replay.fighter_digests, replay.derived_digests, strict=True
     ):
         if fid not in roster:
-            raise ReplayError(f"{path}: fighters: no fighter {fid!r} in this game")
+            raise ReplayError(f"{path}: fighters: no fighter {clip(fid)!r} in this game")
         if roster[fid].digest != files:
             raise ReplayError(
-                f"{path}: fighter_digests: {fid!r} has changed since this replay was recorded"
+                f"{path}: fighter_digests: {clip(fid)!r} has changed since this replay was recorded"
             )
         if derived_digest(roster[fid]) != derived:
             raise ReplayError(
-                f"{path}: derived_digests: {fid!r} loads to different numbers on this "
+                f"{path}: derived_digests: {clip(fid)!r} loads to different numbers on this "
                 "machine than where the replay was recorded (floating-point maths differ), "
                 "so it cannot replay exactly"
             )

@@ -18,6 +18,7 @@ from game.sim import events as ev
 from game.sim.cpu import LEVEL_ALIASES, LEVELS
 from game.sim.inputs import TickInput
 from game.sim.state import GameState, checksum, result_rows
+from game.sim.tables import clip
 
 SIDE_VALUES = "cpu, cpu:1 ... cpu:8, cpu:easy|normal|hard, idle or pattern:PATTERN"
 
@@ -36,13 +37,13 @@ def controller_for(spec: str) -> Controller:
         if level in LEVELS or level in LEVEL_ALIASES:
             return CpuController(level)
         known = ", ".join([*LEVELS, *LEVEL_ALIASES])
-        raise ValueError(f"no CPU level {level!r} (known: {known})")
+        raise ValueError(f"no CPU level {clip(level)!r} (known: {known})")
     if spec.startswith("pattern:"):
         try:
             return PatternController.looping(spec[8:])
         except ValueError as exc:
-            raise ValueError(f"bad pattern {spec[8:]!r}: {exc}") from None
-    raise ValueError(f"expected {SIDE_VALUES}, got {spec!r}")
+            raise ValueError(f"bad pattern {clip(spec[8:])!r}: {exc}") from None
+    raise ValueError(f"expected {SIDE_VALUES}, got {clip(spec)!r}")
 
 
 @dataclass

@@ -36,7 +36,10 @@ SIM_KEYS = {
 
 
 def _run(capsys: pytest.CaptureFixture[str], argv: list[str]) -> tuple[int, str, str]:
-    code = main(argv)
+    try:
+        code = main(argv)
+    except SystemExit as done:  # argparse's own errors exit
+        code = done.code if isinstance(done.code, int) else 2
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -277,6 +280,25 @@ def test_shock_trace_rehit(capsys: pytest.CaptureFixture[str]) -> None:
         ["sim", "--rounds-to-win", "0"],
         ["sim", "--round-seconds", "0"],
         ["bench", "--json"],
+        # argparse's own errors, on one line too
+        ["sim", "--ticks", "abc"],
+        ["sim", "--p1"],
+        ["--bogus"],
+        ["nosuch"],
+        # every count has a maximum; the rules the same range as a replay's config
+        ["sim", "--ticks", "432001"],
+        ["sim", "--round-seconds", "3601"],
+        ["sim", "--rounds-to-win", "100"],
+        ["sim", "--seed", "-1"],
+        ["sim", "--seed", str(1 << 64)],
+        [*JAB_TRACE, "--ticks", "100000000"],
+        ["bench", "--sim", "--ticks", "100000000"],
+        # outputs that are not files, refused before any work
+        ["render", "--scene", "idle", "--out", "."],
+        ["render", "--scene", "idle", "--out", "/"],
+        ["render", "--scene", "idle", "--out", ""],
+        ["demo", "--seconds", "1", "--out", "."],
+        ["sim", "--ticks", "10", "--record", "/"],
     ],
 )
 def test_bad_arguments_give_one_error_line(
@@ -308,6 +330,28 @@ def test_error_lines_name_the_bad_argument(
     assert code == 2
     for word in words:
         assert word in err
+
+
+def test_an_error_line_shortens_what_the_user_typed(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A megabyte of fighter name makes a readable line, not a megabyte of one."""
+    for argv in (
+        ["sim", "--fighters", "a" * 1_000_000 + ",tetsu"],
+        ["sim", "--p1", "pattern:" + "P" * 1_000_000],
+        ["sim", "--ticks", "9" * 1_000],
+    ):
+        code, _out, err = _run(capsys, argv)
+        assert code == 2 and len(err.splitlines()) == 1, err[:200]
+        assert err.startswith("chibi-shock: error:") and len(err) < 500, err[:200]
+
+
+def test_an_output_that_is_a_directory_is_refused_before_any_work(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    code, _out, err = _run(capsys, ["render", "--scene", "idle", "--out", str(tmp_path)])
+    assert code == 2 and "is a directory" in err
+    assert list(tmp_path.iterdir()) == []  # no temporary file left beside it
 
 
 def test_bad_arguments_in_a_subprocess_show_no_traceback() -> None:

@@ -488,7 +488,9 @@ def _tampered(tmp_path: Path, recorded: Path, change: Any) -> Path:
         (lambda d: d["config"].pop("ring_half_size_m"), "config.ring_half_size_m: missing"),
         (lambda d: d.update(commands=[[3, []]]), "commands[0]: expected"),
         (lambda d: d.update(commands=[[3, "restart_round", 1]]), "commands[0]: expected"),
-        (lambda d: d.update(ticks=-4, inputs=""), "ticks: -4 is negative"),
+        (lambda d: d.update(ticks=-4, inputs=""), "ticks: -4 is outside 0..432000"),
+        (lambda d: d.update(ticks=432_001), "ticks: 432001 is outside 0..432000"),
+        (lambda d: d.update(inputs=d["inputs"][:4] + "  " + d["inputs"][6:]), "not hexadecimal"),
     ],
 )
 def test_bad_values_in_a_replay_are_one_line(

@@ -21,6 +21,7 @@ from pathlib import Path
 import glfw
 
 from game.files import atomic_write
+from game.sim.tables import clip
 
 ACTIONS = ("up", "down", "left", "right", "punch", "kick", "guard", "start")
 PAD_ACTIONS = ("punch", "kick", "guard", "start")
@@ -196,7 +197,7 @@ def _parse(data: dict[str, object], text: str) -> Bindings:
             for key in values:
                 code = key_code(key)
                 if code is None:
-                    raise _BadField(section, action, f"unknown key {key!r}")
+                    raise _BadField(section, action, f"unknown key {clip(key)!r}")
                 resolved.append(code)
             codes[action] = tuple(resolved)
             labels[action] = tuple(v.upper() for v in values)
@@ -212,7 +213,7 @@ def _parse(data: dict[str, object], text: str) -> Bindings:
         buttons = []
         for button in _names("gamepad", action, value):
             if button.lower() not in PAD_BUTTONS:
-                raise _BadField("gamepad", action, f"unknown button {button!r}")
+                raise _BadField("gamepad", action, f"unknown button {clip(button)!r}")
             buttons.append(PAD_BUTTONS[button.lower()])
         pad[action] = tuple(buttons)
     for section in data:

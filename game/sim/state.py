@@ -47,7 +47,8 @@ DRAW = "draw"
 
 @dataclass(frozen=True, slots=True)
 class MatchConfig:
-    """The rules a match is played under; recorded in replays."""
+    """The rules a match is played under; recorded in replays. Every source of a config
+    (the command line, a replay file) keeps it inside CONFIG_RANGES."""
 
     round_seconds: int = ROUND_SECONDS
     rounds_to_win: int = ROUNDS_TO_WIN
@@ -56,6 +57,19 @@ class MatchConfig:
     @property
     def round_ticks(self) -> int:
         return self.round_seconds * TICK_HZ
+
+
+# The ranges a match's rules must fall in, from the command line or a replay alike: a
+# real match is far inside them. The fighters start START_DISTANCE_M apart, so a smaller
+# ring would start them out of it.
+CONFIG_RANGES: dict[str, tuple[float, float]] = {
+    "round_seconds": (1, 3600),
+    "rounds_to_win": (1, 99),
+    "ring_half_size_m": (START_DISTANCE_M / 2.0 + 0.5, 100.0),
+}
+# The longest match anything runs or records: two hours of ticks (memory stays bounded,
+# a replay of it is under 2 MiB).
+MAX_MATCH_TICKS = 2 * 60 * 60 * TICK_HZ
 
 
 @dataclass(frozen=True, slots=True)

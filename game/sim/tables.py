@@ -170,9 +170,20 @@ _REQUIRED = _Required()
 
 def _show(value: object) -> str:
     if isinstance(value, str):
-        return f'"{value}"'
+        return f'"{clip(value)}"'
     if isinstance(value, dict):
         return "a table"
     if isinstance(value, list):
-        return "a list" if len(value) > 6 else repr(value)
-    return repr(value)
+        return "a list" if len(value) > 6 else clip(repr(value))
+    return clip(repr(value))
+
+
+CLIP_CHARS = 60
+
+
+def clip(text: str, limit: int = CLIP_CHARS) -> str:
+    """User input shortened for an error line: at most `limit` characters of it, the
+    cut said (a 1 MB fighter name makes a readable line, not a 1 MB one)."""
+    if len(text) <= limit:
+        return text
+    return f"{text[: limit - 20]}...({len(text)} characters)"
