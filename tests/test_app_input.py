@@ -231,6 +231,39 @@ def test_non_utf8_bytes_name_the_file_and_the_line(tmp_path: Path) -> None:
     assert "line 6" in warning, warning
 
 
+def test_a_hostile_controls_file_gives_defaults_and_one_warning(tmp_path: Path) -> None:
+    """A FIFO (which would block), a link to /dev/zero (which never ends), a huge file
+    or deep nesting: the defaults, one warning naming the file, nothing written."""
+    cases = {
+        "deep": lambda p: p.write_text("x = " + "[" * 5000 + "]" * 5000 + "\n"),
+        "huge": lambda p: p.write_text("# padding\n" * 20_000),
+        "fifo": os.mkfifo,
+        "zero": lambda p: p.symlink_to("/dev/zero"),
+    }
+    for name, make in cases.items():
+        folder = tmp_path / name
+        folder.mkdir()
+        path = folder / "controls.toml"
+        make(path)
+        bindings, warnings = load_bindings(path)
+        assert bindings == default_bindings(), name
+        assert len(warnings) == 1 and str(path) in warnings[0], (name, warnings)
+        assert [p.name for p in folder.iterdir()] == ["controls.toml"], name
+
+
+def test_a_dangling_controls_link_is_written_through(tmp_path: Path) -> None:
+    """A controls file that is a symlink to a file not made yet: the defaults are
+    written where it points, and the link stays a link."""
+    real = tmp_path / "dotfiles" / "controls.toml"
+    real.parent.mkdir()
+    link = tmp_path / "controls.toml"
+    link.symlink_to(real)
+    bindings, warnings = load_bindings(link)
+    assert bindings == default_bindings() and warnings == []
+    assert link.is_symlink() and real.is_file()
+    assert load_bindings(link) == (default_bindings(), [])
+
+
 # -- devices: the keyboard -----------------------------------------------------------------
 
 

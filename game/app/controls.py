@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -123,13 +124,17 @@ def _toml_list(names: tuple[str, ...]) -> str:
     return "[" + ", ".join(f'"{n}"' for n in names) + "]"
 
 
+# The controls file is a page of text; anything bigger is not one.
+MAX_CONTROLS_BYTES = 64 << 10
+
+
 def load_bindings(path: Path) -> tuple[Bindings, list[str]]:
     """The bindings in `path` and any warnings; writes the defaults if there is no file.
 
     Any problem gives the defaults and one warning naming the file, line and field; the
     file is then left exactly as it was.
     """
-    if not path.exists():
+    if not path.exists():  # (a dangling symlink too: the file it names is written)
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             atomic_write(path, default_text().encode("utf-8"))
@@ -137,9 +142,18 @@ def load_bindings(path: Path) -> tuple[Bindings, list[str]]:
             return default_bindings(), [f"{path}: cannot write the default controls: {exc}"]
         return default_bindings(), []
     try:
-        raw = path.read_bytes()
+        if not stat.S_ISREG(path.stat().st_mode):
+            # A FIFO could block forever, a device never end.
+            return default_bindings(), [f"{path}: not a regular file; using the defaults"]
+        with path.open("rb") as f:
+            raw = f.read(MAX_CONTROLS_BYTES + 1)
     except OSError as exc:
         return default_bindings(), [f"{path}: cannot read ({exc.strerror}); using the defaults"]
+    if len(raw) > MAX_CONTROLS_BYTES:
+        return default_bindings(), [
+            f"{path}: larger than {MAX_CONTROLS_BYTES >> 10} KiB, not a controls file; "
+            "using the defaults"
+        ]
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -149,6 +163,8 @@ def load_bindings(path: Path) -> tuple[Bindings, list[str]]:
         ]
     try:
         data = tomllib.loads(text)
+    except RecursionError:
+        return default_bindings(), [f"{path}: nested too deep; using the default controls"]
     except tomllib.TOMLDecodeError as exc:
         message = str(exc)
         if "end of document" in message:

@@ -424,6 +424,10 @@ def parse_command(table: Table, key: str) -> Command:
     return Command(direction=directions[0] if directions else "", buttons=mask, air=air)
 
 
+# A blow's damage, or a throw's, at most (health is at most 10,000).
+MAX_DAMAGE = 1000
+
+
 def _unit(table: Table, key: str) -> Vec3:
     x, y, z = table.vec3(key)
     length = math.sqrt(x * x + y * y + z * z)
@@ -468,19 +472,21 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
                 f"[{startup + 1}, {startup + active}]",
             )
         joint = box.string("joint", choices=JOINTS)
-        offset = box.vec3("offset", default=[0.0, 0.0, 0.0])
-        hitboxes.append(Hitbox(joint, offset, box.number("radius_m", positive=True), first, last))
+        offset = box.vec3("offset", default=[0.0, 0.0, 0.0], limit=1.0)
+        hitboxes.append(
+            Hitbox(joint, offset, box.number("radius_m", positive=True, maximum=1.0), first, last)
+        )
         box.finish()
     pancake = _parse_pancake(table)
     hitstop = table.integer("hitstop_frames", minimum=0)
-    lunge = table.number("lunge_m", minimum=0.0, default=0.0)
+    lunge = table.number("lunge_m", minimum=0.0, maximum=2.0, default=0.0)
     return AttackData(
         limb=limb,
         level=level,
         startup_frames=startup,
         active_frames=active,
         recovery_frames=recovery,
-        damage=table.integer("damage", minimum=0),
+        damage=table.integer("damage", minimum=0, maximum=MAX_DAMAGE),
         hitstun_frames=table.integer("hitstun_frames", minimum=1),
         blockstun_frames=table.integer("blockstun_frames", minimum=1),
         hitstop_frames=hitstop,
@@ -490,7 +496,7 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
             table.number("shock_peak_pct", positive=True, maximum=50.0) / 100.0
         ),
         knockdown=table.boolean("knockdown", default=False),
-        pushback_per_tick=table.number("pushback_m", minimum=0.0)
+        pushback_per_tick=table.number("pushback_m", minimum=0.0, maximum=2.0)
         * (1.0 - GROUND_FRICTION_PER_TICK),
         lunge_per_tick=lunge / (startup + active),
         hitboxes=tuple(hitboxes),
@@ -529,7 +535,7 @@ def _parse_throw(table: Table, command: Command | None) -> ThrowData:
         escape_frames=escape,
         hold_frames=hold,
         recovery_frames=table.integer("recovery_frames", minimum=0),
-        damage=table.integer("damage", minimum=0),
+        damage=table.integer("damage", minimum=0, maximum=MAX_DAMAGE),
         land_offset_m=table.vec2("land_offset_m"),
         lift_m=table.number("lift_m", minimum=0.0, maximum=2.0),
         pancake=_parse_pancake(table),
@@ -537,15 +543,17 @@ def _parse_throw(table: Table, command: Command | None) -> ThrowData:
 
 
 def _parse_walk(table: Table, command: Command | None) -> WalkData:
-    return WalkData(speed_per_tick=_per_tick(table.number("speed_mps")))
+    return WalkData(
+        speed_per_tick=_per_tick(table.number("speed_mps", minimum=-10.0, maximum=10.0))
+    )
 
 
 def _parse_jump(table: Table, command: Command | None) -> JumpData:
     return JumpData(
         startup_frames=table.integer("startup_frames", minimum=1),
         landing_frames=table.integer("landing_frames", minimum=0),
-        rise_per_tick=_per_tick(table.number("rise_mps", positive=True)),
-        travel_per_tick=_per_tick(table.number("travel_mps", minimum=0.0)),
+        rise_per_tick=_per_tick(table.number("rise_mps", positive=True, maximum=20.0)),
+        travel_per_tick=_per_tick(table.number("travel_mps", minimum=0.0, maximum=10.0)),
     )
 
 
@@ -584,7 +592,7 @@ def _parse_skeleton(table: Table) -> Skeleton:
         "leg_radius_m",
         "foot_length_m",
     )
-    values = {key: table.number(key, minimum=0.0) for key in keys}
+    values = {key: table.number(key, minimum=0.0, maximum=3.0) for key in keys}
     table.finish()
     try:
         return build_skeleton(**values)
@@ -667,7 +675,7 @@ def load_moveset(
     path = moveset_dir / f"{name}.toml"
     raw = load_toml(path)
     top = Table(path, "", raw)
-    poses_path = poses_dir / f"{top.string('poses')}.toml"
+    poses_path = poses_dir / f"{top.name('poses')}.toml"
     moves = top.table("moves")
     # Check the move set on its own, so its errors name its own file.
     parsed = [parse_move(table, name) for name, table in moves.subtables()]
@@ -699,27 +707,27 @@ def load_fighter(
     """Read and check one fighter file (and its move set); raise AssetError if unusable."""
     top = Table(path, "", load_toml(path))
     name = top.string("name")
-    moveset = load_moveset(top.string("moveset"), moveset_dir=moveset_dir, poses_dir=poses_dir)
+    moveset = load_moveset(top.name("moveset"), moveset_dir=moveset_dir, poses_dir=poses_dir)
     moveset_path, base_moves, poses = moveset.path, moveset.raw_moves, moveset.poses
-    model = top.string("model", default=f"{path.stem}.glb")
+    model = top.name("model", default=f"{path.stem}.glb")
 
     mat = top.table("material")
     material = Material(
         name=mat.string("name"),
         hardness_hz=mat.number("hardness_hz", positive=True, maximum=15.0),
-        half_life_ms=mat.number("half_life_ms", positive=True),
+        half_life_ms=mat.number("half_life_ms", minimum=1.0, maximum=10_000.0),
         volume_keeping=mat.boolean("volume_keeping", default=False),
     )
     mat.finish()
 
     body = top.table("body")
-    health = body.integer("health", minimum=1)
-    push_radius = body.number("push_radius_m", positive=True)
+    health = body.integer("health", minimum=1, maximum=10_000)
+    push_radius = body.number("push_radius_m", positive=True, maximum=1.0)
     fall_peak = body.number("fall_shock_peak_pct", positive=True, maximum=50.0) / 100.0
     landing_c = body.number("landing_pancake_c", minimum=0.0, maximum=0.5)
     down_frames = body.integer("down_frames", minimum=1)
-    launch_rise = _per_tick(body.number("knockdown_rise_mps", positive=True))
-    launch_travel = _per_tick(body.number("knockdown_travel_mps", minimum=0.0))
+    launch_rise = _per_tick(body.number("knockdown_rise_mps", positive=True, maximum=20.0))
+    launch_travel = _per_tick(body.number("knockdown_travel_mps", minimum=0.0, maximum=20.0))
     swings = body.integer("head_shake_swings", minimum=1)
     swing_frames = body.integer("head_shake_swing_frames", minimum=2)
     body.finish()
@@ -731,10 +739,10 @@ def load_fighter(
     for stance in ("stand", "crouch"):
         s = shield_table.table(stance)
         shields[stance] = ShieldShape(
-            s.number("center_height_m", positive=True),
-            s.number("forward_m", minimum=0.0),
-            s.number("radius_m", positive=True),
-            s.number("half_thickness_m", positive=True),
+            s.number("center_height_m", positive=True, maximum=3.0),
+            s.number("forward_m", minimum=0.0, maximum=3.0),
+            s.number("radius_m", positive=True, maximum=3.0),
+            s.number("half_thickness_m", positive=True, maximum=3.0),
         )
         s.finish()
     shield_table.finish()

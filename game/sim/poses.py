@@ -24,6 +24,8 @@ from game.sim.tables import AssetError, Table, load_toml
 
 PHASES = ("startup", "active", "active_end", "end")
 JOINT_NAMES = frozenset(JOINTS)
+# A joint's rotation about each axis, at most (two full turns either way).
+MAX_ANGLE_DEG = 720.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,14 +85,14 @@ def _parse_key(key: Table) -> PoseKey:
         at = key.string("at", choices=PHASES)
     else:
         at = key.integer("at", minimum=0)
-    hips = key.vec3("hips", default=[0.0, 0.0, 0.0])
+    hips = key.vec3("hips", default=[0.0, 0.0, 0.0], limit=2.0)
     rotations = []
     for joint in key.data:
         if joint in ("at", "hips"):
             continue
         if joint not in JOINT_NAMES:
             raise key.error(joint, f"unknown joint (joints: {', '.join(JOINTS)})")
-        rotations.append((joint, key.vec3(joint)))
+        rotations.append((joint, key.vec3(joint, limit=MAX_ANGLE_DEG)))
     key.finish()
     return PoseKey(at, hips, tuple(rotations))
 

@@ -8,6 +8,8 @@ line, `assets/fighters/kiko.toml: moves.jab_punch.startup_frames: expected an in
 from __future__ import annotations
 
 import math
+import re
+import stat
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -17,18 +19,38 @@ class AssetError(ValueError):
     """A fighter, move set or config file that cannot be used, with file and field."""
 
 
+# Every asset file is far under this; a bigger one is refused before it is read whole.
+MAX_TOML_BYTES = 1 << 20
+# Every count a file gives (frames above all) is at most this unless its field says
+# otherwise: ten seconds of ticks, more than any move, pose or stun needs.
+MAX_COUNT = 600
+# Every number a file gives is finite and within +-this unless its field says otherwise.
+MAX_MAGNITUDE = 100.0
+
+
 def load_toml(path: Path) -> dict[str, Any]:
+    """A TOML file's tables: a regular file (never a FIFO or a device, which could
+    block or never end) of at most MAX_TOML_BYTES, UTF-8, nested no deeper than the
+    parser can go; anything else one AssetError naming the file."""
     try:
+        if not stat.S_ISREG(path.stat().st_mode):
+            raise AssetError(f"{path}: not a regular file")
         with path.open("rb") as f:
-            return tomllib.load(f)
+            data = f.read(MAX_TOML_BYTES + 1)
     except FileNotFoundError:
         raise AssetError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise AssetError(f"{path}: not valid TOML: {exc}") from None
-    except UnicodeDecodeError:
-        raise AssetError(f"{path}: not valid TOML (not UTF-8 text)") from None
     except OSError as exc:
         raise AssetError(f"{path}: cannot read: {exc.strerror}") from None
+    if len(data) > MAX_TOML_BYTES:
+        raise AssetError(f"{path}: larger than {MAX_TOML_BYTES >> 10} KiB: not an asset file")
+    try:
+        return tomllib.loads(data.decode("utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise AssetError(f"{path}: not valid TOML: {clip(str(exc), 200)}") from None
+    except UnicodeDecodeError:
+        raise AssetError(f"{path}: not valid TOML (not UTF-8 text)") from None
+    except RecursionError:
+        raise AssetError(f"{path}: not valid TOML (nested too deep)") from None
 
 
 class Table:
@@ -63,10 +85,14 @@ class Table:
             raise self._error(key, "missing")
         return default
 
-    def integer(self, key: str, *, minimum: int = 0, default: object = None) -> int:
+    def integer(
+        self, key: str, *, minimum: int = 0, maximum: int = MAX_COUNT, default: object = None
+    ) -> int:
         value = self._get(key, _REQUIRED if default is None else default)
-        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-            raise self._error(key, f"expected an integer >= {minimum}, got {_show(value)}")
+        if isinstance(value, bool) or not isinstance(value, int) or not minimum <= value <= maximum:
+            raise self._error(
+                key, f"expected an integer from {minimum} to {maximum}, got {_show(value)}"
+            )
         return value
 
     def number(
@@ -86,11 +112,23 @@ class Table:
             raise self._error(key, f"expected a finite number, got {_show(value)}")
         if positive and number <= 0.0:
             raise self._error(key, f"expected a number > 0, got {_show(value)}")
-        if minimum is not None and number < minimum:
-            raise self._error(key, f"expected a number >= {minimum}, got {_show(value)}")
-        if maximum is not None and number > maximum:
-            raise self._error(key, f"expected a number <= {maximum}, got {_show(value)}")
+        low = -MAX_MAGNITUDE if minimum is None else minimum
+        high = MAX_MAGNITUDE if maximum is None else maximum
+        if number < low:
+            raise self._error(key, f"expected a number >= {low:g}, got {_show(value)}")
+        if number > high:
+            raise self._error(key, f"expected a number <= {high:g}, got {_show(value)}")
         return number
+
+    def name(self, key: str, *, default: object = None) -> str:
+        """A name that becomes a file name (a move set, a pose library, a model): letters,
+        digits, `_`, `-` and `.`, never a path, so a file cannot reach outside its folder."""
+        value = self.string(key, default=default)
+        if not _NAME.fullmatch(value) or value.startswith("."):
+            raise self._error(
+                key, f"expected a plain file name (letters, digits, _ - .), got {_show(value)}"
+            )
+        return value
 
     def string(self, key: str, *, choices: tuple[str, ...] = (), default: object = None) -> str:
         value = self._get(key, _REQUIRED if default is None else default)
@@ -106,14 +144,20 @@ class Table:
             raise self._error(key, f"expected true or false, got {_show(value)}")
         return value
 
-    def vec3(self, key: str, *, default: object = None) -> tuple[float, float, float]:
+    def vec3(
+        self, key: str, *, default: object = None, limit: float = MAX_MAGNITUDE
+    ) -> tuple[float, float, float]:
+        """Three finite numbers, each within +-`limit`."""
         value = self._get(key, _REQUIRED if default is None else default)
         if (
             not isinstance(value, list)
             or len(value) != 3
             or any(isinstance(v, bool) or not isinstance(v, int | float) for v in value)
+            or not all(-limit <= float(v) <= limit for v in value)  # (False for NaN)
         ):
-            raise self._error(key, f"expected [x, y, z] numbers, got {_show(value)}")
+            raise self._error(
+                key, f"expected [x, y, z] finite numbers within +-{limit:g}, got {_show(value)}"
+            )
         x, y, z = (float(v) for v in value)
         return (x, y, z)
 
@@ -123,9 +167,9 @@ class Table:
             not isinstance(value, list)
             or len(value) != 2
             or any(isinstance(v, bool) or not isinstance(v, int | float) for v in value)
-            or not all(math.isfinite(float(v)) for v in value)
+            or not all(-MAX_MAGNITUDE <= float(v) <= MAX_MAGNITUDE for v in value)
         ):
-            raise self._error(key, f"expected [x, z] numbers, got {_show(value)}")
+            raise self._error(key, f"expected [x, z] finite numbers, got {_show(value)}")
         return (float(value[0]), float(value[1]))
 
     def int_pair(self, key: str) -> tuple[int, int]:
@@ -134,8 +178,11 @@ class Table:
             not isinstance(value, list)
             or len(value) != 2
             or any(isinstance(v, bool) or not isinstance(v, int) for v in value)
+            or not all(0 <= v <= MAX_COUNT for v in value)
         ):
-            raise self._error(key, f"expected [first, last] integers, got {_show(value)}")
+            raise self._error(
+                key, f"expected [first, last] integers from 0 to {MAX_COUNT}, got {_show(value)}"
+            )
         return (value[0], value[1])
 
     def table(self, key: str, *, required: bool = True) -> Table:
@@ -159,6 +206,9 @@ class Table:
         for key in self.data:
             if key not in self._read:
                 raise self._error(key, "unknown field")
+
+
+_NAME = re.compile(r"[A-Za-z0-9_.-]{1,64}")
 
 
 class _Required:
