@@ -3,12 +3,22 @@ shipped game, a machine without a display, and one offscreen GL context for the 
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 from game.sim.fighters import FighterDef, load_roster
 from tests.fixtures import load_fixture_roster
+
+# The fuzz suite's profiles (tests/test_fuzz.py): "ci", short and the same every run (a
+# fixed seed, no example database), the default; "long", for a developer hunting
+# (CHIBI_FUZZ=long .venv/bin/python -m pytest tests/test_fuzz.py).
+_FUZZ = {"deadline": None, "suppress_health_check": [HealthCheck.function_scoped_fixture]}
+settings.register_profile("ci", max_examples=25, derandomize=True, database=None, **_FUZZ)
+settings.register_profile("long", max_examples=1500, **_FUZZ)
+settings.load_profile(os.environ.get("CHIBI_FUZZ", "ci"))
 
 
 @pytest.fixture(scope="session")

@@ -236,6 +236,26 @@ def test_truncated_glb(shipped_roster: dict[str, FighterDef], tmp_path: Path) ->
     assert "glTF" in message
 
 
+@pytest.mark.parametrize(
+    "change",
+    [
+        pytest.param(lambda d: b"glTX" + d[4:], id="bad-magic"),
+        pytest.param(lambda d: d[:4] + (1).to_bytes(4, "little") + d[8:], id="version-1"),
+        pytest.param(lambda d: d[:12] + b"\xff" * 40 + d[52:], id="bad-json-chunk"),
+        pytest.param(lambda d: d + b"\0" * 16, id="padded"),
+        pytest.param(lambda d: d[:11], id="short-header"),
+    ],
+)
+def test_a_broken_glb_header_or_chunk_is_one_line(
+    shipped_roster: dict[str, FighterDef], tmp_path: Path, change: Any
+) -> None:
+    """Checked before trimesh reads it: never "No module named 'charset_normalizer'"."""
+    path = tmp_path / "x.glb"
+    path.write_bytes(change((FIGHTERS_DIR / "kiko.glb").read_bytes()))
+    message = _error_of(shipped_roster["kiko"], path)
+    assert "glTF" in message and "module" not in message, message
+
+
 def test_rebuilt_model_loads(shipped_roster: dict[str, FighterDef], tmp_path: Path) -> None:
     """The control for the broken models below: unchanged, the rebuild loads."""
     path = tmp_path / "x.glb"

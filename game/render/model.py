@@ -10,6 +10,8 @@ baked into that joint's axes, so each vertex belongs to exactly one joint.
 from __future__ import annotations
 
 import logging
+import stat
+import struct
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,10 +41,41 @@ class FighterModel:
         return len(self.indices) // 3
 
 
+# A fighter's model is a few hundred KiB; a bigger file is refused before it is read.
+MAX_MODEL_BYTES = 32 << 20
+_GLB_HEADER = struct.Struct("<4sII")  # magic, version, total length
+
+
+def _check_glb_header(path: Path) -> None:
+    """A regular file, at most MAX_MODEL_BYTES, starting with a glTF 2 binary header
+    whose length is the file's: checked before trimesh reads it (a broken header made it
+    guess at text encodings and fail on a module it lacks)."""
+    try:
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode):
+            raise RenderError(f"{path}: not a regular file, not a model")
+        if info.st_size > MAX_MODEL_BYTES:
+            raise RenderError(f"{path}: larger than {MAX_MODEL_BYTES >> 20} MiB, not a model")
+        with path.open("rb") as f:
+            head = f.read(_GLB_HEADER.size)
+    except OSError as exc:
+        raise RenderError(f"{path}: cannot read: {exc.strerror}") from None
+    if len(head) < _GLB_HEADER.size:
+        raise RenderError(f"{path}: not a glTF binary file (shorter than its header)")
+    magic, version, length = _GLB_HEADER.unpack(head)
+    if magic != b"glTF" or version != 2:
+        raise RenderError(f"{path}: not a glTF 2 binary file (bad header)")
+    if length != info.st_size:
+        raise RenderError(
+            f"{path}: truncated or padded glTF binary ({info.st_size} bytes, header says {length})"
+        )
+
+
 def load_model(fighter: FighterDef) -> FighterModel:
     path = fighter.model_file
     if not path.exists():
         raise RenderError(f"{path}: model file not found (run scripts/build_fighters.py)")
+    _check_glb_header(path)
     logging.getLogger("trimesh").setLevel(logging.ERROR)
     try:
         scene = trimesh.load_scene(path, file_type="glb")
