@@ -128,3 +128,24 @@ def test_deep_nesting_a_fifo_a_device_or_a_huge_file_is_refused(tmp_path: Path) 
     fighter.write_text("# padding\n" * 200_000)
     with pytest.raises(AssetError, match="larger than"):
         _load(folders)
+
+
+def test_too_many_moves_or_hitboxes_are_refused(tmp_path: Path) -> None:
+    """Loading and the CPU's reach tables stay quick whatever a file holds: at most 64
+    moves, 64 hitboxes a move."""
+    folders = _copy(tmp_path)
+    moveset = folders["movesets"] / "standard.toml"
+    extra = "".join(f'\n[moves.extra_{i}]\nkind = "crouch"\n' for i in range(60))
+    moveset.write_text(moveset.read_text() + extra)
+    with pytest.raises(AssetError, match="more than 64 entries"):
+        _load(folders)
+    folders = _copy(tmp_path / "again")
+    moveset = folders["movesets"] / "standard.toml"
+    box = '{ joint = "fist_r", radius_m = 0.09 }'
+    _edit(
+        moveset,
+        f"hitboxes = [{box}]",
+        "hitboxes = [" + ", ".join([box] * 65) + "]",
+    )
+    with pytest.raises(AssetError, match="1 to 64 tables"):
+        _load(folders)

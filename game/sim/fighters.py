@@ -748,6 +748,7 @@ def load_fighter(
     shield_table.finish()
 
     overrides = top.table("moves", required=False)
+    overrides.subtables()  # each a table, and at most MAX_ITEMS of them
     moves: dict[str, Move] = {}
     for move_name, base in base_moves.items():
         if overrides.has(move_name):

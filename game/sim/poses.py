@@ -24,6 +24,8 @@ from game.sim.tables import AssetError, Table, load_toml
 
 PHASES = ("startup", "active", "active_end", "end")
 JOINT_NAMES = frozenset(JOINTS)
+# A pose library holds at most this many poses (every move and state needs one).
+MAX_POSES = 128
 # A joint's rotation about each axis, at most (two full turns either way).
 MAX_ANGLE_DEG = 720.0
 
@@ -65,7 +67,7 @@ JointAngles = dict[str, Vec3]
 def load_pose_library(path: Path) -> dict[str, Pose]:
     top = Table(path, "", load_toml(path))
     poses: dict[str, Pose] = {}
-    for name, table in top.subtables():
+    for name, table in top.subtables(maximum=MAX_POSES):
         keys: list[PoseKey] = []
         for key in table.table_list("keys"):
             keys.append(_parse_key(key))

@@ -24,6 +24,9 @@ MAX_TOML_BYTES = 1 << 20
 # Every count a file gives (frames above all) is at most this unless its field says
 # otherwise: ten seconds of ticks, more than any move, pose or stun needs.
 MAX_COUNT = 600
+# Every list or table of tables (moves, poses, keys, hitboxes) holds at most this many:
+# loading, and the CPU's reach tables, stay quick whatever a file says.
+MAX_ITEMS = 64
 # Every number a file gives is finite and within +-this unless its field says otherwise.
 MAX_MAGNITUDE = 100.0
 
@@ -191,14 +194,16 @@ class Table:
             raise self._error(key, f"expected a table, got {_show(value)}")
         return Table(self.source, self.field_name(key), value)
 
-    def table_list(self, key: str) -> list[Table]:
+    def table_list(self, key: str, *, maximum: int = MAX_ITEMS) -> list[Table]:
         value = self._get(key, _REQUIRED)
-        if not isinstance(value, list) or not value:
-            raise self._error(key, f"expected a non-empty list of tables, got {_show(value)}")
+        if not isinstance(value, list) or not value or len(value) > maximum:
+            raise self._error(key, f"expected a list of 1 to {maximum} tables, got {_show(value)}")
         return [Table(self.source, f"{self.field_name(key)}[{i}]", v) for i, v in enumerate(value)]
 
-    def subtables(self) -> list[tuple[str, Table]]:
-        """Every key of this table as a sub-table, in file order."""
+    def subtables(self, *, maximum: int = MAX_ITEMS) -> list[tuple[str, Table]]:
+        """Every key of this table as a sub-table, in file order; at most `maximum`."""
+        if len(self.data) > maximum:
+            raise self._error("", f"more than {maximum} entries ({len(self.data)})")
         return [(key, self.table(key)) for key in list(self.data)]
 
     def finish(self) -> None:
