@@ -312,6 +312,8 @@ def _output(path: Path, flag: str) -> Path:
         raise CliError(f"{flag}: {shown!r} is not a file name")
     if path.is_dir():
         raise CliError(f"{flag}: {shown} is a directory, not a file")
+    if path.exists() and not path.is_file():
+        raise CliError(f"{flag}: {shown} is not a regular file (a device or a FIFO)")
     if not path.parent.is_dir():
         raise CliError(f"{flag}: {shown}: no such folder")
     return path

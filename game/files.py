@@ -24,11 +24,14 @@ def atomic_write(path: Path, data: bytes) -> None:
     """Replace `path` with `data`, whole or not at all. Raises OSError. An existing
     file keeps its permission bits; a new one gets the usual ones (not mkstemp's 0600).
     A symlink is written through (the file it points to is replaced, the link stays); a
-    directory is refused before anything is written."""
+    directory, a device or a FIFO is refused before anything is written."""
     if path.is_symlink():
         path = path.resolve()
     if path.is_dir():
         raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+    if path.exists() and not path.is_file():
+        # A device or a FIFO (a link to /dev/null): never renamed over.
+        raise OSError(errno.EINVAL, "not a regular file", str(path))
     directory = path.parent if str(path.parent) else Path(".")
     try:
         mode = stat.S_IMODE(path.stat().st_mode)

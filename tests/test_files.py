@@ -45,6 +45,15 @@ def test_a_directory_is_refused_before_anything_is_written(tmp_path: Path) -> No
     assert list(folder.iterdir()) == []
 
 
+def test_a_link_to_a_device_is_refused_not_renamed_over(tmp_path: Path) -> None:
+    link = tmp_path / "out.png"
+    link.symlink_to("/dev/null")
+    with pytest.raises(OSError, match="not a regular file"):
+        atomic_write(link, b"x")
+    assert Path("/dev/null").is_char_device()
+    assert [p.name for p in tmp_path.iterdir()] == ["out.png"]
+
+
 def test_a_failed_write_leaves_the_old_file_and_no_temporary(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
