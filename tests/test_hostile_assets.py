@@ -61,6 +61,10 @@ CASES = [
     ("movesets", "speed_mps = 1.5", "speed_mps = -1e308", ["speed_mps"]),
     ("movesets", "damage = 5", "damage = 9999999999999999999", ["damage"]),
     ("movesets", "radius_m = 0.09", "radius_m = 1e300", ["radius_m"]),
+    # Found by the fuzz suite: a newline in a value broke the error line in two.
+    ("fighters", 'moveset = "standard"', 'moveset = "a\\nb"', ["moveset", "a\\nb"]),
+    ("movesets", 'command = "P"', 'command = "P\\n"', ["command", "P\\n"]),
+    ("fighters", "health = ", '"bad\\nkey" = 1\nhealth = ', ["bad\\nkey", "unknown field"]),
 ]
 
 

@@ -44,7 +44,7 @@ from game.sim.poses import (
 )
 from game.sim.shock import ShockLaw, strength_from_peak
 from game.sim.skeleton import JOINTS, Skeleton, Transform3, build_skeleton, forward_kinematics
-from game.sim.tables import AssetError, Table, load_toml
+from game.sim.tables import AssetError, Table, clip, load_toml
 
 STANCES = ("stand", "crouch", "air")
 # Moves every fighter must have, so the game can always walk, guard, jump and get up.
@@ -417,7 +417,7 @@ def parse_command(table: Table, key: str) -> Command:
     buttons = [t for t in tokens if t in BUTTON_KEYS]
     unknown = [t for t in tokens if t not in DIRECTION_KEYS and t not in BUTTON_KEYS]
     if unknown or len(directions) > 1 or len(set(buttons)) != len(buttons):
-        raise table.error(key, f'cannot read command "{text}" (use e.g. "P", "F+K", "AIR+K")')
+        raise table.error(key, f'cannot read command "{clip(text)}" (use e.g. "P", "F+K", "AIR+K")')
     mask = 0
     for b in buttons:
         mask |= BUTTON_KEYS[b]
@@ -454,7 +454,7 @@ def parse_move(table: Table, name: str) -> Move:
 def _parse_attack(table: Table, command: Command | None) -> AttackData:
     if command is not None and not command.buttons & inputs.ATTACKS:
         text = table.string("command")
-        raise table.error("command", f'an attack needs P or K in its command, got "{text}"')
+        raise table.error("command", f'an attack needs P or K in its command, got "{clip(text)}"')
     limb = Limb(table.string("limb", choices=tuple(Limb)))
     level = Level(table.string("level", choices=tuple(Level)))
     startup = table.integer("startup_frames", minimum=1)
@@ -522,7 +522,9 @@ THROW_BUTTONS = inputs.PUNCH | inputs.GUARD
 def _parse_throw(table: Table, command: Command | None) -> ThrowData:
     if command is None or command.buttons != THROW_BUTTONS or command.air:
         text = table.string("command")
-        raise table.error("command", f'a throw is P+G on the ground (e.g. "B+P+G"), got "{text}"')
+        raise table.error(
+            "command", f'a throw is P+G on the ground (e.g. "B+P+G"), got "{clip(text)}"'
+        )
     hold = table.integer("hold_frames", minimum=2)
     escape = table.integer("escape_frames", minimum=0)
     if escape >= hold:

@@ -72,7 +72,7 @@ class Table:
 
     def _error(self, key: str, message: str) -> AssetError:
         field = self.field_name(key) if key else (self.where or "(top level)")
-        return AssetError(f"{self.source}: {field}: {message}")
+        return AssetError(f"{self.source}: {clip(field, FIELD_CHARS)}: {message}")
 
     def error(self, key: str, message: str) -> AssetError:
         return self._error(key, message)
@@ -234,11 +234,16 @@ def _show(value: object) -> str:
 
 
 CLIP_CHARS = 60
+# A field's dotted name is a file's own key: clipped only past this.
+FIELD_CHARS = 160
 
 
 def clip(text: str, limit: int = CLIP_CHARS) -> str:
-    """User input shortened for an error line: at most `limit` characters of it, the
-    cut said (a 1 MB fighter name makes a readable line, not a 1 MB one)."""
+    """User input made fit for an error line: control characters escaped (a newline in a
+    value never breaks the line) and at most `limit` characters of it, the cut said (a
+    1 MB fighter name makes a readable line, not a 1 MB one)."""
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
     if len(text) <= limit:
         return text
     return f"{text[: limit - 20]}...({len(text)} characters)"
