@@ -22,8 +22,8 @@ class AssetError(ValueError):
 # Every asset file is far under this; a bigger one is refused before it is read whole.
 MAX_TOML_BYTES = 1 << 20
 # Every count a file gives (frames above all) is at most this unless its field says
-# otherwise: ten seconds of ticks, more than any move, pose or stun needs.
-MAX_COUNT = 600
+# otherwise: five seconds of ticks, far more than any move, pose or stun needs.
+MAX_COUNT = 300
 # Every list or table of tables (moves, poses, keys, hitboxes) holds at most this many:
 # loading, and the CPU's reach tables, stay quick whatever a file says.
 MAX_ITEMS = 64
