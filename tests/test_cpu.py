@@ -446,3 +446,16 @@ def test_a_punish_is_measured_from_where_the_push_back_stops(roster: Roster) -> 
     assert expected > 1.1
     hold(state, 0, 0, 60)
     assert abs(expected - abs(t2.x - t1.x)) < 1e-6
+
+
+def test_a_touch_younger_than_online_corrections_does_not_change_the_read(
+    roster: Roster,
+) -> None:
+    """The habit read is rollback-safe: a touch in the last few ticks (one a corrected
+    remote input could take back) leaves the CPU's choice as it was without it."""
+    for seed in range(40):
+        state, player = _struck_lately(roster, "straight_punch", 3, 0.55, seed)
+        before = cpu_input(state, player, LEVELS["6"])
+        struck = state.world.component(state.fighters[player], Struck)
+        struck.remember("low_kick", "low", state.tick - 3)
+        assert cpu_input(state, player, LEVELS["6"]) == before, seed

@@ -150,8 +150,13 @@ class Struck:
     level: str = ""
     tick: int = NEVER
     streak: int = 0
+    # The record before the last touch, (move, level, tick, streak): what a reader that
+    # must not see a touch younger than online play's corrections (the CPU) reads while
+    # the last is still that young, so a corrected input cannot change what it reads.
+    previous: tuple[str, str, int, int] = ("", "", NEVER, 0)
 
     def remember(self, move: str, level: str, tick: int) -> None:
+        self.previous = (self.move, self.level, self.tick, self.streak)
         self.streak = self.streak + 1 if level == self.level else 1
         self.move, self.level, self.tick = move, level, tick
 

@@ -629,14 +629,19 @@ def _habit(state: GameState, me: int, opponent: FighterDef) -> tuple[Move, int] 
     row, lately, that the same defence stops (highs, mids, lows or throws), and how many
     in a row; None when there is no such habit, or the last was thrown in the air."""
     struck = state.world.component(me, Struck)
-    if struck.streak < HABIT_STREAK or not FELT_FRAMES <= state.tick - struck.tick <= HABIT_TICKS:
+    name, _level, tick, streak = struck.move, struck.level, struck.tick, struck.streak
+    if state.tick - tick < FELT_FRAMES:
+        # Too fresh to be sure of (a corrected input may take it back): the record as
+        # it stood before it, the same whether or not that touch happened.
+        name, _level, tick, streak = struck.previous
+    if streak < HABIT_STREAK or state.tick - tick > HABIT_TICKS:
         return None
-    move = opponent.moves.get(struck.move)
+    move = opponent.moves.get(name)
     if move is None or move.command is None or move.command.air:
         return None
     if move.kind is not ATTACK and move.kind is not THROW:
         return None
-    return move, struck.streak
+    return move, streak
 
 
 def _quickest(moves: list[Move]) -> Move | None:
