@@ -145,8 +145,9 @@ LATE_TICKS = 12 * TICK_HZ
 # whether to come out guarding (G held as the stun ends raises the shield at once).
 RECOVER_GUARD_TICKS = 2
 # A habit: this many moves in a row touching it that the same defence stops (highs,
-# mids, lows, throws: components.Struck), the last no longer ago than HABIT_TICKS and at
-# least FELT_FRAMES ago (so a rollback never changes the read).
+# mids, lows, throws: components.Struck), the last no longer ago than HABIT_TICKS. A
+# touch younger than FELT_FRAMES is read as the record before it (Struck.previous), so a
+# rollback never changes the read.
 HABIT_STREAK = 2
 HABIT_TICKS = 2 * TICK_HZ
 # Stepping in to throw: a throw's range less this margin counts as in range.
@@ -629,11 +630,11 @@ def _habit(state: GameState, me: int, opponent: FighterDef) -> tuple[Move, int] 
     row, lately, that the same defence stops (highs, mids, lows or throws), and how many
     in a row; None when there is no such habit, or the last was thrown in the air."""
     struck = state.world.component(me, Struck)
-    name, _level, tick, streak = struck.move, struck.level, struck.tick, struck.streak
+    name, tick, streak = struck.move, struck.tick, struck.streak
     if state.tick - tick < FELT_FRAMES:
         # Too fresh to be sure of (a corrected input may take it back): the record as
         # it stood before it, the same whether or not that touch happened.
-        name, _level, tick, streak = struck.previous
+        name, _, tick, streak = struck.previous
     if streak < HABIT_STREAK or state.tick - tick > HABIT_TICKS:
         return None
     move = opponent.moves.get(name)
