@@ -4,8 +4,9 @@ Run `.venv/bin/python scripts/balance.py` (about a minute with the defaults) aft
 a fighter, a move or the CPU. It prints three sections (`--sections`):
 
 - `patterns`: fixed button patterns (the one-button strategies of issue 8: hold guard,
-  crouch guard, jab mash, low-kick mash, jump-in kick, throw mash; and the straight punch,
-  the longest quick blow, mashed standing or walking in) against CPU levels 2,
+  crouch guard, jab mash, low-kick mash, jump-in kick, throw mash; the straight punch,
+  the longest quick blow, mashed standing or walking in; and the strings P, P, K and
+  P, P, D+K played over and over, standing or walking in) against CPU levels 2,
   4, 6 and 8, `--pattern-seeds` matches each: the CPU's wins, draws and losses, how the
   rounds ended, and the time-overs the pattern side won. Target: every pattern loses at
   least 9 of 10 to level 4 and above, and never wins a match by time-over.
@@ -64,6 +65,9 @@ PATTERNS = (
     ("throw mash", "PG*2,.*10"),
     ("straight mash", "FP*2,.*10"),
     ("walk-in straight", "FP*2,F*4"),
+    ("string P,P,K", "P*2,.*4,P*2,.*8,K*2,.*30"),
+    ("string P,P,D+K", "P*2,.*4,P*2,.*8,DK*2,.*30"),
+    ("walk-in P,P,K", "F*6,P*2,.*4,P*2,.*8,K*2,.*16"),
 )
 PATTERN_LEVELS = ("2", "4", "6", "8")
 

@@ -521,9 +521,11 @@ def test_shipped_fighters_have_every_kind_of_attack(shipped_roster: dict[str, Fi
 def test_shipped_commands_are_unique(shipped_roster: dict[str, FighterDef]) -> None:
     for fid, fighter in shipped_roster.items():
         with_command = [m for m in fighter.moves.values() if m.command is not None]
-        keys = {(m.command.air, m.command.direction, m.command.buttons) for m in with_command}
+        keys = {
+            (m.follows.after if m.follows else m.command.air, m.command.text) for m in with_command
+        }
         assert len(keys) == len(with_command), f"{fid} has two moves on one command"
-        assert len(fighter.commands) == len(with_command)
+        assert len(fighter.commands) + len(fighter.follow_ups) == len(with_command)
 
 
 def test_shipped_materials_differ(shipped_roster: dict[str, FighterDef]) -> None:

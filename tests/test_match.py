@@ -439,7 +439,9 @@ def test_fighters_never_overlap_and_stay_in_the_ring(
     def check(s: GameState, events: list[ev.Event]) -> None:
         kinds = (action(s, 0).kind, action(s, 1).kind)
         d = distance(s)
-        if not {ActionKind.LAUNCHED, ActionKind.DOWN} & set(kinds):
+        # Lying, flying and carried fighters (kinds.RULES' pass_through) pass over the
+        # other: a back throw swings its victim over the thrower's head.
+        if not any(RULES[kind].pass_through for kind in kinds):
             assert d >= reach - 1e-9, f"tick {s.tick}: overlap {d:.4f} < {reach} ({kinds})"
         closest[0] = min(closest[0], d)
         for e in events:

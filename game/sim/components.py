@@ -52,8 +52,12 @@ class Motion:
 class Controls:
     """This tick's held buttons, last tick's, and the press buffer.
 
-    `buffered` holds attack buttons pressed in the last `buffer_ticks` ticks, so a press
-    made a few frames before a move ends still comes out (a standard input buffer).
+    `buffered` holds the attack buttons of the last press, kept for `buffer_ticks` more
+    ticks of the fighter's own time, so a press made a few frames before a move ends (or a
+    string's window opens) still comes out (a standard input buffer); `attack_tick` is
+    the tick of that press (P and K a tick apart are pressed together) and
+    `buffered_stick` the directions held with it: a buffered D+K is a D+K move when it
+    comes out even if the stick is back at neutral by then.
     `punch_tick` and `guard_tick` are the ticks P and G were last pressed: P and G pressed
     together (a tick apart counts) are a throw, or a throw escape.
     """
@@ -62,8 +66,14 @@ class Controls:
     previous: int = 0
     buffered: int = 0
     buffer_ticks: int = 0
+    buffered_stick: int = 0
+    attack_tick: int = NEVER
     punch_tick: int = NEVER
     guard_tick: int = NEVER
+
+    def clear_buffer(self) -> None:
+        """The buffered press came out (or must not): nothing waits."""
+        self.buffered = self.buffer_ticks = self.buffered_stick = 0
 
 
 @dataclass(slots=True)
@@ -141,10 +151,11 @@ class Shield:
 @dataclass(slots=True)
 class Struck:
     """The last move that touched the fighter (a blow struck or blocked, a throw that
-    grabbed it): its name and the tick it touched, and how many moves in a row touched
-    it that the same defence stops, by `level` (a blow's "high", "mid" or "low"; a
-    throw's "throw"). What a player remembers of the opponent's habit ("he keeps going
-    high"), and what the CPU reads it by."""
+    grabbed it): its name, `level` (a blow's "high", "mid" or "low"; a throw's "throw")
+    and the tick it touched, and how many moves in a row touched it that the same
+    defence stops: a standing guard stops highs and mids (P, P, K is three in a row), a
+    crouching one lows, and throws are one kind. What a player remembers of the
+    opponent's habit ("he keeps going high"), and what the CPU reads it by."""
 
     move: str = ""
     level: str = ""
@@ -157,8 +168,14 @@ class Struck:
 
     def remember(self, move: str, level: str, tick: int) -> None:
         self.previous = (self.move, self.level, self.tick, self.streak)
-        self.streak = self.streak + 1 if level == self.level else 1
+        same = _DEFENCE.get(level, level) == _DEFENCE.get(self.level, self.level)
+        self.streak = self.streak + 1 if same else 1
         self.move, self.level, self.tick = move, level, tick
+
+
+# The defence that stops a blow of each level (`Struck`'s streaks), where it is not the
+# level itself: a standing guard stops both highs and mids.
+_DEFENCE = {"high": "stand", "mid": "stand"}
 
 
 # Each component's name in the state's canonical encoding (`state.checksum`): stable

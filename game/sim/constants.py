@@ -19,8 +19,9 @@ REFERENCE_HALF_LIFE_MS = 110.0
 GRAVITY_MPS2 = 24.0
 # Horizontal speed kept per tick by a sliding fighter (knock-back, block push-back).
 GROUND_FRICTION_PER_TICK = 0.8
-# A press made this many ticks before the fighter is free still comes out.
-INPUT_BUFFER_TICKS = 5
+# A press made up to this many ticks before the fighter is free (or a string's window
+# opens) still comes out, on the first tick it can; ticks frozen in hitstop do not count.
+INPUT_BUFFER_TICKS = 8
 
 # Default match rules (a `MatchConfig` can change them).
 ROUND_SECONDS = 30

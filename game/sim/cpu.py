@@ -55,14 +55,14 @@ same tick.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
 from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, TICK_HZ
-from game.sim.fighters import AttackData, FighterDef, JumpData, Level, Move
+from game.sim.fighters import AttackData, FighterDef, Follow, JumpData, Level, Move
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
 from game.sim.kinds import (
     AIRBORNE,
@@ -125,7 +125,9 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _TURN,
     _HOLD,
     _HABIT,
-) = range(14)
+    _STRING,
+    _ENDER,
+) = range(16)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -170,6 +172,10 @@ class CpuLevel:
     jump_chance: float  # share of approach windows that become a jump-in
     escape_chance: float  # breaks free of a throw (a guess: escapes are faster than sight)
     read_chance: float  # share of windows it answers a habit (two in a row; more, more often)
+    # How old its own blow's touch must be before it knows whether it hit or was blocked
+    # (never under FELT_FRAMES): a string goes on by that, while its window is open.
+    confirm_frames: int
+    blind_chance: float  # share of its strings it plays on without waiting to see
 
 
 def _level(number: int) -> CpuLevel:
@@ -194,6 +200,8 @@ def _level(number: int) -> CpuLevel:
         jump_chance=between(0.12, 0.05),
         escape_chance=between(0.05, 0.6),
         read_chance=between(0.1, 0.9),
+        confirm_frames=round(between(24, FELT_FRAMES)),
+        blind_chance=between(0.5, 0.1),
     )
 
 
@@ -226,8 +234,8 @@ _REACH_CACHE: dict[
 
 def hit_distances(attacker: FighterDef, defender: FighterDef) -> Mapping[tuple[str, str], float]:
     """How far apart (feet centre to feet centre) each of the attacker's ground attacks
-    still strikes the defender standing or crouching, on any of its live frames:
-    (move, stance) -> metres, 0.0 if never."""
+    (a string's later moves too) still strikes the defender standing or crouching, on
+    any of its live frames: (move, stance) -> metres, 0.0 if never."""
     return _reaches(attacker, defender)[1]
 
 
@@ -250,7 +258,8 @@ def _reaches(
     if tables is None:
         frames = {
             (move.name, where): _frame_reach(move, defender, where)
-            for move in _ground_attacks(attacker)
+            for move in attacker.attacks
+            if move.command is not None and not move.command.air
             for where in STANCES
         }
         farthest = {k: max((m for _, m in f), default=0.0) for k, f in frames.items()}
@@ -391,6 +400,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     if my_action.kind is THROWN:
         return _escape(state, player, my_action, opponent, held_before, level)
 
+    if my_action.kind is ATTACK and my_action.name in fighter.next_moves:
+        go_on = _go_on(state, player, level, my_move_chance, held_before)
+        if go_on is not None:
+            return go_on
+
     free = RULES[my_action.kind].can_act
     # Guard held while blocking or landing counts too: it holds or rises as they end.
     can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
@@ -440,7 +454,13 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # and a move of its own that lands before the opponent can act again: after its
     # own blockstun if it is blocking, after a few steps in if it is out of reach.
     recovering = attack is not None and seen and their_action.frame > attack.last_active
-    if attack is not None and (recovering or felt):
+    # A move a string may still go on from is not over: the next blow comes before any
+    # punish or turn would (the second punch meets a guard still in blockstun).
+    # (Read off the move it has seen: a string's next move not yet seen is still the
+    # one before, whose window it is in.)
+    string_move = _seen_string_move(opponent, their_action, seen)
+    going_on = string_move is not None and _string_may_go_on(opponent, string_move, their_action)
+    if attack is not None and (recovering or felt) and not going_on:
         left = attack.duration - their_action.frame
         busy = 0 if free else _ticks_until_free(my_action)
         if busy <= BUFFER_AHEAD_TICKS and (free or my_action.kind is BLOCKSTUN):
@@ -497,6 +517,19 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 return _press(on_landing, held_before)
     crouching = world.component(me, Shield).crouching
     losing_on_time = _behind_late(state, player)
+    # Their string may go on from a blow it just blocked: guard its next blow (one answer
+    # per move of theirs), standing or crouching as its next moves need; between a mid
+    # and a low, a guess. (Its own blockstun says the blow touched it: nothing fresh.)
+    string_guard = (
+        going_on
+        and can_guard
+        and my_action.kind in (BLOCKSTUN, GUARD)
+        and string_move is not None
+        and world.component(me, Struck).move in opponent.string_of(string_move)
+    )
+    if string_guard and string_move is not None and their_move_chance(_STRING) < level.guard_chance:
+        crouch = _string_guard(opponent, string_move, their_move_chance(_ENDER))
+        return inputs.GUARD | (inputs.DOWN if crouch else 0)
     if my_action.kind is BLOCKSTUN:
         # Hold the shield through blockstun (it stays up, crouching as it was).
         return inputs.GUARD | (inputs.DOWN if crouching else 0)
@@ -625,6 +658,103 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     return 0
 
 
+def _go_on(
+    state: GameState,
+    player: int,
+    level: CpuLevel,
+    my_move_chance: Callable[[int], float],
+    held_before: int,
+) -> int | None:
+    """Its own string, while a window to go on is open: the next move pressed once it
+    knows how the last landed (its touch `confirm_frames` old): on hit always worth it
+    (every link combos), at `punish_chance`; on block at half its `pressure` (the enders
+    are punished when blocked), the ender of the level the guard it sees does not stop.
+    Or, at `blind_chance` (one answer per move), pressed blind as the window opens:
+    whether it connected it has not waited to see. None: nothing to press now."""
+    world = state.world
+    me, them = state.fighters[player], state.fighters[1 - player]
+    action = world.component(me, Action)
+    fighter = state.fighter_def(me)
+    nexts = [fighter.moves[name] for name in fighter.next_moves[action.name]]
+    opens = min(_link(m).first for m in nexts)
+    closes = max(_link(m).last for m in nexts)
+    if action.frame > closes:
+        return None
+    roll = my_move_chance(_STRING)
+    # Which of several enders: drawn once per move as well.
+    pick = nexts[int(my_move_chance(_ENDER) * len(nexts)) % len(nexts)]
+    if roll < level.blind_chance:
+        # Pressed a tick before the window opens: the buffer holds it.
+        return _press(pick, held_before) if action.frame >= opens - 1 else 0
+    struck = world.component(them, Struck)
+    touched = action.connected and struck.move == action.name
+    if not touched or state.tick - struck.tick < level.confirm_frames:
+        return 0  # waiting to see how it landed (a whiff: it has nothing to see)
+    their_action = world.component(them, Action)
+    hit = their_action.kind is HITSTUN and their_action.cause == action.name
+    if hit:
+        choice = pick
+        if roll >= level.punish_chance:
+            return None
+    else:
+        if roll >= level.pressure * 0.5:
+            return None
+        # The guard it sees: a crouching one does not stop a mid, a standing one a low.
+        crouching = world.component(them, Shield).crouching
+        beats = [m for m in nexts if _passes_guard(m, crouching)]
+        choice = beats[0] if beats else pick
+    if not _link(choice).first - 1 <= action.frame <= _link(choice).last:
+        return 0
+    return _press(choice, held_before)
+
+
+def _link(move: Move) -> Follow:
+    assert move.follows is not None  # a string's later move
+    return move.follows
+
+
+def _passes_guard(move: Move, crouching: bool) -> bool:
+    """Whether the guard (crouching or not) fails to stop this blow."""
+    level = move.attack.level
+    return level is Level.MID if crouching else level is Level.LOW
+
+
+def _seen_string_move(fighter: FighterDef, action: Action, seen: bool) -> str | None:
+    """The opponent's attack as it sees it, when it is part of a string: the move itself
+    once seen; a string's next move not yet seen is the move before it (whose window it
+    came out in); None for anything else."""
+    if action.kind is not ATTACK:
+        return None
+    move = fighter.moves[action.name]
+    if seen:
+        return action.name if action.name in fighter.next_moves or move.follows else None
+    return move.follows.after if move.follows is not None else None
+
+
+def _string_may_go_on(fighter: FighterDef, name: str, action: Action) -> bool:
+    """Whether a string may still go on from the opponent's move `name` as it sees it
+    (its window open or yet to open; a next move not yet seen has come out of it):
+    whether it touched anything is not read."""
+    nexts = fighter.next_moves.get(name)
+    if not nexts:
+        return False
+    if name != action.name:
+        return True
+    return action.frame <= max(_link(fighter.moves[n]).last for n in nexts)
+
+
+def _string_guard(fighter: FighterDef, name: str, roll: float) -> bool:
+    """Whether to guard crouching against what may follow this move: a crouching guard
+    stops lows and ducks highs, a standing one stops highs and mids; when no one guard
+    does for all that may come, a guess (crouching if `roll` < 0.5)."""
+    levels = {fighter.moves[n].attack.level for n in fighter.next_moves[name]}
+    if Level.MID not in levels:
+        return True  # highs and lows: a crouching guard takes both
+    if Level.LOW not in levels:
+        return False
+    return roll < 0.5
+
+
 def _habit(state: GameState, me: int, opponent: FighterDef) -> tuple[Move, int] | None:
     """What the opponent keeps using at it: the last of HABIT_STREAK or more moves in a
     row, lately, that the same defence stops (highs, mids, lows or throws), and how many
@@ -727,7 +857,8 @@ def _ticks_until_free(action: Action) -> int:
 
 
 def _ground_attacks(fighter: FighterDef) -> list[Move]:
-    return [m for m in fighter.attacks if m.command is not None and not m.command.air]
+    """The attacks it can start standing (a string's later moves come only after one)."""
+    return [m for m in fighter.openers if m.command is not None and not m.command.air]
 
 
 def _best_punish(

@@ -139,6 +139,18 @@ class Command:
 
 
 @dataclass(frozen=True, slots=True)
+class Follow:
+    """Where a move of a string comes out: its command pressed on frames `first` to `last`
+    of the move it follows (`after`), once that move has hit or been blocked (a string
+    does not go on from a whiff). A press buffered before the window comes out on its
+    first frame."""
+
+    after: str
+    first: int
+    last: int
+
+
+@dataclass(frozen=True, slots=True)
 class AttackData:
     """An attack's frame data and what its blow does."""
 
@@ -286,6 +298,8 @@ class Move:
     payload: Payload | None = None
     # The pose that animates it (and places its hitboxes): its own name unless given.
     pose: str = ""
+    # A string's later move: it comes out only from the move it follows (P, P, K).
+    follows: Follow | None = None
 
     @property
     def pose_name(self) -> str:
@@ -358,8 +372,12 @@ class FighterDef:
     hurt: dict[str, tuple[Volume, ...]]
     shields: dict[str, ShieldShape]
     moves: dict[str, Move]
-    # (air, direction key, buttons) -> move name
+    # (air, direction key, buttons) -> move name, for the moves that start from neutral
     commands: dict[tuple[bool, str, int], str]
+    # (the move followed, direction key, buttons) -> the string's next move
+    follow_ups: dict[tuple[str, str, int], str]
+    # A move -> the moves of a string that may follow it (only moves that have some)
+    next_moves: dict[str, tuple[str, ...]]
     # A knocked-down fighter landing on the floor: |V| of that ground contact.
     fall_shock_strength: float
     # A jump landing: the pancake c of [0044], flattened along Y.
@@ -393,6 +411,21 @@ class FighterDef:
     @property
     def attacks(self) -> list[Move]:
         return [m for m in self.moves.values() if m.kind is ATTACK]
+
+    @property
+    def openers(self) -> list[Move]:
+        """The attacks that come out from neutral (not a string's later moves)."""
+        return [m for m in self.moves.values() if m.kind is ATTACK and m.follows is None]
+
+    def string_of(self, name: str) -> list[str]:
+        """The moves of the string that `name` ends, first to last (just `name` if it
+        follows nothing)."""
+        chain = [name]
+        follows = self.moves[name].follows
+        while follows is not None:
+            chain.append(follows.after)
+            follows = self.moves[follows.after].follows
+        return chain[::-1]
 
     @property
     def throws(self) -> list[Move]:
@@ -447,8 +480,14 @@ def parse_move(table: Table, name: str) -> Move:
     # Kinds with no payload (crouch, guard) are held for as long as the buttons are.
     payload = None if parse_payload is None else parse_payload(table, command)
     pose = table.string("pose") if table.has("pose") else ""
+    follows = None
+    if table.has("follows"):
+        if kind is not ATTACK:
+            raise table.error("follows", f"only an attack can follow another, not a {kind}")
+        first, last = table.int_pair("window")
+        follows = Follow(table.string("follows"), first, last)
     table.finish()
-    return Move(name, kind, command, stance, payload, pose)
+    return Move(name, kind, command, stance, payload, pose, follows)
 
 
 def _parse_attack(table: Table, command: Command | None) -> AttackData:
@@ -682,16 +721,18 @@ def load_moveset(
     # Check the move set on its own, so its errors name its own file.
     parsed = [parse_move(table, name) for name, table in moves.subtables()]
     _index_commands(path, parsed)
+    _index_follow_ups(path, {move.name: move for move in parsed})
     top.finish()
     poses = load_pose_library(poses_path)
     return Moveset(path, raw["moves"], poses_path, poses)
 
 
 def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int], str]:
-    """(air, direction, buttons) -> move name; two moves on one command is an error."""
+    """(air, direction, buttons) -> move name, for the moves that start from neutral;
+    two moves on one command is an error."""
     commands: dict[tuple[bool, str, int], str] = {}
     for move in moves:
-        if move.command is None:
+        if move.command is None or move.follows is not None:
             continue
         key = (move.command.air, move.command.direction, move.command.buttons)
         if key in commands:
@@ -701,6 +742,55 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
             )
         commands[key] = move.name
     return commands
+
+
+# The most moves in one string (P, P, K is three).
+MAX_STRING_MOVES = 6
+
+
+def _index_follow_ups(path: Path, moves: dict[str, Move]) -> dict[tuple[str, str, int], str]:
+    """(move followed, direction, buttons) -> the string's next move, with each link
+    checked: it follows a ground attack, inside that move's frames after it strikes,
+    and every string ends (no loops, at most MAX_STRING_MOVES moves)."""
+    follow_ups: dict[tuple[str, str, int], str] = {}
+    for move in moves.values():
+        follows = move.follows
+        if follows is None:
+            continue
+        where = f"{path}: moves.{move.name}"
+        before = moves.get(follows.after)
+        if before is None or before.kind is not ATTACK:
+            raise AssetError(
+                f"{where}.follows: {clip(follows.after)} is not an attack of this fighter"
+            )
+        assert move.command is not None  # an attack always has one
+        if move.command.air or (before.command is not None and before.command.air):
+            raise AssetError(f"{where}.follows: strings are on the ground, not in the air")
+        earliest, latest = before.attack.first_active, before.attack.duration
+        if not earliest <= follows.first <= follows.last <= latest:
+            raise AssetError(
+                f"{where}.window: [{follows.first}, {follows.last}] must lie in "
+                f"{follows.after}'s frames from its first active one [{earliest}, {latest}]"
+            )
+        key = (follows.after, move.command.direction, move.command.buttons)
+        if key in follow_ups:
+            raise AssetError(
+                f"{where}.command: {move.command.text} after {follows.after} is already "
+                f"used by moves.{follow_ups[key]}"
+            )
+        follow_ups[key] = move.name
+        seen = [move.name]
+        link: Follow | None = follows
+        while link is not None:
+            if link.after in seen or len(seen) >= MAX_STRING_MOVES:
+                raise AssetError(
+                    f"{where}.follows: the string {' <- '.join(seen)} <- {link.after} "
+                    f"never ends (at most {MAX_STRING_MOVES} moves, no loops)"
+                )
+            seen.append(link.after)
+            following = moves.get(link.after)
+            link = None if following is None else following.follows
+    return follow_ups
 
 
 def load_fighter(
@@ -783,6 +873,7 @@ def load_fighter(
 
     # The move set alone was checked; a clash now comes from this file's moves.
     commands = _index_commands(path, list(moves.values()))
+    follow_ups = _index_follow_ups(path, moves)
 
     check_pose_names(
         moveset.poses_path, poses, [*BUILT_IN_POSES, *(m.pose_name for m in moves.values())]
@@ -811,6 +902,11 @@ def load_fighter(
         shields=shields,
         moves=moves,
         commands=commands,
+        follow_ups=follow_ups,
+        next_moves={
+            after: tuple(n for (a, _, _), n in follow_ups.items() if a == after)
+            for after in {a for a, _, _ in follow_ups}
+        },
         fall_shock_strength=strength_from_peak(fall_peak),
         landing_pancake_c=landing_c,
         down_frames=down_frames,

@@ -35,6 +35,7 @@ KICK = int(Buttons.KICK)
 GUARD = int(Buttons.GUARD)
 START = int(Buttons.START)
 ATTACKS = PUNCH | KICK
+DIRECTIONS = UP | DOWN | BACK | FORWARD
 ALL_BUTTONS = (1 << 8) - 1
 
 # One tick's input for both players: (player 1, player 2).

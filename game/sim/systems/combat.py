@@ -76,12 +76,15 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
         return None
     move = fighter.moves[action.name]
     level = move.attack.level
-    if level is HIGH and actions.stance(d_action, d_fighter, shield.crouching) == "crouch":
+    # The guard is raised in the stance the defender is in this tick: one switching from
+    # a crouching guard to a standing one (or back) guards in its new stance at once.
+    crouching = actions.stance(d_action, d_fighter, shield.crouching) == "crouch"
+    if level is HIGH and crouching:
         return None  # ducked: a high blow passes over a crouch
     ta = world.component(attacker, Transform)
     td = world.component(defender, Transform)
-    shape = d_fighter.shield_shape(shield.crouching)
-    stopped = shield.up and level in GUARD_STOPS[shield.crouching]
+    shape = d_fighter.shield_shape(crouching)
+    stopped = shield.up and level in GUARD_STOPS[crouching]
     for box, local in boxes:
         center = geometry.to_world(ta, local)
         # The hit test includes the shield's volume (step 225): it stands in front.

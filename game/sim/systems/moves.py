@@ -4,6 +4,9 @@ guarding, jumping or standing from the held stick and guard; and actions that ru
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TypeVar
+
 from game.sim import actions, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
 from game.sim.events import Event
@@ -11,6 +14,10 @@ from game.sim.fighters import THROW_BUTTONS, FighterDef
 from game.sim.inputs import TickInput
 from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES
 from game.sim.state import GameState
+
+# What a command is looked up under: on the ground or in the air (a bool), or the move a
+# string's next move follows (its name).
+Context = TypeVar("Context", bool, str)
 
 # P and G pressed this many ticks apart or closer count as pressed together.
 THROW_PAIR_TICKS = 1
@@ -76,6 +83,8 @@ def _choose(
 ) -> None:
     held = controls.held
     buffered = controls.buffered
+    # A buffered press is the move of the direction held with it (else of the one now).
+    stick = _direction_key(controls.buffered_stick or held)
     kind = action.kind
     commands = fighter.commands
 
@@ -86,38 +95,45 @@ def _choose(
         name = _lookup_throw(commands, held) if punch and throw_pressed(controls) else None
         if name is not None:
             actions.start_move(action, fighter, name)
-            controls.buffered = controls.buffer_ticks = 0
+            controls.clear_buffer()
             return
     if buffered & inputs.PUNCH and RULES[kind].can_act and throw_pressed(controls):
         name = _lookup_throw(commands, held)
         if name is not None:
             actions.start_move(action, fighter, name)
-            controls.buffered = controls.buffer_ticks = 0
+            controls.clear_buffer()
             return
 
+    if buffered and kind is ATTACK and action.connected:
+        # A string: the next move's command inside its window, once this one connected.
+        name = _lookup_follow_up(fighter, action, stick, buffered)
+        if name is not None:
+            actions.start_move(action, fighter, name)
+            controls.clear_buffer()
+            return
     if buffered and kind is JUMP and not motion.grounded:
         name = _lookup(commands, True, "", buffered)
         if name is not None:
             actions.start_move(action, fighter, name)
-            controls.buffered = controls.buffer_ticks = 0
+            controls.clear_buffer()
         return
     if buffered and kind is ATTACK and action.frame <= 2:
         # P and K a tick apart still count as pressed together: the single-button move
         # that came out first turns into the P+K move.
         begun = fighter.moves[action.name].command
         if begun is not None and not begun.air and begun.buttons | buffered == inputs.ATTACKS:
-            combo = _lookup(commands, False, _direction_key(held), inputs.ATTACKS, exact=True)
+            combo = _lookup(commands, False, stick, inputs.ATTACKS, exact=True)
             if combo is not None and combo != action.name:
                 actions.start_move(action, fighter, combo)
-                controls.buffered = controls.buffer_ticks = 0
+                controls.clear_buffer()
         return
     if not RULES[kind].can_act:
         return
     if buffered:
-        name = _lookup(commands, False, _direction_key(held), buffered)
+        name = _lookup(commands, False, stick, buffered)
         if name is not None:
             actions.start_move(action, fighter, name)
-            controls.buffered = controls.buffer_ticks = 0
+            controls.clear_buffer()
             return
     if held & inputs.GUARD:
         name = "crouch_guard" if held & inputs.DOWN else "guard"
@@ -135,6 +151,18 @@ def _choose(
         return
     if name != action.name:
         actions.start_move(action, fighter, name)
+
+
+def _lookup_follow_up(
+    fighter: FighterDef, action: Action, direction: str, buttons: int
+) -> str | None:
+    """The string's next move for these buttons, if this frame is inside its window."""
+    name = _lookup(fighter.follow_ups, action.name, direction, buttons)
+    if name is None:
+        return None
+    follows = fighter.moves[name].follows
+    assert follows is not None  # indexed as a follow-up
+    return name if follows.first <= action.frame <= follows.last else None
 
 
 def _lookup_throw(commands: dict[tuple[bool, str, int], str], held: int) -> str | None:
@@ -159,22 +187,23 @@ def _direction_key(held: int) -> str:
 
 
 def _lookup(
-    commands: dict[tuple[bool, str, int], str],
-    air: bool,
+    commands: Mapping[tuple[Context, str, int], str],
+    context: Context,
     direction: str,
     buttons: int,
     *,
     exact: bool = False,
 ) -> str | None:
-    """The move for these buttons: with the held direction first, then without it."""
+    """The move for these buttons in this context (on the ground or in the air, or after
+    a string's move): with the held direction first, then without it."""
     buttons &= inputs.ATTACKS
     tries = [buttons] if exact or buttons != inputs.ATTACKS else [buttons, inputs.PUNCH]
     if not exact and buttons == inputs.ATTACKS:
         tries.append(inputs.KICK)
     for b in tries:
-        name = commands.get((air, direction, b))
+        name = commands.get((context, direction, b))
         if name is None and direction:
-            name = commands.get((air, "", b))
+            name = commands.get((context, "", b))
         if name is not None:
             return name
     return None

@@ -107,7 +107,7 @@ def _grab(state: GameState, thrower: int, victim: int, events: list[Event]) -> N
     m.vx = m.vy = m.vz = 0.0
     world.component(victim, Shield).up = False
     controls = world.component(victim, Controls)
-    controls.buffered = controls.buffer_ticks = 0
+    controls.clear_buffer()
     world.component(victim, Struck).remember(action.name, "throw", state.tick)
     tv = world.component(victim, Transform)
     events.append(
@@ -195,7 +195,7 @@ def _break_free(state: GameState, thrower: int, victim: int, events: list[Event]
         m.vx = tt.facing_x * ESCAPE_PUSH_PER_TICK * sign
         m.vz = tt.facing_z * ESCAPE_PUSH_PER_TICK * sign
         controls = world.component(entity, Controls)
-        controls.buffered = controls.buffer_ticks = 0
+        controls.clear_buffer()
     tv.y = 0.0
     world.component(victim, Motion).grounded = True
     events.append(ThrowEscape(state.tick, _player(state, thrower), _player(state, victim), move))
