@@ -21,7 +21,7 @@ import pytest
 from game.controllers import CpuController
 from game.runner import MatchRun
 from game.sim import events as ev
-from game.sim.components import Motion, Struck, Transform
+from game.sim.components import Action, Motion, Struck, Transform
 from game.sim.cpu import (
     LEVEL_ALIASES,
     LEVELS,
@@ -459,3 +459,33 @@ def test_a_touch_younger_than_online_corrections_does_not_change_the_read(
         struck = state.world.component(state.fighters[player], Struck)
         struck.remember("low_kick", "low", state.tick - 3)
         assert cpu_input(state, player, LEVELS["6"]) == before, seed
+
+
+def _string_goes_on(roster: Roster, level: str, p1: int, seed: int) -> tuple[bool, bool]:
+    """Player 2's jab on player 1 (who holds `p1`), then the CPU at `level` plays player 2:
+    (whether it went on to the second punch, whether that touched)."""
+    state = fight_state(roster, distance=0.62)
+    state.rng = seed_state(seed)
+    step(state, (p1, PUNCH))
+    went_on = touched = False
+    for _ in range(40):
+        events = step(state, (p1, cpu_input(state, 1, LEVELS[level])))
+        went_on |= state.world.component(state.fighters[1], Action).name == "one_two"
+        touched |= any(isinstance(e, ev.Hit | ev.Block) and e.move == "one_two" for e in events)
+    return went_on, touched
+
+
+def test_the_cpu_goes_on_with_a_string_it_sees_hit(roster: Roster) -> None:
+    """Level 8 waits to see how its jab landed: struck, it goes on to the second punch
+    (which combos) nearly every time; blocked, far less often (the string's enders are
+    punished when blocked). Level 1 cannot see it in time and goes on blind, now and then,
+    hit or blocked alike."""
+    shares = {}
+    for level, p1 in itertools.product(("8", "1"), (0, GUARD)):
+        played = [_string_goes_on(roster, level, p1, seed) for seed in range(40)]
+        assert all(touched for went_on, touched in played if went_on)
+        shares[(level, p1)] = sum(went_on for went_on, _ in played) / 40
+    assert shares[("8", 0)] >= 0.9, shares
+    assert shares[("8", GUARD)] <= 0.6, shares
+    assert abs(shares[("1", 0)] - shares[("1", GUARD)]) <= 0.25, shares
+    assert 0.2 <= shares[("1", 0)] <= 0.8, shares

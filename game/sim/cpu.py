@@ -522,6 +522,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # and a low, a guess. (Its own blockstun says the blow touched it: nothing fresh.)
     string_guard = (
         going_on
+        and not losing_on_time
         and can_guard
         and my_action.kind in (BLOCKSTUN, GUARD)
         and string_move is not None
