@@ -734,13 +734,16 @@ def _seen_string_move(fighter: FighterDef, action: Action, seen: bool) -> str | 
 
 def _string_may_go_on(fighter: FighterDef, name: str, action: Action) -> bool:
     """Whether a string may still go on from the opponent's move `name` as it sees it
-    (its window open or yet to open; a next move not yet seen has come out of it):
-    whether it touched anything is not read."""
+    (its window open or yet to open; a next move not yet seen has come out of it).
+    Whether it touched anything is read only once it could have felt it (FELT_FRAMES):
+    one that touched nothing goes on to nothing, and its recovery is there to punish."""
     nexts = fighter.next_moves.get(name)
     if not nexts:
         return False
     if name != action.name:
         return True
+    if action.frame >= FELT_FRAMES and not action.connected:
+        return False
     return action.frame <= max(_link(fighter.moves[n]).last for n in nexts)
 
 
