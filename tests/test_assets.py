@@ -363,10 +363,10 @@ def test_added_move_with_a_new_command_loads(assets: Assets) -> None:
     text = assets.fighter.read_text(encoding="utf-8")
     extra = _section(assets.moveset.read_text(encoding="utf-8"), "moves.low_kick")
     extra = extra.replace("[moves.low_kick]", "[moves.sweep_kick]")
-    extra = extra.replace('command = "D+K"', 'command = "D+P+K"\npose = "low_kick"')
+    extra = extra.replace('command = "D+K"', 'command = "B+P+K"\npose = "low_kick"')
     assets.fighter.write_text(text + "\n" + extra, encoding="utf-8")
     fighter = assets.load()
-    assert fighter.commands[(False, "D", 0b110000)] == "sweep_kick"
+    assert fighter.commands[(False, "B", 0b110000)] == "sweep_kick"
 
 
 def test_required_move_missing(assets: Assets) -> None:

@@ -26,6 +26,7 @@ def test_kind_values_are_the_strings_files_and_replays_use() -> None:
         "hitstun",
         "blockstun",
         "launched",
+        "juggled",
         "down",
         "land",
         "airborne",

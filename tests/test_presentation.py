@@ -10,6 +10,7 @@ from pathlib import Path
 
 from game.render.presentation import (
     CAPTION_TICKS,
+    COUNTER_WORD,
     ESCAPE_WORD,
     MAX_OFF_SIDE_DEG,
     THROW_WORD,
@@ -84,6 +85,22 @@ def test_a_throw_and_an_escape_are_captioned_on_their_players_sides(
     assert presentation.captions == []
     assert alphas[0] == 1.0 and alphas[-1] < 1.0
     assert alphas == sorted(alphas, reverse=True)
+
+
+def test_a_counter_hit_is_captioned_and_rings_red_and_a_rollback_takes_both(
+    roster: dict[str, FighterDef],
+) -> None:
+    view = extract(new_game(roster, ("kiko", "bonbon")))
+    plain, counter = Presentation(), Presentation()
+    plain.update(view, [hit(30, 0)], ())
+    blow = dataclasses.replace(hit(30, 0), counter=True)
+    counter.update(view, [blow], ())
+    assert plain.captions == []
+    assert [(c.text, c.player) for c in counter.captions] == [(COUNTER_WORD, 0)]
+    red = [p for p in counter.particles if p.color[0] > 0.9 and p.color[1] < 0.5]
+    assert red and len(counter.particles) == len(plain.particles) + len(red)
+    counter.update(view, (), [blow])
+    assert counter.captions == [] and counter.particles == []
 
 
 def test_render_and_app_never_read_sim_components() -> None:

@@ -51,12 +51,15 @@ SHAKE_DECAY = 0.82
 STAR_TICKS = 26
 DUST_TICKS = 34
 SPARK_TICKS = 14
-# A throw's caption (THROW, ESCAPE) stays this long, under its player's health bar.
+# A caption (THROW, ESCAPE, COUNTER) stays this long, under its player's health bar.
 CAPTION_TICKS = 60
 CAPTION_FADE_TICKS = 15
 # What a throw event says, and on whose side (the thrower's, the one who broke free).
 THROW_WORD = "THROW"
 ESCAPE_WORD = "ESCAPE!"
+# A counter-hit's word (on the striker's side) and its ring of red sparks.
+COUNTER_WORD = "COUNTER"
+COUNTER_SPARKS = 10
 
 Vec3 = tuple[float, float, float]
 
@@ -213,6 +216,25 @@ class Presentation:
                 Particle(0, e.point, (0.0, 0.0, 0.0), 0.16, 0.0, 0.05, (1.0, 1.0, 0.6), 0, 10, key)
             )
             self.shake = max(self.shake, 0.012 * e.damage if e.damage >= 9 else 0.0)
+            if e.counter:
+                # A counter-hit: a red ring of sparks round the star, and the word.
+                for i in range(COUNTER_SPARKS):
+                    angle = 2.0 * math.pi * i / COUNTER_SPARKS
+                    self.particles.append(
+                        Particle(
+                            2,
+                            e.point,
+                            (math.cos(angle) * 0.045, math.sin(angle) * 0.045, 0.0),
+                            0.07,
+                            0.0,
+                            0.0,
+                            (1.0, 0.25, 0.2),
+                            0,
+                            SPARK_TICKS,
+                            key,
+                        )
+                    )
+                self._caption(Caption(COUNTER_WORD, e.attacker, key))
             if e.knockdown:
                 self.shake = max(self.shake, 0.16)
         elif isinstance(e, ev.Block):

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from game.sim.components import Action, Freeze, Shield, Vec3
 from game.sim.fighters import FighterDef, Hitbox, Volume, shield_stance
-from game.sim.kinds import ATTACK, RULES, ActionKind, StanceRule
+from game.sim.kinds import ATTACK, RULES, THROW, ActionKind, StanceRule
 
 
 def _start(action: Action, name: str, kind: ActionKind, duration: int, cause: str) -> None:
@@ -47,6 +47,16 @@ def stance(action: Action, fighter: FighterDef, crouching_guard: bool) -> str:
         return shield_stance(crouching_guard)
     fixed: str = rule.value  # (annotated: mypy types a narrowed enum's value as Any)
     return fixed
+
+
+def in_startup(action: Action, fighter: FighterDef) -> bool:
+    """Whether the fighter is winding up an attack or a throw (before its first active
+    frame): a blow that lands now is a counter-hit."""
+    if action.kind is ATTACK:
+        return action.frame < fighter.moves[action.name].attack.first_active
+    if action.kind is THROW:
+        return action.frame < fighter.moves[action.name].throw.first_active
+    return False
 
 
 def live_hitboxes(action: Action, fighter: FighterDef) -> list[tuple[Hitbox, Vec3]]:

@@ -173,6 +173,15 @@ class Struck:
         self.move, self.level, self.tick = move, level, tick
 
 
+@dataclass(slots=True)
+class Juggle:
+    """How many blows have struck the fighter in the air since a launcher sent it up:
+    each does less damage (`combat.JUGGLE_DAMAGE_PCT`), and at the limit it falls out of
+    reach."""
+
+    hits: int = 0
+
+
 # The defence that stops a blow of each level (`Struck`'s streaks), where it is not the
 # level itself: a standing guard stops both highs and mids.
 _DEFENCE = {"high": "stand", "mid": "stand"}
@@ -192,4 +201,5 @@ STATE_NAMES: dict[type, str] = {
     Shock: "shock",
     Shield: "shield",
     Struck: "struck",
+    Juggle: "juggle",
 }

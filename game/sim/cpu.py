@@ -519,7 +519,8 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     losing_on_time = _behind_late(state, player)
     # Their string may go on from a blow it just blocked: guard its next blow (one answer
     # per move of theirs), standing or crouching as its next moves need; between a mid
-    # and a low, a guess. (Its own blockstun says the blow touched it: nothing fresh.)
+    # and a low, a guess, or what they keep ending with (the habit read, below).
+    # (Its own blockstun says the blow touched it: nothing fresh.)
     string_guard = (
         going_on
         and not losing_on_time
@@ -530,6 +531,10 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     )
     if string_guard and string_move is not None and their_move_chance(_STRING) < level.guard_chance:
         crouch = _string_guard(opponent, string_move, their_move_chance(_ENDER))
+        habit = _habit(state, me, opponent)
+        read = habit is not None and their_move_chance(_HABIT) < _expectation(level, habit[1])
+        if habit is not None and read and habit[0].kind is ATTACK:
+            crouch = is_low(habit[0].attack)
         return inputs.GUARD | (inputs.DOWN if crouch else 0)
     if my_action.kind is BLOCKSTUN:
         # Hold the shield through blockstun (it stays up, crouching as it was).

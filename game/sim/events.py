@@ -30,6 +30,8 @@ class Hit:
     head_direction: Vec3  # the blow's direction in the struck head's axes (X, Y, Z)
     damage: int
     knockdown: bool
+    # A counter-hit: it struck a fighter in the startup of its own attack or throw.
+    counter: bool = False
 
     @property
     def key(self) -> EventKey:

@@ -173,6 +173,9 @@ class AttackData:
     hitboxes: tuple[Hitbox, ...]
     # [0044]: an optional pancake state instead of Fig. 6 (flat axis, c).
     pancake: tuple[int, float] | None
+    # A launcher: on hit it sends the opponent straight up at this speed (metres per
+    # tick), into the air where blows juggle it. 0: not a launcher.
+    launch_per_tick: float = 0.0
     # Found when the hitboxes are placed on the limbs (see `_place_hitboxes`): how far in
     # front of the attacker's feet the move reaches (lunge included), and the lowest
     # point its hitboxes reach (low attacks come in under 0.3 m).
@@ -518,6 +521,10 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
         box.finish()
     pancake = _parse_pancake(table)
     hitstop = table.integer("hitstop_frames", minimum=0)
+    knockdown = table.boolean("knockdown", default=False)
+    launch = table.number("launch_mps", minimum=0.0, maximum=12.0, default=0.0)
+    if launch and knockdown:
+        raise table.error("launch_mps", "a launcher juggles rather than knocks down: drop one")
     lunge = table.number("lunge_m", minimum=0.0, maximum=2.0, default=0.0)
     return AttackData(
         limb=limb,
@@ -534,12 +541,13 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
         shock_strength=strength_from_peak(
             table.number("shock_peak_pct", positive=True, maximum=50.0) / 100.0
         ),
-        knockdown=table.boolean("knockdown", default=False),
+        knockdown=knockdown,
         pushback_per_tick=table.number("pushback_m", minimum=0.0, maximum=2.0)
         * (1.0 - GROUND_FRICTION_PER_TICK),
         lunge_per_tick=lunge / (startup + active),
         hitboxes=tuple(hitboxes),
         pancake=pancake,
+        launch_per_tick=_per_tick(launch),
     )
 
 

@@ -2,7 +2,7 @@
 
 An action is either one of the fighter's moves (its kind comes from the move set: attack,
 walk, crouch, guard, jump, getup, throw) or a built-in state the rules put the fighter in
-(idle, hitstun, blockstun, launched, down, land, airborne, thrown). Whatever differs from
+(idle, hitstun, blockstun, launched, juggled, down, land, airborne, thrown). Whatever differs from
 kind to kind, apart from what its own system does with it, is a row of `RULES` here, not a
 test of the kind's name somewhere else. A new kind (a sidestep) is one member, one row, its
 payload in `fighters.py` and the system that runs it, as the throw is.
@@ -31,6 +31,7 @@ class ActionKind(StrEnum):
     HITSTUN = "hitstun"
     BLOCKSTUN = "blockstun"
     LAUNCHED = "launched"  # knocked into the air by a knockdown blow (or a KO)
+    JUGGLED = "juggled"  # sent up by a launcher: in the air, and struck again there
     DOWN = "down"  # lying on the floor
     LAND = "land"  # landing recovery after a jump
     AIRBORNE = "airborne"  # still in the air after a jumping attack
@@ -51,6 +52,7 @@ IDLE = ActionKind.IDLE
 HITSTUN = ActionKind.HITSTUN
 BLOCKSTUN = ActionKind.BLOCKSTUN
 LAUNCHED = ActionKind.LAUNCHED
+JUGGLED = ActionKind.JUGGLED
 DOWN = ActionKind.DOWN
 LAND = ActionKind.LAND
 AIRBORNE = ActionKind.AIRBORNE
@@ -105,6 +107,8 @@ class KindRules:
     throwable: bool = False
     # Held by the opponent's throw: the throw system places it, motion leaves it alone.
     carried: bool = False
+    # Flying after a blow: it comes down lying (a knockdown), not on its feet.
+    lands_lying: bool = False
 
 
 RULES: Mapping[ActionKind, KindRules] = {
@@ -174,7 +178,11 @@ RULES: Mapping[ActionKind, KindRules] = {
         StanceRule.SHIELD, kept_in_ring=True, tracks_opponent=True, guarding=True
     ),
     ActionKind.LAUNCHED: KindRules(
-        StanceRule.STAND, reeling=True, untouchable=True, pass_through=True
+        StanceRule.STAND, reeling=True, untouchable=True, pass_through=True, lands_lying=True
+    ),
+    # A launcher's victim can be struck in the air (a juggle) until the juggle's limit.
+    ActionKind.JUGGLED: KindRules(
+        StanceRule.AIR, reeling=True, pass_through=True, lands_lying=True
     ),
     ActionKind.DOWN: KindRules(StanceRule.STAND, reeling=True, untouchable=True, pass_through=True),
     ActionKind.LAND: KindRules(

@@ -21,6 +21,7 @@ from game.sim.components import (
     Fighter,
     Freeze,
     Health,
+    Juggle,
     Motion,
     Shield,
     Shock,
@@ -148,6 +149,7 @@ def new_game(
                 Shock(),
                 Shield(),
                 Struck(),
+                Juggle(),
             )
         )
     state = GameState(world, roster, cfg, (entities[0], entities[1]), rng=seed_state(seed))
@@ -171,6 +173,7 @@ def start_round(state: GameState) -> None:
         world.add_component(entity, Shock())
         world.add_component(entity, Shield())
         world.add_component(entity, Struck())
+        world.add_component(entity, Juggle())
     state.match.phase = "intro"
     state.match.phase_ticks = 0
     state.match.attacks_started = (0, 0)

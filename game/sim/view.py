@@ -30,7 +30,7 @@ from game.sim.components import (
 )
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_HZ
 from game.sim.fighters import FighterDef, ShieldShape, Volume
-from game.sim.kinds import HITSTUN, LAUNCHED
+from game.sim.kinds import HITSTUN, JUGGLED, LAUNCHED
 from game.sim.state import DRAW, PLAYER_NAMES, GameState, RoundResult
 
 # The blocked-blow head shake (step 227): the largest turn of the head, in degrees.
@@ -174,7 +174,7 @@ def _fighter_view(state: GameState, entity: int, mirror: bool) -> FighterView:
         head_shake_deg=_shake_angle(fighter, shield.shake_ticks),
         shield=raised,
         frozen=frozen,
-        flash=frozen and action.kind in (HITSTUN, LAUNCHED),
+        flash=frozen and action.kind in (HITSTUN, LAUNCHED, JUGGLED),
         knocked_out=health.hp <= 0 and grounded,
         health=health.hp,
         max_health=health.max_hp,

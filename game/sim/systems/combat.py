@@ -1,6 +1,15 @@
 """211: hit detection, and what a blow does: a hit (damage, hitstun or a knockdown, the
 shock to come) or a block (blockstun, the head shake); hitstop for both fighters.
 
+A blow that lands on a fighter winding up its own attack or throw (before the move's
+first active frame) is a counter-hit: COUNTER_DAMAGE_PCT more damage and
+COUNTER_HITSTUN_FRAMES more hitstun, so pressing a slow move into a quick one costs.
+
+A launcher (`launch_mps` in the move data) sends the fighter it hits straight up, into
+the juggled state: every blow that reaches it in the air pops it up a little
+(JUGGLE_POP_MPS) and does less damage than the one before (JUGGLE_DAMAGE_PCT), and the
+JUGGLE_LIMIT-th knocks it out of reach for the rest of its fall, so every juggle ends.
+
 Whether a blow is blocked is the level rule, as in Virtua Fighter: a standing guard
 stops high and mid blows, a crouching guard low ones (`GUARD_STOPS`), and a high blow
 passes over any crouching fighter. A blow the guard stops is blocked when its sphere
@@ -16,6 +25,7 @@ from game.sim.components import (
     Fighter,
     Freeze,
     Health,
+    Juggle,
     Motion,
     Shield,
     Shock,
@@ -23,10 +33,11 @@ from game.sim.components import (
     Transform,
     Vec3,
 )
+from game.sim.constants import TICK_HZ
 from game.sim.events import KO, Block, Event, Hit
 from game.sim.fighters import Level, Move
 from game.sim.inputs import TickInput
-from game.sim.kinds import BLOCKSTUN, HITSTUN, LAUNCHED
+from game.sim.kinds import BLOCKSTUN, HITSTUN, JUGGLED, LAUNCHED
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
@@ -36,6 +47,16 @@ GUARD_STOPS: dict[bool, frozenset[Level]] = {
     True: frozenset((Level.LOW,)),
 }
 HIGH = Level.HIGH
+# A counter-hit's extra damage (per cent of the blow's, rounded half up) and hitstun.
+COUNTER_DAMAGE_PCT = 25
+COUNTER_HITSTUN_FRAMES = 4
+# Juggles: the share of its damage the 1st, 2nd, 3rd... blow in the air does (rounded
+# half up, at least 1), as many blows as there are shares; how fast each blow pops the
+# fighter up (metres per second), and how fast it carries it away.
+JUGGLE_DAMAGE_PCT = (70, 50, 35)
+JUGGLE_LIMIT = len(JUGGLE_DAMAGE_PCT)
+JUGGLE_POP_PER_TICK = 3.0 / TICK_HZ
+JUGGLE_CARRY_PER_TICK = 0.6 / TICK_HZ
 
 
 def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -118,25 +139,52 @@ def _apply_hit(
     world = state.world
     attack = move.attack
     world.component(attacker, Action).connected = True
+    action = world.component(defender, Action)
+    d_fighter = state.fighter_def(defender)
+    counter = actions.in_startup(action, d_fighter)
+    damage = attack.damage
+    if counter:
+        damage += (attack.damage * COUNTER_DAMAGE_PCT + 50) // 100
+    juggle = world.component(defender, Juggle)
+    juggled = action.kind is JUGGLED
+    if juggled:
+        share = JUGGLE_DAMAGE_PCT[juggle.hits]
+        juggle.hits += 1
+        damage = max(1, (damage * share + 50) // 100) if damage else 0
     health = world.component(defender, Health)
-    health.hp = max(0, health.hp - attack.damage)
+    health.hp = max(0, health.hp - damage)
     _freeze(state, attacker, defender, attack.hitstop_frames)
 
     ta = world.component(attacker, Transform)
     td = world.component(defender, Transform)
     m = world.component(defender, Motion)
-    action = world.component(defender, Action)
-    d_fighter = state.fighter_def(defender)
-    # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air.
-    knockdown = attack.knockdown or health.hp <= 0 or not m.grounded
-    if knockdown:
+    # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air;
+    # launchers, and blows that juggle.
+    launch = attack.launch_per_tick > 0.0 and m.grounded and health.hp > 0
+    knockdown = attack.knockdown or health.hp <= 0 or not m.grounded or launch
+    if juggled and health.hp > 0:
+        # Popped up again; at the limit, out of reach until it lands.
+        last = juggle.hits >= JUGGLE_LIMIT
+        actions.enter(action, LAUNCHED if last else JUGGLED, 0, move.name)
+        m.vx = ta.facing_x * JUGGLE_CARRY_PER_TICK
+        m.vz = ta.facing_z * JUGGLE_CARRY_PER_TICK
+        m.vy = max(m.vy, 0.0) + JUGGLE_POP_PER_TICK
+    elif launch:
+        # Straight up, where the launcher's own follow-ups can reach it.
+        juggle.hits = 0
+        actions.enter(action, JUGGLED, 0, move.name)
+        m.vx = m.vz = 0.0
+        m.vy = attack.launch_per_tick
+        m.grounded = False
+    elif knockdown:
         actions.enter(action, LAUNCHED, 0, move.name)
         m.vx = ta.facing_x * d_fighter.launch_travel_per_tick
         m.vz = ta.facing_z * d_fighter.launch_travel_per_tick
         m.vy = d_fighter.launch_rise_per_tick
         m.grounded = False
     else:
-        actions.enter(action, HITSTUN, attack.hitstun_frames, move.name)
+        stun = attack.hitstun_frames + (COUNTER_HITSTUN_FRAMES if counter else 0)
+        actions.enter(action, HITSTUN, stun, move.name)
         m.vx = ta.facing_x * attack.pushback_per_tick
         m.vz = ta.facing_z * attack.pushback_per_tick
     world.component(defender, Shield).up = False
@@ -159,7 +207,7 @@ def _apply_hit(
     world.component(defender, Struck).remember(move.name, attack.level.value, state.tick)
     p_att, p_def = _player(state, attacker), _player(state, defender)
     events.append(
-        Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, attack.damage, knockdown)
+        Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, damage, knockdown, counter)
     )
     if health.hp <= 0:
         events.append(KO(state.tick, p_def))

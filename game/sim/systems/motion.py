@@ -21,7 +21,7 @@ from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, OUTSIDE_F
 from game.sim.events import Event, Knockdown
 from game.sim.fighters import FighterDef, JumpData
 from game.sim.inputs import TickInput
-from game.sim.kinds import AIRBORNE, ATTACK, DOWN, JUMP, LAND, LAUNCHED, RULES, WALK, ActionKind
+from game.sim.kinds import AIRBORNE, ATTACK, DOWN, JUMP, LAND, RULES, WALK, ActionKind
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
@@ -163,7 +163,7 @@ def _land(
     events: list[Event],
 ) -> None:
     shock = state.world.component(entity, Shock)
-    if action.kind is LAUNCHED:
+    if RULES[action.kind].lands_lying:
         actions.enter(action, DOWN, fighter.down_frames, action.cause)
         ground_contact(state, entity, player, fighter, t, events)
     elif action.kind in _LANDS_ON_FEET:
