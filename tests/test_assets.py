@@ -25,6 +25,7 @@ from game.sim.fighters import (
     load_fighter,
     load_roster,
 )
+from game.sim.kinds import ActionKind
 from game.sim.tables import AssetError
 from tests import fixtures
 
@@ -521,11 +522,22 @@ def test_shipped_fighters_have_every_kind_of_attack(shipped_roster: dict[str, Fi
 def test_shipped_commands_are_unique(shipped_roster: dict[str, FighterDef]) -> None:
     for fid, fighter in shipped_roster.items():
         with_command = [m for m in fighter.moves.values() if m.command is not None]
+        # Each in its context: from neutral (ground or air), after a string's move, or
+        # getting up.
         keys = {
-            (m.follows.after if m.follows else m.command.air, m.command.text) for m in with_command
+            (
+                m.follows.after
+                if m.follows
+                else "getting up"
+                if m.rising or m.kind is ActionKind.GETUP
+                else m.command.air,
+                m.command.text,
+            )
+            for m in with_command
         }
         assert len(keys) == len(with_command), f"{fid} has two moves on one command"
-        assert len(fighter.commands) + len(fighter.follow_ups) == len(with_command)
+        indexed = len(fighter.commands) + len(fighter.follow_ups) + len(fighter.getups)
+        assert indexed == len(with_command)
 
 
 def test_shipped_materials_differ(shipped_roster: dict[str, FighterDef]) -> None:

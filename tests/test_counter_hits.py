@@ -77,3 +77,23 @@ def test_a_blow_on_an_attack_past_its_startup_is_not_a_counter_hit(
             if isinstance(e, Hit) and e.attacker == 0
         ]
     assert struck and not struck[0].counter
+
+
+def test_a_jump_attack_never_counter_hits(roster: dict[str, FighterDef]) -> None:
+    """Player 1 jumps in and kicks; player 2 starts a front kick under it and is struck
+    four frames into its startup: by a blow thrown from the air, an ordinary hit."""
+    from game.sim.inputs import FORWARD, UP
+
+    state = fight_state(roster, distance=1.1)
+    struck: list[tuple[Hit, str, int]] = []
+    for t in range(40):
+        p1 = UP | FORWARD if t < 7 else (KICK if 12 <= t < 14 else 0)
+        before = state.world.component(state.fighters[1], Action)
+        name, frame = before.name, before.frame
+        for e in step(state, (p1, KICK if t == 14 else 0)):
+            if isinstance(e, Hit) and e.attacker == 0:
+                struck.append((e, name, frame))
+    hit, name, frame = struck[0]
+    assert hit.move == "jump_kick" and name == "front_kick"
+    assert frame < roster["tetsu"].moves["front_kick"].attack.first_active
+    assert not hit.counter

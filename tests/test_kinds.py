@@ -52,4 +52,8 @@ def test_every_move_has_a_move_kind(roster: dict[str, FighterDef]) -> None:
     for fighter in roster.values():
         for move in fighter.moves.values():
             assert RULES[move.kind].move, f"{fighter.id}: {move.name} is a {move.kind}"
-            assert (move.command is not None) == RULES[move.kind].command, move.name
+            rules = RULES[move.kind]
+            if move.command is None:
+                assert not rules.command, move.name
+            else:
+                assert rules.command or rules.optional_command, move.name

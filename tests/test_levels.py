@@ -131,7 +131,7 @@ def test_every_fighter_has_a_move_of_each_level(roster: dict[str, FighterDef]) -
 def test_a_fighter_with_no_low_attack_is_refused(tmp_path: Path) -> None:
     movesets, moveset = fixtures.copy_moveset(tmp_path)
     text = moveset.read_text(encoding="utf-8")
-    assert text.count('level = "low"') == 3
+    assert text.count('level = "low"') == 4
     moveset.write_text(text.replace('level = "low"', 'level = "mid"'), encoding="utf-8")
     fighter = fixtures.FIGHTERS_DIR / "kiko.toml"
     with pytest.raises(AssetError) as info:

@@ -68,9 +68,11 @@ from game.sim.kinds import (
     AIRBORNE,
     ATTACK,
     BLOCKSTUN,
+    DOWN,
     GETUP,
     GUARD,
     HITSTUN,
+    JUGGLED,
     JUMP,
     LAND,
     RULES,
@@ -86,6 +88,9 @@ EDGE_MARGIN_M = 0.6
 # It steps back to keep its distance only with at least this much ring behind it.
 ROOM_BEHIND_M = 1.2
 KNOCKDOWN_WEIGHT = 0.3
+# How much a cautious level keeps to quick blows (a slow one pressed into a quick one is
+# counter-hit): a move's weight is (quickest startup / its startup) ** (this * caution).
+SLOW_POKE_POWER = 2.0
 # The shield rises the tick after guard is pressed, and blocks from the tick after that.
 GUARD_RISE_TICKS = 2
 # Presses this many ticks before it can act come out the first tick it can (the input
@@ -127,7 +132,11 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _HABIT,
     _STRING,
     _ENDER,
-) = range(16)
+    _JUGGLE,
+    _INTERRUPT,
+    _GETUP,
+    _GETUP_PICK,
+) = range(20)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -152,6 +161,12 @@ RECOVER_GUARD_TICKS = 2
 # rollback never changes the read.
 HABIT_STREAK = 2
 HABIT_TICKS = 2 * TICK_HZ
+# Lying down, it chooses how to get up this many ticks before it can (the buffer keeps a
+# rising attack's press), and gets up in place this share of the time.
+GETUP_DECIDE_TICKS = 3
+GETUP_IN_PLACE = 0.5
+# A juggled fighter is struck once it comes down below this height (feet, metres).
+JUGGLE_STRIKE_HEIGHT_M = 0.7
 # Stepping in to throw: a throw's range less this margin counts as in range.
 THROW_MARGIN_M = 0.03
 
@@ -400,17 +415,53 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     if my_action.kind is THROWN:
         return _escape(state, player, my_action, opponent, held_before, level)
 
+    if my_action.kind is DOWN:
+        return _get_up(state, player, my_action, distance, mine, held_before, my_move_chance)
+
     if my_action.kind is ATTACK and my_action.name in fighter.next_moves:
         go_on = _go_on(state, player, level, my_move_chance, held_before)
         if go_on is not None:
             return go_on
 
     free = RULES[my_action.kind].can_act
+    # A juggle: sent up (by its own launcher, most likely), it comes down within reach:
+    # the quickest blow that reaches, pressed as it comes down (and the string goes on
+    # from it in the air), at its punish rate, one answer per pop.
+    if their_action.kind is JUGGLED and free:  # noqa: SIM102 (the comment is the rule)
+        if their_move_chance(_JUGGLE) < level.punish_chance:
+            t_them = world.component(them, Transform)
+            falling = their_motion.vy < 0.0 and t_them.y < JUGGLE_STRIKE_HEIGHT_M
+            reaching = [m for m in _ground_attacks(fighter) if distance <= mine[(m.name, "stand")]]
+            first = _quickest(reaching)
+            if first is not None and falling:
+                return _press(first, held_before)
+            if first is None:
+                return inputs.FORWARD
+            return 0
     # Guard held while blocking or landing counts too: it holds or rises as they end.
     can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
     attack = opponent.moves[their_action.name].attack if their_action.kind is ATTACK else None
     # A blow that touched it it knows sooner than it sees one start: it felt it.
     felt = attack is not None and their_action.connected and their_action.frame >= FELT_FRAMES
+
+    # An attack it has seen still winding up, and a blow of its own that lands before
+    # the attack is live: strike first (a counter-hit), at its punish rate. Only the
+    # quick-sighted levels see a move early enough for this. (Not one thrown in the air:
+    # that is the anti-air's, below.)
+    winding_up = attack is not None and seen and their_action.frame < attack.first_active
+    if attack is not None and winding_up and free and their_motion.grounded:
+        where = their_stance if their_stance in STANCES else "stand"
+        live_in = attack.first_active - their_action.frame
+        first = _quickest(
+            [
+                m
+                for m in _ground_attacks(fighter)
+                if m.attack.startup_frames + PUNISH_SLACK_TICKS <= live_in
+                and distance <= mine[(m.name, where)] - POKE_MARGIN_M
+            ]
+        )
+        if first is not None and their_move_chance(_INTERRUPT) < level.punish_chance:
+            return _press(first, held_before)
 
     # Defence by sight: an attack it has seen, that can still hit, and that it can
     # still block (the shield is up before the move's last active frame).
@@ -573,6 +624,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         # into a crouch or rises from one.
         return _guard_against(their_stance)
 
+    if airborne and distance < ANTI_AIR_M:
+        # In the air close by, and neither knocked out of it nor guarded above: a blow
+        # started now is caught in its startup by the jump attack (a counter-hit). Wait
+        # for the landing.
+        return 0
     plan = window_chance(_PLAN)
     back_to_edge = _near_edge_behind(tm, half)
     where = their_stance if their_stance in STANCES else "stand"
@@ -697,7 +753,7 @@ def _go_on(
     if not touched or state.tick - struck.tick < level.confirm_frames:
         return 0  # waiting to see how it landed (a whiff: it has nothing to see)
     their_action = world.component(them, Action)
-    hit = their_action.kind is HITSTUN and their_action.cause == action.name
+    hit = their_action.kind in (HITSTUN, JUGGLED) and their_action.cause == action.name
     if hit:
         choice = pick
         if roll >= level.punish_chance:
@@ -712,6 +768,42 @@ def _go_on(
     if not _link(choice).first - 1 <= action.frame <= _link(choice).last:
         return 0
     return _press(choice, held_before)
+
+
+def _get_up(
+    state: GameState,
+    player: int,
+    action: Action,
+    distance: float,
+    mine: Mapping[tuple[str, str], float],
+    held_before: int,
+    my_move_chance: Callable[[int], float],
+) -> int:
+    """Lying down, how it gets up (one answer per fall, held or pressed in its last
+    ticks down): in place half the time, else a roll (back only with room behind it),
+    or a rising attack when the opponent stands within its reach."""
+    if _ticks_until_free(action) > GETUP_DECIDE_TICKS:
+        return 0
+    me = state.fighters[player]
+    fighter = state.fighter_def(me)
+    if my_move_chance(_GETUP) < GETUP_IN_PLACE:
+        return 0
+    back = _near_edge_behind(
+        state.world.component(me, Transform), state.config.ring_half_size_m, ROOM_BEHIND_M
+    )
+    options = [
+        move
+        for move in (fighter.moves[name] for name in fighter.getups.values())
+        if (move.kind is not ATTACK or distance <= mine[(move.name, "stand")])
+        and not (move.kind is GETUP and move.getup.travel_m[1] < 0.0 and back)
+    ]
+    if not options:
+        return 0
+    pick = options[int(my_move_chance(_GETUP_PICK) * len(options)) % len(options)]
+    if pick.kind is ATTACK:
+        return _press(pick, held_before)
+    assert pick.command is not None  # an option has one
+    return pick.command.direction_bit
 
 
 def _link(move: Move) -> Follow:
@@ -1153,7 +1245,7 @@ def _pick(moves: list[Move], roll: float, opponent: FighterDef, caution: float) 
         (KNOCKDOWN_WEIGHT if m.attack.knockdown else 1.0)
         * (1.0 - caution if unsafe_on_block(m.attack, opponent) else 1.0)
         # Slow pokes get stuffed: the more cautious, the more it keeps to quick ones.
-        * (quickest / m.attack.startup_frames) ** (2.0 * caution)
+        * (quickest / m.attack.startup_frames) ** (SLOW_POKE_POWER * caution)
         + 1e-6
         for m in moves
     ]

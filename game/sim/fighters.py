@@ -274,6 +274,10 @@ class GetupData:
     frames: int
     # Untouchable while getting up, then this many ticks more once standing.
     invulnerable_frames: int
+    # A roll: how far it travels over its frames, (side, forward) metres, side > 0 into
+    # the screen (up on the stick: the fighter's left for player 1, its right for player
+    # 2, as the camera always shows player 1 on the left). (0, 0): it stands in place.
+    travel_m: tuple[float, float] = (0.0, 0.0)
 
     @property
     def duration(self) -> int:
@@ -303,6 +307,8 @@ class Move:
     pose: str = ""
     # A string's later move: it comes out only from the move it follows (P, P, K).
     follows: Follow | None = None
+    # A rising attack: it comes out only as the fighter gets up, on its command.
+    rising: bool = False
 
     @property
     def pose_name(self) -> str:
@@ -381,6 +387,9 @@ class FighterDef:
     follow_ups: dict[tuple[str, str, int], str]
     # A move -> the moves of a string that may follow it (only moves that have some)
     next_moves: dict[str, tuple[str, ...]]
+    # (direction key, buttons) -> a get-up option or rising attack, chosen as the
+    # fighter gets up (no command: the plain `getup`)
+    getups: dict[tuple[str, int], str]
     # A knocked-down fighter landing on the floor: |V| of that ground contact.
     fall_shock_strength: float
     # A jump landing: the pancake c of [0044], flattened along Y.
@@ -417,8 +426,13 @@ class FighterDef:
 
     @property
     def openers(self) -> list[Move]:
-        """The attacks that come out from neutral (not a string's later moves)."""
-        return [m for m in self.moves.values() if m.kind is ATTACK and m.follows is None]
+        """The attacks that come out from neutral (not a string's later moves, nor rising
+        attacks)."""
+        return [
+            m
+            for m in self.moves.values()
+            if m.kind is ATTACK and m.follows is None and not m.rising
+        ]
 
     def string_of(self, name: str) -> list[str]:
         """The moves of the string that `name` ends, first to last (just `name` if it
@@ -478,7 +492,8 @@ def parse_move(table: Table, name: str) -> Move:
     stance = table.string("stance", choices=STANCES, default="stand")
     if rules.stance is not StanceRule.MOVE:
         stance = rules.stance.value  # the kind fixes it (a jump is in the air)
-    command = parse_command(table, "command") if rules.command else None
+    has_command = rules.command or (rules.optional_command and table.has("command"))
+    command = parse_command(table, "command") if has_command else None
     parse_payload = PAYLOAD_PARSERS.get(kind)
     # Kinds with no payload (crouch, guard) are held for as long as the buttons are.
     payload = None if parse_payload is None else parse_payload(table, command)
@@ -489,8 +504,13 @@ def parse_move(table: Table, name: str) -> Move:
             raise table.error("follows", f"only an attack can follow another, not a {kind}")
         first, last = table.int_pair("window")
         follows = Follow(table.string("follows"), first, last)
+    rising = table.boolean("rising", default=False)
+    if rising and (kind is not ATTACK or follows is not None):
+        raise table.error("rising", "only an attack that follows nothing can be a rising attack")
+    if rising and command is not None and command.air:
+        raise table.error("command", "a rising attack comes out on the ground, not AIR+")
     table.finish()
-    return Move(name, kind, command, stance, payload, pose, follows)
+    return Move(name, kind, command, stance, payload, pose, follows, rising)
 
 
 def _parse_attack(table: Table, command: Command | None) -> AttackData:
@@ -610,7 +630,17 @@ def _parse_getup(table: Table, command: Command | None) -> GetupData:
     return GetupData(
         frames=table.integer("frames", minimum=1),
         invulnerable_frames=table.integer("invulnerable_frames", minimum=0),
+        travel_m=_travel(table),
     )
+
+
+def _travel(table: Table) -> tuple[float, float]:
+    if not table.has("travel_m"):
+        return (0.0, 0.0)
+    side, forward = table.vec2("travel_m")
+    if math.hypot(side, forward) > 3.0:
+        raise table.error("travel_m", f"a roll travels at most 3 m, got [{side}, {forward}]")
+    return (side, forward)
 
 
 # How each kind's payload is read from its move's table (crouch and guard have none).
@@ -730,6 +760,7 @@ def load_moveset(
     parsed = [parse_move(table, name) for name, table in moves.subtables()]
     _index_commands(path, parsed)
     _index_follow_ups(path, {move.name: move for move in parsed})
+    _index_getups(path, {move.name: move for move in parsed})
     top.finish()
     poses = load_pose_library(poses_path)
     return Moveset(path, raw["moves"], poses_path, poses)
@@ -740,7 +771,7 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
     two moves on one command is an error."""
     commands: dict[tuple[bool, str, int], str] = {}
     for move in moves:
-        if move.command is None or move.follows is not None:
+        if move.command is None or move.follows is not None or _gets_up(move):
             continue
         key = (move.command.air, move.command.direction, move.command.buttons)
         if key in commands:
@@ -750,6 +781,29 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
             )
         commands[key] = move.name
     return commands
+
+
+def _gets_up(move: Move) -> bool:
+    """A get-up's option or a rising attack: its command counts only as the fighter
+    gets up (indexed apart, in `FighterDef.getups`)."""
+    return move.rising or move.kind is ActionKind.GETUP
+
+
+def _index_getups(path: Path, moves: dict[str, Move]) -> dict[tuple[str, int], str]:
+    """(direction, buttons) -> the get-up option or rising attack; two on one command is
+    an error."""
+    getups: dict[tuple[str, int], str] = {}
+    for move in moves.values():
+        if move.command is None or not _gets_up(move):
+            continue
+        key = (move.command.direction, move.command.buttons)
+        if key in getups:
+            raise AssetError(
+                f"{path}: moves.{move.name}.command: {move.command.text} getting up is "
+                f"already used by moves.{getups[key]}"
+            )
+        getups[key] = move.name
+    return getups
 
 
 # The most moves in one string (P, P, K is three).
@@ -882,6 +936,7 @@ def load_fighter(
     # The move set alone was checked; a clash now comes from this file's moves.
     commands = _index_commands(path, list(moves.values()))
     follow_ups = _index_follow_ups(path, moves)
+    getups = _index_getups(path, moves)
 
     check_pose_names(
         moveset.poses_path, poses, [*BUILT_IN_POSES, *(m.pose_name for m in moves.values())]
@@ -911,6 +966,7 @@ def load_fighter(
         moves=moves,
         commands=commands,
         follow_ups=follow_ups,
+        getups=getups,
         next_moves={
             after: tuple(n for (a, _, _), n in follow_ups.items() if a == after)
             for after in {a for a, _, _ in follow_ups}

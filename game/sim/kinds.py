@@ -81,6 +81,9 @@ class KindRules:
     move: bool = False
     # Such a move comes out on a command (a getup is started by the rules instead).
     command: bool = False
+    # Such a move may have a command all the same: a get-up's option, held (or pressed,
+    # for a rising attack) as the fighter gets up.
+    optional_command: bool = False
     # As a move it lasts until something ends it (buttons let go, landing), not for a
     # number of frames.
     open_ended: bool = False
@@ -156,7 +159,12 @@ RULES: Mapping[ActionKind, KindRules] = {
         throwable=True,
     ),
     ActionKind.GETUP: KindRules(
-        StanceRule.CROUCH, move=True, untouchable=True, kept_in_ring=True, tracks_opponent=True
+        StanceRule.CROUCH,
+        move=True,
+        optional_command=True,
+        untouchable=True,
+        kept_in_ring=True,
+        tracks_opponent=True,
     ),
     # Its own recovery after a whiff is as throwable as standing (two throws at once:
     # whoever grabs first throws; the same tick, both break free).

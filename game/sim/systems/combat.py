@@ -3,7 +3,8 @@ shock to come) or a block (blockstun, the head shake); hitstop for both fighters
 
 A blow that lands on a fighter winding up its own attack or throw (before the move's
 first active frame) is a counter-hit: COUNTER_DAMAGE_PCT more damage and
-COUNTER_HITSTUN_FRAMES more hitstun, so pressing a slow move into a quick one costs.
+COUNTER_HITSTUN_FRAMES more hitstun, so pressing a slow move into a quick one costs. A
+blow thrown in the air is never one.
 
 A launcher (`launch_mps` in the move data) sends the fighter it hits straight up, into
 the juggled state: every blow that reaches it in the air pops it up a little
@@ -55,8 +56,8 @@ COUNTER_HITSTUN_FRAMES = 4
 # fighter up (metres per second), and how fast it carries it away.
 JUGGLE_DAMAGE_PCT = (70, 50, 35)
 JUGGLE_LIMIT = len(JUGGLE_DAMAGE_PCT)
-JUGGLE_POP_PER_TICK = 3.0 / TICK_HZ
-JUGGLE_CARRY_PER_TICK = 0.6 / TICK_HZ
+JUGGLE_POP_PER_TICK = 2.5 / TICK_HZ
+JUGGLE_CARRY_PER_TICK = 0.25 / TICK_HZ
 
 
 def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -141,7 +142,9 @@ def _apply_hit(
     world.component(attacker, Action).connected = True
     action = world.component(defender, Action)
     d_fighter = state.fighter_def(defender)
-    counter = actions.in_startup(action, d_fighter)
+    # (A blow thrown from a jump never is: the jump is in view long before it lands.)
+    aerial = move.command is not None and move.command.air
+    counter = not aerial and actions.in_startup(action, d_fighter)
     damage = attack.damage
     if counter:
         damage += (attack.damage * COUNTER_DAMAGE_PCT + 50) // 100

@@ -32,7 +32,7 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
         fighter = state.roster[who.fighter_id]
         action.frame += 1
         if action.duration and action.frame > action.duration:
-            _end_action(state, entity, action, freeze, motion, fighter)
+            _end_action(state, entity, action, freeze, motion, fighter, controls)
         if fighting:
             before = action.kind
             _choose(controls, action, motion, fighter, state.tick)
@@ -57,20 +57,43 @@ def _end_action(
     freeze: Freeze,
     motion: Motion,
     fighter: FighterDef,
+    controls: Controls,
 ) -> None:
     kind = action.kind
     if kind is DOWN:
         if state.world.component(entity, Health).hp <= 0:
             action.duration = 0  # a KO'd fighter stays down
             return
-        actions.start_move(action, fighter, "getup")
-        getup = fighter.moves["getup"].getup
-        # Untouchable while getting up, then for invulnerable_frames ticks once standing.
-        freeze.invulnerable_until = state.tick + getup.frames + getup.invulnerable_frames - 1
+        name = _getup_choice(fighter, controls)
+        actions.start_move(action, fighter, name)
+        move = fighter.moves[name]
+        if move.kind is ATTACK:
+            # A rising attack: out of reach until its blow is live.
+            controls.clear_buffer()
+            freeze.invulnerable_until = state.tick + move.attack.startup_frames - 1
+        else:
+            # Untouchable while getting up, then invulnerable_frames ticks once standing.
+            getup = move.getup
+            freeze.invulnerable_until = state.tick + getup.frames + getup.invulnerable_frames - 1
     elif kind is ATTACK and not motion.grounded:
         actions.enter(action, AIRBORNE)
     else:
         actions.enter(action, IDLE)
+
+
+def _getup_choice(fighter: FighterDef, controls: Controls) -> str:
+    """How the fighter gets up: a rising attack on an attack press buffered as it lay
+    (with the direction held with it), else the option of the direction held now (a
+    roll), else standing in place (`getup`)."""
+    getups = fighter.getups
+    buttons = controls.buffered & inputs.ATTACKS
+    if buttons:
+        stick = _direction_key(controls.buffered_stick or controls.held)
+        name = getups.get((stick, buttons)) or getups.get(("", buttons))
+        if name is not None:
+            return name
+    held = _direction_key(controls.held)
+    return getups.get((held, 0), "getup") if held else "getup"
 
 
 def throw_pressed(controls: Controls) -> bool:
