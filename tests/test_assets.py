@@ -537,6 +537,7 @@ def test_shipped_commands_are_unique(shipped_roster: dict[str, FighterDef]) -> N
         }
         assert len(keys) == len(with_command), f"{fid} has two moves on one command"
         indexed = len(fighter.commands) + len(fighter.follow_ups) + len(fighter.getups)
+        indexed += len(fighter.motions)
         assert indexed == len(with_command)
 
 

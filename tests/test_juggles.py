@@ -12,7 +12,7 @@ from game.sim import actions
 from game.sim.components import Action, Health, Juggle, Motion, Transform
 from game.sim.events import Block, Hit
 from game.sim.fighters import FighterDef, load_fighter
-from game.sim.inputs import DOWN, GUARD, KICK, PUNCH
+from game.sim.inputs import DOWN, FORWARD, GUARD, PUNCH
 from game.sim.kinds import ActionKind
 from game.sim.state import GameState
 from game.sim.step import step
@@ -21,7 +21,8 @@ from game.sim.tables import AssetError
 from tests import fixtures
 from tests.scenario import fight_state
 
-LAUNCHER = DOWN | PUNCH | KICK
+# The rising uppercut's motion: down, then forward + punch (a tick each).
+MOTION = {0: DOWN, 1: FORWARD | PUNCH}
 
 
 def kind(state: GameState, player: int) -> ActionKind:
@@ -35,13 +36,13 @@ def hits(events: list) -> list[Hit]:  # type: ignore[type-arg]
 def test_a_launcher_sends_the_fighter_up_and_a_juggle_follows(
     roster: dict[str, FighterDef],
 ) -> None:
-    """D+P+K lands: the fighter goes up juggled; a jab as it comes down hits it in the air
-    for 70 % of its damage, the second punch (the string goes on in the air) for 50 %; it
-    lands lying down."""
+    """The uppercut (D, then F+P) lands: the fighter goes up juggled; a jab as it comes
+    down hits it in the air for 70 % of its damage, the second punch (the string goes on
+    in the air) for 50 %; it lands lying down."""
     state = fight_state(roster, distance=0.62)
     uppercut = roster["kiko"].moves["rising_uppercut"].attack
     jab, one_two = (roster["kiko"].moves[n].attack for n in ("jab_punch", "one_two"))
-    taps = {0: LAUNCHER, 36: PUNCH, 42: PUNCH}
+    taps = {**MOTION, 37: PUNCH, 43: PUNCH}
     events = []
     kinds = []
     for t in range(110):
@@ -108,7 +109,7 @@ def test_a_blocked_launcher_launches_nothing(roster: dict[str, FighterDef]) -> N
     state = fight_state(roster, distance=0.62)
     events = []
     for t in range(40):
-        events += step(state, (LAUNCHER if t == 0 else 0, GUARD))
+        events += step(state, (MOTION.get(t, 0), GUARD))
         assert kind(state, 1) is not ActionKind.JUGGLED
     assert [e.move for e in events if isinstance(e, Block)] == ["rising_uppercut"]
 

@@ -13,10 +13,11 @@ from game.sim.components import Action
 from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Block, Event, Hit
 from game.sim.fighters import FighterDef, load_fighter
-from game.sim.inputs import DOWN, GUARD, KICK, PUNCH
+from game.sim.inputs import DOWN, FORWARD, GUARD, KICK, PUNCH
 from game.sim.kinds import ActionKind
 from game.sim.state import GameState, checksum, load, save
 from game.sim.step import step
+from game.sim.systems.moves import MOTION_TICKS
 from game.sim.tables import AssetError
 from tests import fixtures
 from tests.scenario import fight_state
@@ -186,6 +187,9 @@ def test_a_buffered_press_keeps_the_direction_held_with_it(
         ("window = [7, 12]", "window = [7, 99]", "moves.one_two.window"),
         ("window = [7, 12]", "window = [12, 7]", "moves.one_two.window"),
         ("window = [7, 12]", "window = 7", "moves.one_two.window"),
+        ('command = "D,F+P"', 'command = "D,D+P"', "moves.rising_uppercut.command"),
+        ('command = "D,F+P"', 'command = "D,F"', "moves.rising_uppercut.command"),
+        ('command = "D,F+P"', 'command = "D,F,B+P"', "moves.rising_uppercut.command"),
         (
             'follows = "jab_punch"\nwindow = [7, 12]',
             'follows = "one_two_kick"\nwindow = [12, 14]',
@@ -242,3 +246,25 @@ def test_a_string_resimulated_from_a_snapshot_gives_the_same_states(
         step(again, (taps.get(t, 0), 0))
         replayed.append(checksum(again))
     assert replayed == straight
+
+
+@pytest.mark.parametrize(
+    ("taps", "name"),
+    [
+        ({0: DOWN, 1: FORWARD | PUNCH}, "rising_uppercut"),  # the motion
+        ({0: DOWN, 1: DOWN | FORWARD, 2: FORWARD | PUNCH}, "rising_uppercut"),  # rolled
+        ({0: DOWN, MOTION_TICKS + 1: FORWARD | PUNCH}, "straight_punch"),  # too slow
+        ({0: FORWARD | PUNCH}, "straight_punch"),  # no down first
+        ({0: DOWN, 1: PUNCH}, "jab_punch"),  # no forward with the punch
+    ],
+)
+def test_a_motion_is_down_then_forward_and_punch_in_time(
+    roster: dict[str, FighterDef], taps: dict[int, int], name: str
+) -> None:
+    """D, then F+P within MOTION_TICKS: the rising uppercut; too slow, or a step
+    missing, the plain command's move."""
+    state = fight_state(roster, distance=2.0)
+    press = max(taps)
+    for t in range(press + 1):
+        step(state, (taps.get(t, 0), 0))
+    assert action(state, 0).name == name

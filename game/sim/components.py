@@ -57,7 +57,8 @@ class Controls:
     string's window opens) still comes out (a standard input buffer); `attack_tick` is
     the tick of that press (P and K a tick apart are pressed together) and
     `buffered_stick` the directions held with it: a buffered D+K is a D+K move when it
-    comes out even if the stick is back at neutral by then.
+    comes out even if the stick is back at neutral by then. `stick_ticks` are the last
+    ticks up, down, back and forward were held (a motion: D, then F+P).
     `punch_tick` and `guard_tick` are the ticks P and G were last pressed: P and G pressed
     together (a tick apart counts) are a throw, or a throw escape.
     """
@@ -67,6 +68,7 @@ class Controls:
     buffered: int = 0
     buffer_ticks: int = 0
     buffered_stick: int = 0
+    stick_ticks: tuple[int, int, int, int] = (NEVER, NEVER, NEVER, NEVER)
     attack_tick: int = NEVER
     punch_tick: int = NEVER
     guard_tick: int = NEVER

@@ -62,7 +62,15 @@ from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
 from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, TICK_HZ
-from game.sim.fighters import AttackData, FighterDef, Follow, JumpData, Level, Move
+from game.sim.fighters import (
+    DIRECTION_KEYS,
+    AttackData,
+    FighterDef,
+    Follow,
+    JumpData,
+    Level,
+    Move,
+)
 from game.sim.geometry import floor_distance, sphere_hits_volume, to_world
 from game.sim.kinds import (
     AIRBORNE,
@@ -1270,9 +1278,15 @@ def _release_ticks(move: Move, held: int) -> int:
 
 
 def _press(move: Move, held_before: int) -> int:
-    """The move's command, released for one tick if its buttons are still held."""
+    """The move's command, released for one tick if its buttons are still held; for a
+    motion (D, then F+P), its first direction for a tick first."""
     assert move.command is not None
-    direction = move.command.direction_bit
-    if held_before & move.command.buttons:
+    command = move.command
+    direction = command.direction_bit
+    if command.motion:
+        first = DIRECTION_KEYS[command.motion]
+        if not held_before & first:
+            return first
+    if held_before & command.buttons:
         return direction
-    return direction | move.command.buttons
+    return direction | command.buttons

@@ -125,6 +125,9 @@ class Command:
     direction: str  # "", "F", "B", "D" or "U"
     buttons: int
     air: bool
+    # A motion's first step: this direction held just before (within MOTION_TICKS of
+    # the press), then `direction` with the buttons ("D,F+P"). "" for none.
+    motion: str = ""
 
     @property
     def direction_bit(self) -> int:
@@ -133,7 +136,8 @@ class Command:
 
     @property
     def text(self) -> str:
-        parts = (["AIR"] if self.air else []) + ([self.direction] if self.direction else [])
+        step = f"{self.motion},{self.direction}" if self.motion else self.direction
+        parts = (["AIR"] if self.air else []) + ([step] if step else [])
         parts += [k for k, bit in BUTTON_KEYS.items() if self.buttons & bit]
         return "+".join(parts)
 
@@ -390,6 +394,8 @@ class FighterDef:
     # (direction key, buttons) -> a get-up option or rising attack, chosen as the
     # fighter gets up (no command: the plain `getup`)
     getups: dict[tuple[str, int], str]
+    # (motion's first direction, then direction, buttons) -> move ("D,F+P")
+    motions: dict[tuple[str, str, int], str]
     # A knocked-down fighter landing on the floor: |V| of that ground contact.
     fall_shock_strength: float
     # A jump landing: the pancake c of [0044], flattened along Y.
@@ -463,15 +469,27 @@ def parse_command(table: Table, key: str) -> Command:
     tokens = text.upper().split("+")
     air = "AIR" in tokens
     tokens = [t for t in tokens if t != "AIR"]
+    # A motion: "D,F+P" is down, then forward with punch.
+    motion = ""
+    steps = [t for t in tokens if "," in t]
+    if len(steps) == 1:
+        first, _, then = steps[0].partition(",")
+        if first in DIRECTION_KEYS and then in DIRECTION_KEYS and first and then != first:
+            motion = first
+            tokens = [then if t == steps[0] else t for t in tokens]
     directions = [t for t in tokens if t in DIRECTION_KEYS and t]
     buttons = [t for t in tokens if t in BUTTON_KEYS]
     unknown = [t for t in tokens if t not in DIRECTION_KEYS and t not in BUTTON_KEYS]
-    if unknown or len(directions) > 1 or len(set(buttons)) != len(buttons):
-        raise table.error(key, f'cannot read command "{clip(text)}" (use e.g. "P", "F+K", "AIR+K")')
+    bad = unknown or len(directions) > 1 or len(set(buttons)) != len(buttons)
+    if bad or (motion and (air or not buttons)):
+        raise table.error(
+            key, f'cannot read command "{clip(text)}" (use e.g. "P", "F+K", "AIR+K", "D,F+P")'
+        )
     mask = 0
     for b in buttons:
         mask |= BUTTON_KEYS[b]
-    return Command(direction=directions[0] if directions else "", buttons=mask, air=air)
+    direction = directions[0] if directions else ""
+    return Command(direction=direction, buttons=mask, air=air, motion=motion)
 
 
 # A blow's damage, or a throw's, at most (health is at most 10,000).
@@ -761,6 +779,7 @@ def load_moveset(
     _index_commands(path, parsed)
     _index_follow_ups(path, {move.name: move for move in parsed})
     _index_getups(path, {move.name: move for move in parsed})
+    _index_motions(path, {move.name: move for move in parsed})
     top.finish()
     poses = load_pose_library(poses_path)
     return Moveset(path, raw["moves"], poses_path, poses)
@@ -773,6 +792,8 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
     for move in moves:
         if move.command is None or move.follows is not None or _gets_up(move):
             continue
+        if move.command.motion:
+            continue  # indexed apart: `motions`
         key = (move.command.air, move.command.direction, move.command.buttons)
         if key in commands:
             raise AssetError(
@@ -781,6 +802,27 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
             )
         commands[key] = move.name
     return commands
+
+
+def _index_motions(path: Path, moves: dict[str, Move]) -> dict[tuple[str, str, int], str]:
+    """(first direction, then direction, buttons) -> the move on that motion."""
+    motions: dict[tuple[str, str, int], str] = {}
+    for move in moves.values():
+        command = move.command
+        if command is None or not command.motion:
+            continue
+        if move.follows is not None or _gets_up(move):
+            raise AssetError(
+                f"{path}: moves.{move.name}.command: a motion starts a move from neutral"
+            )
+        key = (command.motion, command.direction, command.buttons)
+        if key in motions:
+            raise AssetError(
+                f"{path}: moves.{move.name}.command: {command.text} is already used by "
+                f"moves.{motions[key]}"
+            )
+        motions[key] = move.name
+    return motions
 
 
 def _gets_up(move: Move) -> bool:
@@ -937,6 +979,7 @@ def load_fighter(
     commands = _index_commands(path, list(moves.values()))
     follow_ups = _index_follow_ups(path, moves)
     getups = _index_getups(path, moves)
+    motions = _index_motions(path, moves)
 
     check_pose_names(
         moveset.poses_path, poses, [*BUILT_IN_POSES, *(m.pose_name for m in moves.values())]
@@ -967,6 +1010,7 @@ def load_fighter(
         commands=commands,
         follow_ups=follow_ups,
         getups=getups,
+        motions=motions,
         next_moves={
             after: tuple(n for (a, _, _), n in follow_ups.items() if a == after)
             for after in {a for a, _, _ in follow_ups}

@@ -36,6 +36,8 @@ GUARD = int(Buttons.GUARD)
 START = int(Buttons.START)
 ATTACKS = PUNCH | KICK
 DIRECTIONS = UP | DOWN | BACK | FORWARD
+# The stick's directions in the order `Controls.stick_ticks` keeps them.
+STICK_BITS = (UP, DOWN, BACK, FORWARD)
 ALL_BUTTONS = (1 << 8) - 1
 
 # One tick's input for both players: (player 1, player 2).

@@ -27,7 +27,17 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
             # Presses made before FIGHT! (or after the round is decided) do not carry over.
             c.clear_buffer()
             c.punch_tick = c.guard_tick = c.attack_tick = NEVER
+            c.stick_ticks = (NEVER, NEVER, NEVER, NEVER)
             continue
+        if c.held & inputs.DIRECTIONS:
+            up, down, back, forward = c.stick_ticks
+            now, held = state.tick, c.held
+            c.stick_ticks = (
+                now if held & inputs.UP else up,
+                now if held & inputs.DOWN else down,
+                now if held & inputs.BACK else back,
+                now if held & inputs.FORWARD else forward,
+            )
         fresh = c.held & ~c.previous
         if fresh & inputs.PUNCH:
             c.punch_tick = state.tick

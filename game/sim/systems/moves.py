@@ -10,7 +10,7 @@ from typing import TypeVar
 from game.sim import actions, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
 from game.sim.events import Event
-from game.sim.fighters import THROW_BUTTONS, FighterDef
+from game.sim.fighters import DIRECTION_KEYS, THROW_BUTTONS, FighterDef
 from game.sim.inputs import TickInput
 from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES
 from game.sim.state import GameState
@@ -21,6 +21,8 @@ Context = TypeVar("Context", bool, str)
 
 # P and G pressed this many ticks apart or closer count as pressed together.
 THROW_PAIR_TICKS = 1
+# A motion's first direction counts if held this many ticks before the press, or fewer.
+MOTION_TICKS = 12
 
 
 def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -153,7 +155,7 @@ def _choose(
     if not RULES[kind].can_act:
         return
     if buffered:
-        name = _lookup(commands, False, stick, buffered)
+        name = _lookup_motion(fighter, controls) or _lookup(commands, False, stick, buffered)
         if name is not None:
             actions.start_move(action, fighter, name)
             controls.clear_buffer()
@@ -174,6 +176,19 @@ def _choose(
         return
     if name != action.name:
         actions.start_move(action, fighter, name)
+
+
+def _lookup_motion(fighter: FighterDef, controls: Controls) -> str | None:
+    """The move of a motion just made: its buttons pressed with its direction held, its
+    first direction held within MOTION_TICKS before the press (D, then F+P)."""
+    buttons = controls.buffered & inputs.ATTACKS
+    for (first, then, needs), name in fighter.motions.items():
+        if needs != buttons or not controls.buffered_stick & DIRECTION_KEYS[then]:
+            continue
+        held_last = controls.stick_ticks[inputs.STICK_BITS.index(DIRECTION_KEYS[first])]
+        if controls.attack_tick - MOTION_TICKS <= held_last:
+            return name
+    return None
 
 
 def _lookup_follow_up(
