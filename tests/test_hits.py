@@ -107,7 +107,7 @@ def test_knockdown_lands_with_a_ground_contact_shock(roster: dict[str, FighterDe
 
 def test_jump_landing_is_a_pancake_along_y(roster: dict[str, FighterDef]) -> None:
     state = fight_state(roster, distance=2.0)
-    events = hold(state, UP, 0, 1) + hold(state, 0, 0, 50)
+    events = hold(state, UP, 0, 6) + hold(state, 0, 0, 50)  # held through the crouch
     landings = [e for e in of_type(events, ev.ShockEvent) if e.player == 0]
     assert [e.cause for e in landings] == ["landing"]
     c = roster["kiko"].landing_pancake_c

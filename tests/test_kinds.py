@@ -20,6 +20,7 @@ def test_kind_values_are_the_strings_files_and_replays_use() -> None:
         "jump",
         "getup",
         "throw",
+        "sidestep",
     ]
     assert [k.value for k in BUILT_IN_STATES] == [
         "idle",

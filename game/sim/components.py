@@ -58,7 +58,9 @@ class Controls:
     the tick of that press (P and K a tick apart are pressed together) and
     `buffered_stick` the directions held with it: a buffered D+K is a D+K move when it
     comes out even if the stick is back at neutral by then. `stick_ticks` are the last
-    ticks up, down, back and forward were held (a motion: D, then F+P).
+    ticks up, down, back and forward were held (a motion: D, then F+P); `tap_ticks` the
+    last fresh presses of up and down, and `tapped` the direction of a double tap made on
+    `tapped_tick` (a sidestep), kept as a press is.
     `punch_tick` and `guard_tick` are the ticks P and G were last pressed: P and G pressed
     together (a tick apart counts) are a throw, or a throw escape.
     """
@@ -69,6 +71,9 @@ class Controls:
     buffer_ticks: int = 0
     buffered_stick: int = 0
     stick_ticks: tuple[int, int, int, int] = (NEVER, NEVER, NEVER, NEVER)
+    tap_ticks: tuple[int, int] = (NEVER, NEVER)
+    tapped: int = 0
+    tapped_tick: int = NEVER
     attack_tick: int = NEVER
     punch_tick: int = NEVER
     guard_tick: int = NEVER

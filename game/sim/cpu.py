@@ -412,6 +412,9 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         start = (state.rng - their_action.frame * rng.GOLDEN) & rng.MASK64
         return rng.draw(start, player, salt, started)
 
+    # A jump still crouching to spring: up held through it (let go, there is no jump).
+    if my_action.kind is JUMP and world.component(me, Motion).grounded:
+        return held_before & (inputs.UP | inputs.FORWARD | inputs.BACK)
     # A jump in progress: strike on the way down once close enough.
     if my_action.kind is JUMP and not world.component(me, Motion).grounded:
         air = [m for m in fighter.attacks if m.command is not None and m.command.air]

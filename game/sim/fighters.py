@@ -180,6 +180,9 @@ class AttackData:
     # A launcher: on hit it sends the opponent straight up at this speed (metres per
     # tick), into the air where blows juggle it. 0: not a launcher.
     launch_per_tick: float = 0.0
+    # Swung round from the side (a hook, a roundhouse, a sweep): it catches a fighter
+    # stepping aside, where a straight blow misses.
+    circular: bool = False
     # Found when the hitboxes are placed on the limbs (see `_place_hitboxes`): how far in
     # front of the attacker's feet the move reaches (lunge included), and the lowest
     # point its hitboxes reach (low attacks come in under 0.3 m).
@@ -292,10 +295,30 @@ class GetupData:
         return PhaseFrames(0, 0, 0, self.frames)
 
 
+@dataclass(frozen=True, slots=True)
+class SidestepData:
+    """A step into or out of the screen: `travel_m` sideways over its frames (> 0 into
+    the screen, as a roll's), evading straight blows on frames `evade_first` to
+    `evade_last` (a circular blow still hits)."""
+
+    frames: int
+    evade_first: int
+    evade_last: int
+    travel_m: float
+
+    @property
+    def duration(self) -> int:
+        return self.frames
+
+    @property
+    def phases(self) -> PhaseFrames:
+        return PhaseFrames(self.evade_first - 1, self.evade_first, self.evade_last, self.frames)
+
+
 # What a move of each kind carries beyond its name, command and stance (crouch and guard:
 # nothing). Each has the frames it lasts (`duration`) and the frame numbers its pose's
 # named phases stand for (`phases`).
-Payload = AttackData | ThrowData | WalkData | JumpData | GetupData
+Payload = AttackData | ThrowData | WalkData | JumpData | GetupData | SidestepData
 
 
 @dataclass(frozen=True, slots=True)
@@ -358,6 +381,12 @@ class Move:
         if isinstance(self.payload, GetupData):
             return self.payload
         raise self._not_a(GetupData)
+
+    @property
+    def sidestep(self) -> SidestepData:
+        if isinstance(self.payload, SidestepData):
+            return self.payload
+        raise self._not_a(SidestepData)
 
     def _not_a(self, payload_type: type) -> TypeError:
         return TypeError(f"{self.name} is a {self.kind} move, it has no {payload_type.__name__}")
@@ -474,14 +503,17 @@ def parse_command(table: Table, key: str) -> Command:
     steps = [t for t in tokens if "," in t]
     if len(steps) == 1:
         first, _, then = steps[0].partition(",")
-        if first in DIRECTION_KEYS and then in DIRECTION_KEYS and first and then != first:
+        if first in DIRECTION_KEYS and then in DIRECTION_KEYS and first and then:
             motion = first
             tokens = [then if t == steps[0] else t for t in tokens]
     directions = [t for t in tokens if t in DIRECTION_KEYS and t]
     buttons = [t for t in tokens if t in BUTTON_KEYS]
     unknown = [t for t in tokens if t not in DIRECTION_KEYS and t not in BUTTON_KEYS]
     bad = unknown or len(directions) > 1 or len(set(buttons)) != len(buttons)
-    if bad or (motion and (air or not buttons)):
+    # A motion: two directions, then buttons; the same direction twice and nothing else
+    # is a double tap ("U,U": a sidestep).
+    tapped = motion and directions == [motion]
+    if bad or (motion and (air or (not buttons and not tapped) or (tapped and buttons))):
         raise table.error(
             key, f'cannot read command "{clip(text)}" (use e.g. "P", "F+K", "AIR+K", "D,F+P")'
         )
@@ -586,6 +618,7 @@ def _parse_attack(table: Table, command: Command | None) -> AttackData:
         hitboxes=tuple(hitboxes),
         pancake=pancake,
         launch_per_tick=_per_tick(launch),
+        circular=table.boolean("circular", default=False),
     )
 
 
@@ -661,6 +694,24 @@ def _travel(table: Table) -> tuple[float, float]:
     return (side, forward)
 
 
+def _parse_sidestep(table: Table, command: Command | None) -> SidestepData:
+    if command is None or not command.motion or command.motion != command.direction:
+        text = table.string("command")
+        raise table.error(
+            "command", f'a sidestep is a double tap of up or down ("U,U"), got "{clip(text)}"'
+        )
+    frames = table.integer("frames", minimum=1)
+    first, last = table.int_pair("evade_frames")
+    if not 1 <= first <= last <= frames:
+        raise table.error("evade_frames", f"[{first}, {last}] must lie in [1, {frames}]")
+    return SidestepData(
+        frames=frames,
+        evade_first=first,
+        evade_last=last,
+        travel_m=table.number("travel_m", minimum=-3.0, maximum=3.0),
+    )
+
+
 # How each kind's payload is read from its move's table (crouch and guard have none).
 PAYLOAD_PARSERS: dict[ActionKind, Callable[[Table, Command | None], Payload]] = {
     ActionKind.ATTACK: _parse_attack,
@@ -668,6 +719,7 @@ PAYLOAD_PARSERS: dict[ActionKind, Callable[[Table, Command | None], Payload]] = 
     ActionKind.WALK: _parse_walk,
     ActionKind.JUMP: _parse_jump,
     ActionKind.GETUP: _parse_getup,
+    ActionKind.SIDESTEP: _parse_sidestep,
 }
 
 

@@ -1,11 +1,12 @@
 """Kinds of action: the `ActionKind` enum and one table of what the rules say about each.
 
 An action is either one of the fighter's moves (its kind comes from the move set: attack,
-walk, crouch, guard, jump, getup, throw) or a built-in state the rules put the fighter in
-(idle, hitstun, blockstun, launched, juggled, down, land, airborne, thrown). Whatever differs from
-kind to kind, apart from what its own system does with it, is a row of `RULES` here, not a
-test of the kind's name somewhere else. A new kind (a sidestep) is one member, one row, its
-payload in `fighters.py` and the system that runs it, as the throw is.
+walk, crouch, guard, jump, getup, throw, sidestep) or a built-in state the rules put the
+fighter in (idle, hitstun, blockstun, launched, juggled, down, land, airborne, thrown).
+Whatever differs from kind to kind, apart from what its own system does with it, is a row
+of `RULES` here, not a test of the kind's name somewhere else. A new kind (the sidestep)
+is one member, one row, its payload in `fighters.py` and the systems that run it, as the
+throw is.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ class ActionKind(StrEnum):
     JUMP = "jump"
     GETUP = "getup"
     THROW = "throw"  # P+G at close range: grabs, carries and slams the opponent
+    SIDESTEP = "sidestep"  # a double tap of up or down: a step into or out of the screen
     # Built-in states. A fighter in one has the state's value as its action's name.
     IDLE = "idle"
     HITSTUN = "hitstun"
@@ -48,6 +50,7 @@ GUARD = ActionKind.GUARD
 JUMP = ActionKind.JUMP
 GETUP = ActionKind.GETUP
 THROW = ActionKind.THROW
+SIDESTEP = ActionKind.SIDESTEP
 IDLE = ActionKind.IDLE
 HITSTUN = ActionKind.HITSTUN
 BLOCKSTUN = ActionKind.BLOCKSTUN
@@ -174,6 +177,15 @@ RULES: Mapping[ActionKind, KindRules] = {
         command=True,
         kept_in_ring=True,
         offence=True,
+        throwable=True,
+    ),
+    # A committed step sideways: straight (linear) blows miss it on its evading frames.
+    ActionKind.SIDESTEP: KindRules(
+        StanceRule.STAND,
+        move=True,
+        command=True,
+        kept_in_ring=True,
+        tracks_opponent=True,
         throwable=True,
     ),
     ActionKind.IDLE: KindRules(

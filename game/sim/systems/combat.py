@@ -38,7 +38,7 @@ from game.sim.constants import TICK_HZ
 from game.sim.events import KO, Block, Event, Hit
 from game.sim.fighters import Level, Move
 from game.sim.inputs import TickInput
-from game.sim.kinds import BLOCKSTUN, HITSTUN, JUGGLED, LAUNCHED
+from game.sim.kinds import BLOCKSTUN, HITSTUN, JUGGLED, LAUNCHED, SIDESTEP
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
@@ -98,6 +98,10 @@ def _contact(state: GameState, attacker: int, defender: int) -> Contact | None:
         return None
     move = fighter.moves[action.name]
     level = move.attack.level
+    if d_action.kind is SIDESTEP and not move.attack.circular:
+        step = d_fighter.moves[d_action.name].sidestep
+        if step.evade_first <= d_action.frame <= step.evade_last:
+            return None  # stepped aside: a straight blow misses
     # The guard is raised in the stance the defender is in this tick: one switching from
     # a crouching guard to a standing one (or back) guards in its new stance at once.
     crouching = actions.stance(d_action, d_fighter, shield.crouching) == "crouch"

@@ -16,6 +16,8 @@ from game.sim.state import GameState
 
 # Buttons pressed this many ticks apart or closer count as pressed together.
 PAIR_TICKS = 1
+# Two presses of up (or down) this many ticks apart or closer are a double tap.
+DOUBLE_TAP_TICKS = 12
 
 
 def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
@@ -28,6 +30,7 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
             c.clear_buffer()
             c.punch_tick = c.guard_tick = c.attack_tick = NEVER
             c.stick_ticks = (NEVER, NEVER, NEVER, NEVER)
+            c.tap_ticks, c.tapped, c.tapped_tick = (NEVER, NEVER), 0, NEVER
             continue
         if c.held & inputs.DIRECTIONS:
             up, down, back, forward = c.stick_ticks
@@ -39,6 +42,15 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
                 now if held & inputs.FORWARD else forward,
             )
         fresh = c.held & ~c.previous
+        if fresh & (inputs.UP | inputs.DOWN):
+            up, down = c.tap_ticks
+            for bit, last in ((inputs.UP, up), (inputs.DOWN, down)):
+                if fresh & bit and state.tick - last <= DOUBLE_TAP_TICKS:
+                    c.tapped, c.tapped_tick = bit, state.tick
+            c.tap_ticks = (
+                state.tick if fresh & inputs.UP else up,
+                state.tick if fresh & inputs.DOWN else down,
+            )
         if fresh & inputs.PUNCH:
             c.punch_tick = state.tick
         if fresh & inputs.GUARD:

@@ -19,9 +19,20 @@ from game.sim import actions, geometry, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Motion, Shock, Transform, Vec3
 from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, OUTSIDE_FLOOR_M, TICK_HZ
 from game.sim.events import Event, Knockdown
-from game.sim.fighters import FighterDef, GetupData, JumpData
+from game.sim.fighters import FighterDef, JumpData
 from game.sim.inputs import TickInput
-from game.sim.kinds import AIRBORNE, ATTACK, DOWN, GETUP, JUMP, LAND, RULES, WALK, ActionKind
+from game.sim.kinds import (
+    AIRBORNE,
+    ATTACK,
+    DOWN,
+    GETUP,
+    JUMP,
+    LAND,
+    RULES,
+    SIDESTEP,
+    WALK,
+    ActionKind,
+)
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
@@ -63,7 +74,11 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
                     t.x += t.facing_x * attack.lunge_per_tick
                     t.z += t.facing_z * attack.lunge_per_tick
             elif kind is GETUP:
-                _roll(t, fighter.moves[action.name].getup, who.player)
+                getup = fighter.moves[action.name].getup
+                _roll(t, getup.travel_m, getup.frames, who.player)
+            elif kind is SIDESTEP:
+                step = fighter.moves[action.name].sidestep
+                _roll(t, (step.travel_m, 0.0), step.frames, who.player)
         if not m.grounded:
             m.vy -= GRAVITY_PER_TICK2
         t.x += m.vx
@@ -91,17 +106,18 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
     _face_each_other(state)
 
 
-def _roll(t: Transform, getup: GetupData, player: int) -> None:
-    """A get-up's roll: its travel spread evenly over its frames, forward along the facing
-    and sideways into the screen (up on the stick): the fighter's left for player 1 and
-    its right for player 2, as the camera shows player 1 on the left."""
-    side, forward = getup.travel_m
+def _roll(t: Transform, travel: tuple[float, float], frames: int, player: int) -> None:
+    """A get-up's roll or a sidestep: its travel (side, forward) spread evenly over its
+    frames, forward along the facing and sideways into the screen (up on the stick): the
+    fighter's left for player 1 and its right for player 2, as the camera shows player 1
+    on the left."""
+    side, forward = travel
     if not side and not forward:
         return
     side = side if player == 0 else -side
     # The fighter's left in the floor plane, for a facing (fx, fz): (fz, -fx).
-    t.x += (t.facing_x * forward + t.facing_z * side) / getup.frames
-    t.z += (t.facing_z * forward - t.facing_x * side) / getup.frames
+    t.x += (t.facing_x * forward + t.facing_z * side) / frames
+    t.z += (t.facing_z * forward - t.facing_x * side) / frames
 
 
 def in_ring(t: Transform, half: float) -> bool:

@@ -9,6 +9,7 @@ from typing import TypeVar
 
 from game.sim import actions, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
+from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Event
 from game.sim.fighters import DIRECTION_KEYS, THROW_BUTTONS, FighterDef
 from game.sim.inputs import TickInput
@@ -152,6 +153,10 @@ def _choose(
                 actions.start_move(action, fighter, combo)
                 controls.clear_buffer()
         return
+    if kind is JUMP and motion.grounded and not held & inputs.UP:
+        # Up let go before the take-off: no jump (a tap of up, a sidestep's first half).
+        actions.enter(action, IDLE)
+        kind = IDLE
     if not RULES[kind].can_act:
         return
     if buffered:
@@ -159,6 +164,14 @@ def _choose(
         if name is not None:
             actions.start_move(action, fighter, name)
             controls.clear_buffer()
+            return
+    if controls.tapped and tick - controls.tapped_tick <= INPUT_BUFFER_TICKS:
+        # A double tap of up or down: the sidestep on it, if the fighter has one.
+        tap = _direction_key(controls.tapped)
+        controls.tapped = 0
+        name = fighter.motions.get((tap, tap, 0))
+        if name is not None:
+            actions.start_move(action, fighter, name)
             return
     if held & inputs.GUARD:
         name = "crouch_guard" if held & inputs.DOWN else "guard"
