@@ -489,3 +489,20 @@ def test_the_cpu_goes_on_with_a_string_it_sees_hit(roster: Roster) -> None:
     assert shares[("8", GUARD)] <= 0.6, shares
     assert abs(shares[("1", 0)] - shares[("1", GUARD)]) <= 0.25, shares
     assert 0.2 <= shares[("1", 0)] <= 0.8, shares
+
+
+def test_a_punish_is_chosen_by_what_follows_it(roster: Roster) -> None:
+    """A jab that a level can confirm into its string is worth the string (5 + 6 + 13),
+    more than the straight's 9: level 8 punishes with it; level 4, too slow to see the
+    jab land in time and seldom going on blind, with the straight. The launcher counts
+    its juggle at the levels that juggle."""
+    from game.sim.cpu import punish_value
+
+    kiko = roster["kiko"]
+    jab, straight = kiko.moves["jab_punch"], kiko.moves["straight_punch"]
+    assert punish_value(kiko, jab, LEVELS["8"]) == 5 + 6 + 13
+    assert punish_value(kiko, jab, LEVELS["8"]) > punish_value(kiko, straight, LEVELS["8"])
+    assert punish_value(kiko, jab, LEVELS["4"]) < punish_value(kiko, straight, LEVELS["4"])
+    uppercut = kiko.moves["rising_uppercut"]
+    assert punish_value(kiko, uppercut, LEVELS["8"]) > punish_value(kiko, uppercut, LEVELS["2"])
+    assert punish_value(kiko, uppercut, LEVELS["2"]) > uppercut.attack.damage

@@ -173,6 +173,9 @@ HABIT_TICKS = 2 * TICK_HZ
 # rising attack's press), and gets up in place this share of the time.
 GETUP_DECIDE_TICKS = 3
 GETUP_IN_PLACE = 0.5
+# What a launcher's juggle adds to its worth at a level that always juggles (the shipped
+# uppercut's: jab, second punch and an ender in the air, 4 + 3 + 5).
+JUGGLE_VALUE = 12.0
 # A juggled fighter is struck once it comes down below this height (feet, metres).
 JUGGLE_STRIKE_HEIGHT_M = 0.7
 # Stepping in to throw: a throw's range less this margin counts as in range.
@@ -531,7 +534,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             # mid-slide stays the same one (a kick pressed, then a punch, is P+K).
             stopped = stopped_distance(tm, world.component(me, Motion), seen_x, seen_z)
             punish = _best_punish(
-                fighter, my_frames, stopped, their_stance, left - busy, step, held_before
+                fighter, my_frames, stopped, their_stance, left - busy, step, held_before, level
             )
             if punish is not None and their_move_chance(_PUNISH) < level.punish_chance:
                 blow, walk = punish
@@ -547,7 +550,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 back = _near_edge_behind(tm, state.config.ring_half_size_m)
                 grab = _turn_throw(fighter, distance, left - busy, held_before) if back else None
                 answer = _best_punish(
-                    fighter, my_frames, stopped, their_stance, reply, 0.0, held_before
+                    fighter, my_frames, stopped, their_stance, reply, 0.0, held_before, level
                 )
                 turn = grab or (answer[0] if answer is not None else None)
                 if turn is not None:
@@ -981,11 +984,12 @@ def _best_punish(
     window: int,
     step_m: float,
     held: int,
+    level: CpuLevel,
 ) -> tuple[Move, int] | None:
-    """The most damaging move that strikes within `window` ticks, and the ticks to walk
-    in first: from here, or after walking into its reach at `step_m` a tick (0: it
-    cannot walk), on the first frame of the move that reaches; a press of a button still
-    held takes a tick more (`_press` lets go first)."""
+    """The move worth most (`punish_value`) that strikes within `window` ticks, and the
+    ticks to walk in first: from here, or after walking into its reach at `step_m` a tick
+    (0: it cannot walk), on the first frame of the move that reaches; a press of a button
+    still held takes a tick more (`_press` lets go first)."""
     if where not in STANCES:
         return None
     best: tuple[Move, int] | None = None
@@ -996,9 +1000,34 @@ def _best_punish(
         walk, frame = soonest
         if walk + _release_ticks(move, held) + frame + PUNISH_SLACK_TICKS > window:
             continue
-        if best is None or move.attack.damage > best[0].attack.damage:
+        if best is None or punish_value(fighter, move, level) > punish_value(
+            fighter, best[0], level
+        ):
             best = (move, walk)
     return best
+
+
+def punish_value(fighter: FighterDef, move: Move, level: CpuLevel) -> float:
+    """What a blow that lands is worth to this level: its damage, and what it expects to
+    follow it: a string it can confirm in time (or the share it plays on blind), a juggle
+    after a launcher at its punish rate."""
+    attack = move.attack
+    value = float(attack.damage)
+    if attack.launch_per_tick > 0.0:
+        value += level.punish_chance**2 * JUGGLE_VALUE
+    nexts = fighter.next_moves.get(move.name, ())
+    if nexts:
+        # Its window closes this many ticks after the blow lands (hitstop included).
+        seen_in_time = (
+            max(
+                attack.hitstop_frames + _link(fighter.moves[n]).last - attack.first_active
+                for n in nexts
+            )
+            >= level.confirm_frames
+        )
+        share = 1.0 if seen_in_time else level.blind_chance
+        value += share * max(punish_value(fighter, fighter.moves[n], level) for n in nexts)
+    return value
 
 
 def _seen_place(
