@@ -121,6 +121,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
     sim.add_argument("--round-seconds", type=int, default=MatchConfig().round_seconds)
     sim.add_argument("--rounds-to-win", type=int, default=MatchConfig().rounds_to_win)
+    sim.add_argument(
+        "--kids", choices=KIDS_CHOICES[1:], default="none", help="Kids mode for p1, p2 or both"
+    )
     sim.add_argument("--record", type=Path, help="write a replay of the match to FILE")
     sim.set_defaults(func=cmd_sim)
 
@@ -187,6 +190,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--cpu-level",
         default="normal",
         help="the level of a side given as plain `cpu`: 1 to 8, or easy|normal|hard",
+    )
+    play.add_argument(
+        "--kids",
+        choices=KIDS_CHOICES,
+        default="auto",
+        help="Kids mode (one button three times: the showcase combo) for p1, p2, both or "
+        "none; auto: for a person against a CPU at level 1 or 2",
     )
     _add_window_args(play)
     play.set_defaults(func=cmd_play)
@@ -326,6 +336,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
     config = MatchConfig(
         round_seconds=_rule(args.round_seconds, "--round-seconds", "round_seconds"),
         rounds_to_win=_rule(args.rounds_to_win, "--rounds-to-win", "rounds_to_win"),
+        kids=KIDS_BITS[args.kids],
     )
     ticks = _positive(args.ticks, "--ticks", MAX_MATCH_TICKS)
     record = None if args.record is None else _output(args.record, "--record")
@@ -568,8 +579,18 @@ def cmd_play(args: argparse.Namespace) -> int:
     return _window(args, "play")
 
 
+# Kids mode on the command line: `auto` (play only) follows the select screen's rule.
+KIDS_CHOICES = ("auto", "none", "p1", "p2", "both")
+KIDS_BITS = {"none": 0, "p1": 1, "p2": 2, "both": 3}
+
+
 def play_sides(
-    p1: str, p2: str, cpu_level: str, fighters_text: str, roster: dict[str, FighterDef]
+    p1: str,
+    p2: str,
+    cpu_level: str,
+    fighters_text: str,
+    roster: dict[str, FighterDef],
+    kids: str = "auto",
 ) -> list[Side]:
     """The two sides of `play`: `keyboard` (its half of the keyboard), `gamepad` (the next
     pad), or any value `sim` takes (`cpu` at `--cpu-level`, `cpu:LEVEL`, `idle`,
@@ -594,6 +615,8 @@ def play_sides(
                 side.level = level_index(controller.level)
             else:
                 side.controller = controller
+        if kids != "auto" and not side.cpu:
+            side.kids = bool(KIDS_BITS[kids] >> player & 1)
         sides.append(side)
     return sides
 
@@ -622,7 +645,9 @@ def _window(
     )
     flow = Flow(roster, store=ReplayStore(replays_dir()))
     if start == "play":
-        flow.start_match(play_sides(args.p1, args.p2, args.cpu_level, args.fighters, roster))
+        flow.start_match(
+            play_sides(args.p1, args.p2, args.cpu_level, args.fighters, roster, args.kids)
+        )
     elif start == "attract":
         flow.start_attract()
     elif replay is not None:

@@ -12,23 +12,13 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from game.sim import inputs
 from game.sim.cpu import LEVEL_ALIASES, LEVELS, cpu_input, level_named
-from game.sim.inputs import TickInput
+from game.sim.inputs import (
+    TickInput,
+    parse_pattern,
+)
 from game.sim.state import GameState
 from game.sim.tables import clip
-
-PATTERN_LETTERS = {
-    "U": inputs.UP,
-    "D": inputs.DOWN,
-    "B": inputs.BACK,
-    "F": inputs.FORWARD,
-    "P": inputs.PUNCH,
-    "K": inputs.KICK,
-    "G": inputs.GUARD,
-}
-MAX_PATTERN_STEPS = 256
-MAX_STEP_TICKS = 100_000
 
 
 @dataclass(frozen=True)
@@ -103,34 +93,6 @@ class LoopingPattern:
                 return buttons
             at -= ticks
         raise AssertionError("unreachable: `at` is less than the loop's length")
-
-
-def parse_pattern(text: str) -> tuple[tuple[int, int], ...]:
-    """`DK*2,D*12` -> ((DOWN | KICK, 2), (DOWN, 12)). Raises ValueError saying what is wrong."""
-    parts = text.split(",")
-    if not text or len(parts) > MAX_PATTERN_STEPS:
-        raise ValueError(
-            f"expected 1 to {MAX_PATTERN_STEPS} steps like P*2,.*8, got {clip(text)!r}"
-        )
-    steps = []
-    for part in parts:
-        letters, star, count = part.partition("*")
-        if not star or not letters or not count.isdecimal():
-            raise ValueError(f"step {clip(part)!r}: expected BUTTONS*TICKS like P*2 or .*8")
-        ticks = int(count)
-        if not 1 <= ticks <= MAX_STEP_TICKS:
-            raise ValueError(f"step {clip(part)!r}: ticks must be 1 to {MAX_STEP_TICKS}")
-        buttons = 0
-        if letters != ".":
-            for letter in letters:
-                if letter not in PATTERN_LETTERS:
-                    raise ValueError(
-                        f"step {clip(part)!r}: {letter!r} is not a button (use U D B F P K G, "
-                        "or . for nothing)"
-                    )
-                buttons |= PATTERN_LETTERS[letter]
-        steps.append((buttons, ticks))
-    return tuple(steps)
 
 
 @dataclass

@@ -9,7 +9,7 @@ Format (JSON, UTF-8), version 2:
       "fighters": ["bonbon", "tetsu"],            # p1, p2 fighter ids
       "fighter_digests": ["...", "..."],          # their data files' digests
       "derived_digests": ["...", "..."],          # what loading computed from them
-      "config": {"round_seconds": 30, "rounds_to_win": 2, "ring_half_size_m": 2.6},
+      "config": {"round_seconds": 30, "rounds_to_win": 2, "ring_half_size_m": 2.6, "kids": 0},
       "players": ["cpu:normal", "human"],         # who played (information only)
       "ticks": 3000,                              # number of recorded ticks
       "inputs": "0a10...",                        # 4 hex digits a tick: p1 byte, p2 byte
@@ -89,6 +89,7 @@ class Replay:
                 "round_seconds": self.config.round_seconds,
                 "rounds_to_win": self.config.rounds_to_win,
                 "ring_half_size_m": self.config.ring_half_size_m,
+                "kids": self.config.kids,
             },
             "players": list(self.players),
             "ticks": len(self.inputs),
@@ -216,8 +217,8 @@ def _read_text(path: Path) -> str:
 def _config(path: Path, cfg: dict[str, Any]) -> MatchConfig:
     """The match rules, in the ranges the `sim` command accepts them (CONFIG_RANGES)."""
 
-    def number(name: str, kind: type[int] | type[float]) -> float:
-        value = cfg.get(name)
+    def number(name: str, kind: type[int] | type[float], default: float | None = None) -> float:
+        value = cfg.get(name, default)
         if value is None:
             raise ReplayError(f"{path}: config.{name}: missing")
         # An integer field takes an integer; a float field a float or an integer. Never a
@@ -240,6 +241,8 @@ def _config(path: Path, cfg: dict[str, Any]) -> MatchConfig:
         round_seconds=int(number("round_seconds", int)),
         rounds_to_win=int(number("rounds_to_win", int)),
         ring_half_size_m=float(number("ring_half_size_m", float)),
+        # (Recorded before Kids mode existed: off.)
+        kids=int(number("kids", int, default=0)),
     )
 
 

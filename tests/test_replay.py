@@ -94,6 +94,8 @@ def recorded(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Path:
         # A whole match (stopped by its end, not by --ticks), with rounds and a winner.
         ["--seed", "1", "--fighters", "kiko,bonbon", "--p1", "cpu:easy", "--p2", "cpu:hard"],
         ["--ticks", "400", "--seed", "9", "--p1", "idle", "--p2", "cpu", "--round-seconds", "5"],
+        # Kids mode: the showcase the rules play from three presses replays the same.
+        ["--ticks", "900", "--p1", "pattern:P*2,.*6", "--p2", "cpu:1", "--kids", "p1"],
     ],
 )
 def test_replay_round_trip(
@@ -167,7 +169,7 @@ def test_replay_file_is_documented_json(recorded: Path) -> None:
     assert re.fullmatch(r"[0-9a-f]*", data["inputs"])
     assert len(data["inputs"]) == 4 * data["ticks"]
     assert re.fullmatch(r"[0-9a-f]{16}", data["checksum"])
-    assert set(data["config"]) == {"round_seconds", "rounds_to_win", "ring_half_size_m"}
+    assert set(data["config"]) == {"round_seconds", "rounds_to_win", "ring_half_size_m", "kids"}
     # Every key in the file is one the module's documentation describes.
     doc = game.replay.__doc__ or ""
     documented = set(re.findall(r'"(\w+)":', doc))

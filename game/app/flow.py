@@ -36,7 +36,7 @@ from game.sim.constants import TICK_HZ
 from game.sim.cpu import LEVEL_ALIASES, LEVELS
 from game.sim.events import Event
 from game.sim.fighters import FighterDef
-from game.sim.state import GameState
+from game.sim.state import GameState, MatchConfig
 
 ATTRACT_AFTER_TICKS = 20 * TICK_HZ
 UNJOINED = -2  # a person's side no device has claimed yet (2P versus, before P2 joins)
@@ -50,6 +50,8 @@ REPLAYS_SHOWN = 8  # lines of the replay list on screen at once
 # not pick REMATCH.
 MENU_AFTER_MATCH_TICKS = 20
 # The CPU levels as the select screen names them: 1 to 8, the named ones with their names.
+# Kids mode is on by default for a person against a CPU at this level or under.
+KIDS_LEVELS = 2
 LEVEL_NAMES = tuple(
     " ".join([number, *(alias for alias, n in LEVEL_ALIASES.items() if n == number)])
     for number in LEVELS
@@ -73,6 +75,9 @@ class Side:
     level: int = field(default_factory=lambda: level_index("normal"))  # into LEVEL_NAMES
     ready: bool = False
     controller: Controller | None = None
+    # Kids mode for a person's side: None follows the rule (on against a CPU at level 1
+    # or 2), True / False as the player set it on the select screen.
+    kids: bool | None = None
 
 
 @dataclass
@@ -150,6 +155,19 @@ class Flow:
         """Show `text` at the bottom of every screen for a while."""
         self.notice, self.notice_ticks = text, round(seconds * TICK_HZ)
 
+    def kids_on(self, index: int) -> bool:
+        """Whether side `index` plays in Kids mode: never the CPU; a person as set on the
+        select screen, else on against a CPU at level KIDS_LEVELS or under."""
+        side = self.sides[index]
+        if side.cpu:
+            return False
+        if side.kids is not None:
+            return side.kids
+        other = self.sides[1 - index]
+        return (
+            other.cpu and other.controller is None and int(list(LEVELS)[other.level]) <= KIDS_LEVELS
+        )
+
     def start_match(self, sides: list[Side], seed: int | None = None) -> None:
         self.sides = sides
         if seed is not None:
@@ -160,11 +178,13 @@ class Flow:
             (side.controller or CpuController(list(LEVELS)[side.level])) if side.cpu else hand
             for side, hand in zip(sides, self._hands, strict=True)
         ]
+        kids = sum(1 << i for i in range(len(sides)) if self.kids_on(i))
         self.session = MatchSession(
             self.roster,
             (ids[sides[0].fighter], ids[sides[1].fighter]),
             controllers,
             seed=self.match_seed,
+            config=MatchConfig(kids=kids),
         )
         self.match_seed += 1
         self.over_ticks = 0
@@ -261,6 +281,8 @@ class Flow:
                 self._to_title()
                 return []
             side.fighter = (side.fighter + press.right - press.left) % count
+            if press.up or press.down:
+                side.kids = not self.kids_on(self.sides.index(side))
             if press.confirm or press.start:
                 side.ready = readied_now = True
         if all(h.ready for h in humans) and not readied_now:

@@ -336,6 +336,10 @@ def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) 
                 WHITE,
                 align="center",
             )
+        elif fighter.showcase:
+            # Kids mode: one button three times plays the fighter's showcase combo.
+            kids = "ON" if flow.kids_on(i) else "OFF"
+            batch.text(f"KIDS MODE: {kids} (up/down)", x, 632 * u, 26 * u, WHITE, align="center")
         if side.ready:
             batch.text("READY", x, 660 * u, 34 * u, GOLD, align="center")
 

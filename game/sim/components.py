@@ -74,6 +74,13 @@ class Controls:
     tap_ticks: tuple[int, int] = (NEVER, NEVER)
     tapped: int = 0
     tapped_tick: int = NEVER
+    # Kids mode: the attack button pressed last on its own and how many times in a row;
+    # whether the showcase combo waits for the fighter to be free, and the tick it began
+    # (NEVER: none playing).
+    repeat: int = 0
+    repeats: int = 0
+    showcase_armed: bool = False
+    showcase_tick: int = NEVER
     attack_tick: int = NEVER
     punch_tick: int = NEVER
     guard_tick: int = NEVER

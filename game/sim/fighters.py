@@ -442,6 +442,9 @@ class FighterDef:
     lying_reach_m: tuple[float, float]
     # The glTF model the renderer draws on the skeleton.
     model_file: Path
+    # Kids mode's showcase combo: the buttons it plays, one entry a tick, when a player
+    # with Kids mode on presses one attack button three times in a row (() for none).
+    showcase: tuple[int, ...]
     # A digest of the fighter's files: a replay recorded with other data cannot replay.
     digest: str
 
@@ -723,6 +726,27 @@ PAYLOAD_PARSERS: dict[ActionKind, Callable[[Table, Command | None], Payload]] = 
 }
 
 
+# A showcase combo lasts at most this many ticks (five seconds).
+MAX_SHOWCASE_TICKS = 300
+
+
+def _parse_showcase(table: Table) -> tuple[int, ...]:
+    """`[kids] showcase = "P*2,.*4,P*2,.*8,K*2"`: the pattern, one entry a tick."""
+    if not table.has("showcase"):
+        table.finish()
+        return ()
+    text = table.string("showcase")
+    try:
+        steps = inputs.parse_pattern(text)
+    except ValueError as exc:
+        raise table.error("showcase", str(exc)) from None
+    ticks = sum(n for _, n in steps)
+    if ticks > MAX_SHOWCASE_TICKS:
+        raise table.error("showcase", f"lasts {ticks} ticks, at most {MAX_SHOWCASE_TICKS}")
+    table.finish()
+    return tuple(buttons for buttons, n in steps for _ in range(n))
+
+
 def _parse_skeleton(table: Table) -> Skeleton:
     keys = (
         "hip_height_m",
@@ -981,6 +1005,7 @@ def load_fighter(
     body.finish()
 
     skeleton = _parse_skeleton(top.table("skeleton"))
+    showcase = _parse_showcase(top.table("kids", required=False))
 
     shield_table = top.table("shield")
     shields: dict[str, ShieldShape] = {}
@@ -1078,6 +1103,7 @@ def load_fighter(
         poses=poses,
         lying_reach_m=(back, front),
         model_file=path.parent / model,
+        showcase=showcase,
         digest=hashlib.blake2b(
             path.read_bytes() + moveset_path.read_bytes() + moveset.poses_path.read_bytes(),
             digest_size=8,

@@ -54,6 +54,12 @@ class MatchConfig:
     round_seconds: int = ROUND_SECONDS
     rounds_to_win: int = ROUNDS_TO_WIN
     ring_half_size_m: float = RING_HALF_SIZE_M
+    # Kids mode, per player: bit 0 player 1, bit 1 player 2 (one button pressed three
+    # times in a row plays the fighter's showcase combo).
+    kids: int = 0
+
+    def kids_mode(self, player: int) -> bool:
+        return bool(self.kids >> player & 1)
 
     @property
     def round_ticks(self) -> int:
@@ -67,6 +73,7 @@ CONFIG_RANGES: dict[str, tuple[float, float]] = {
     "round_seconds": (1, 3600),
     "rounds_to_win": (1, 99),
     "ring_half_size_m": (START_DISTANCE_M / 2.0 + 0.5, 100.0),
+    "kids": (0, 3),
 }
 # The longest match anything runs or records: two hours of ticks (memory stays bounded,
 # a replay of it is under 2 MiB).

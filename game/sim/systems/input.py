@@ -3,34 +3,50 @@ were last pressed (P+G: a throw), and the last attack press.
 
 The buffer keeps a press for INPUT_BUFFER_TICKS ticks of the fighter's own time: it does
 not run down while the fighter is frozen in hitstop, so a press made during a blow's
-hitstop (the next move of a string) still comes out when the fighter moves again."""
+hitstop (the next move of a string) still comes out when the fighter moves again.
+
+In Kids mode (`MatchConfig.kids`) a player's third press in a row of one attack button
+plays the fighter's showcase combo (its `[kids] showcase` pattern) in place of the
+player's buttons until it ends: the rules see those buttons, so a replay or an online
+peer, which have the same config, play it the same."""
 
 from __future__ import annotations
 
 from game.sim import inputs
-from game.sim.components import NEVER, Controls, Fighter, Freeze
+from game.sim.components import NEVER, Action, Controls, Fighter, Freeze
 from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Event
+from game.sim.fighters import FighterDef
 from game.sim.inputs import TickInput
+from game.sim.kinds import RULES
 from game.sim.state import GameState
 
 # Buttons pressed this many ticks apart or closer count as pressed together.
 PAIR_TICKS = 1
+# Kids mode: one attack button pressed this many times in a row, each within
+# KIDS_REPEAT_TICKS of the last, plays the fighter's showcase combo.
+KIDS_PRESSES = 3
+KIDS_REPEAT_TICKS = 30
 # Two presses of up (or down) this many ticks apart or closer are a double tap.
 DOUBLE_TAP_TICKS = 12
 
 
 def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
     fighting = state.match.phase == "fight"
-    for _, who, c, freeze in state.world.query(Fighter, Controls, Freeze):
+    for _, who, c, freeze, action in state.world.query(Fighter, Controls, Freeze, Action):
         c.previous = c.held
         c.held = tick_input[who.player] & inputs.ALL_BUTTONS
+        if fighting and state.config.kids_mode(who.player):
+            free = RULES[action.kind].can_act
+            c.held = _kids(state.tick, c, state.roster[who.fighter_id], free)
         if not fighting:
             # Presses made before FIGHT! (or after the round is decided) do not carry over.
             c.clear_buffer()
             c.punch_tick = c.guard_tick = c.attack_tick = NEVER
             c.stick_ticks = (NEVER, NEVER, NEVER, NEVER)
             c.tap_ticks, c.tapped, c.tapped_tick = (NEVER, NEVER), 0, NEVER
+            c.repeat, c.repeats, c.showcase_tick = 0, 0, NEVER
+            c.showcase_armed = False
             continue
         if c.held & inputs.DIRECTIONS:
             up, down, back, forward = c.stick_ticks
@@ -70,3 +86,31 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
                 c.buffer_ticks -= 1
             else:
                 c.clear_buffer()
+
+
+def _kids(tick: int, c: Controls, fighter: FighterDef, free: bool) -> int:
+    """Kids mode: while the fighter's showcase combo plays, its buttons instead of the
+    player's. The KIDS_PRESSES-th press in a row of one attack button (each within
+    KIDS_REPEAT_TICKS of the last) arms it; it starts on the first tick the fighter is
+    free to act (the presses before it have their own moves)."""
+    showcase = fighter.showcase
+    at = tick - c.showcase_tick
+    if 0 <= at < len(showcase):
+        return showcase[at]
+    held = c.held
+    fresh = held & ~c.previous & inputs.ATTACKS
+    if fresh and showcase:
+        if fresh == c.repeat and tick - c.attack_tick <= KIDS_REPEAT_TICKS:
+            c.repeats += 1
+        else:
+            c.repeat, c.repeats = fresh, 1
+        if c.repeats >= KIDS_PRESSES:
+            c.repeats = 0
+            c.showcase_armed = True
+            held &= ~inputs.ATTACKS  # the third press is the combo's, not a move's
+    if c.showcase_armed and free:
+        c.showcase_armed = False
+        c.showcase_tick = tick
+        c.clear_buffer()
+        return showcase[0]
+    return held
