@@ -6,18 +6,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 from game.sim import actions
 from game.sim.components import Action, Health, Juggle, Motion, Transform
 from game.sim.events import Block, Hit
-from game.sim.fighters import FighterDef, load_fighter
+from game.sim.fighters import FighterDef
 from game.sim.inputs import DOWN, FORWARD, GUARD, PUNCH
 from game.sim.kinds import ActionKind
 from game.sim.state import GameState
 from game.sim.step import step
 from game.sim.systems.combat import JUGGLE_DAMAGE_PCT, JUGGLE_LIMIT
-from game.sim.tables import AssetError
 from tests import fixtures
 from tests.scenario import fight_state
 
@@ -115,14 +112,7 @@ def test_a_blocked_launcher_launches_nothing(roster: dict[str, FighterDef]) -> N
 
 
 def test_a_launcher_cannot_also_knock_down(tmp_path: Path) -> None:
-    movesets, moveset = fixtures.copy_moveset(tmp_path)
-    text = moveset.read_text(encoding="utf-8")
-    assert text.count("launch_mps = 5.5") == 1
-    moveset.write_text(
-        text.replace("launch_mps = 5.5", "launch_mps = 5.5\nknockdown = true"), encoding="utf-8"
+    moveset, message = fixtures.moveset_error(
+        tmp_path, "launch_mps = 5.5", "launch_mps = 5.5\nknockdown = true"
     )
-    with pytest.raises(AssetError) as info:
-        load_fighter(
-            fixtures.FIGHTERS_DIR / "kiko.toml", moveset_dir=movesets, poses_dir=fixtures.POSES_DIR
-        )
-    assert str(info.value).startswith(f"{moveset}: moves.rising_uppercut.launch_mps:")
+    assert message.startswith(f"{moveset}: moves.rising_uppercut.launch_mps:")

@@ -12,13 +12,12 @@ import pytest
 from game.sim.components import Action
 from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Block, Event, Hit
-from game.sim.fighters import FighterDef, load_fighter
+from game.sim.fighters import FighterDef
 from game.sim.inputs import DOWN, FORWARD, GUARD, KICK, PUNCH
 from game.sim.kinds import ActionKind
 from game.sim.state import GameState, checksum, load, save
 from game.sim.step import step
 from game.sim.systems.moves import MOTION_TICKS
-from game.sim.tables import AssetError
 from tests import fixtures
 from tests.scenario import fight_state
 
@@ -200,29 +199,16 @@ def test_a_buffered_press_keeps_the_direction_held_with_it(
 def test_bad_string_data_names_file_and_field(
     tmp_path: Path, old: str, new: str, field: str
 ) -> None:
-    movesets, moveset = fixtures.copy_moveset(tmp_path)
-    text = moveset.read_text(encoding="utf-8")
-    assert text.count(old) == 1, old
-    moveset.write_text(text.replace(old, new), encoding="utf-8")
-    with pytest.raises(AssetError) as info:
-        load_fighter(
-            fixtures.FIGHTERS_DIR / "kiko.toml", moveset_dir=movesets, poses_dir=fixtures.POSES_DIR
-        )
-    assert str(info.value).startswith(f"{moveset}: {field}")
+    moveset, message = fixtures.moveset_error(tmp_path, old, new)
+    assert message.startswith(f"{moveset}: {field}")
 
 
 def test_only_an_attack_can_follow(tmp_path: Path) -> None:
-    movesets, moveset = fixtures.copy_moveset(tmp_path)
-    text = moveset.read_text(encoding="utf-8")
     old = 'kind = "crouch"\ncommand = "D"'
-    assert text.count(old) == 1
-    moveset.write_text(
-        text.replace(old, old + '\nfollows = "jab_punch"\nwindow = [7, 12]'), encoding="utf-8"
+    moveset, message = fixtures.moveset_error(
+        tmp_path, old, old + '\nfollows = "jab_punch"\nwindow = [7, 12]'
     )
-    with pytest.raises(AssetError, match=r"moves\.crouch\.follows: only an attack"):
-        load_fighter(
-            fixtures.FIGHTERS_DIR / "kiko.toml", moveset_dir=movesets, poses_dir=fixtures.POSES_DIR
-        )
+    assert message.startswith(f"{moveset}: moves.crouch.follows: only an attack")
 
 
 def test_a_string_resimulated_from_a_snapshot_gives_the_same_states(

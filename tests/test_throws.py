@@ -9,12 +9,11 @@ import pytest
 
 from game.sim import events as ev
 from game.sim.components import Action, Health, Transform
-from game.sim.fighters import FighterDef, load_fighter
+from game.sim.fighters import FighterDef
 from game.sim.inputs import BACK, DOWN, FORWARD, GUARD, KICK, PUNCH, UP
 from game.sim.kinds import ActionKind
 from game.sim.state import GameState, checksum, load, new_game, save
 from game.sim.step import step
-from game.sim.tables import AssetError
 from tests import fixtures
 from tests.scenario import fight_state, hold, of_type, place
 
@@ -220,15 +219,8 @@ def test_a_throw_resimulated_from_a_snapshot_gives_the_same_states(
 def test_bad_throw_data_names_file_and_field(
     tmp_path: Path, old: str, new: str, field: str
 ) -> None:
-    movesets, moveset = fixtures.copy_moveset(tmp_path)
-    text = moveset.read_text(encoding="utf-8")
-    assert text.count(old) == 1, old
-    moveset.write_text(text.replace(old, new), encoding="utf-8")
-    with pytest.raises(AssetError) as info:
-        load_fighter(
-            fixtures.FIGHTERS_DIR / "kiko.toml", moveset_dir=movesets, poses_dir=fixtures.POSES_DIR
-        )
-    assert str(info.value).startswith(f"{moveset}: {field}:")
+    moveset, message = fixtures.moveset_error(tmp_path, old, new)
+    assert message.startswith(f"{moveset}: {field}:")
 
 
 def test_holding_guard_loses_a_match_to_throws(roster: dict[str, FighterDef]) -> None:

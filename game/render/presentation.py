@@ -218,42 +218,12 @@ class Presentation:
             self.shake = max(self.shake, 0.012 * e.damage if e.damage >= 9 else 0.0)
             if e.counter:
                 # A counter-hit: a red ring of sparks round the star, and the word.
-                for i in range(COUNTER_SPARKS):
-                    angle = 2.0 * math.pi * i / COUNTER_SPARKS
-                    self.particles.append(
-                        Particle(
-                            2,
-                            e.point,
-                            (math.cos(angle) * 0.045, math.sin(angle) * 0.045, 0.0),
-                            0.07,
-                            0.0,
-                            0.0,
-                            (1.0, 0.25, 0.2),
-                            0,
-                            SPARK_TICKS,
-                            key,
-                        )
-                    )
+                self._spark_ring(e.point, COUNTER_SPARKS, 0.0, 0.045, 0.07, (1.0, 0.25, 0.2), key)
                 self._caption(Caption(COUNTER_WORD, e.attacker, key))
             if e.knockdown:
                 self.shake = max(self.shake, 0.16)
         elif isinstance(e, ev.Block):
-            for i in range(6):
-                angle = 2.0 * math.pi * i / 6 + e.tick
-                self.particles.append(
-                    Particle(
-                        2,
-                        e.point,
-                        (math.cos(angle) * 0.03, math.sin(angle) * 0.03, 0.0),
-                        0.06,
-                        0.0,
-                        0.0,
-                        (0.6, 0.85, 1.0),
-                        0,
-                        SPARK_TICKS,
-                        key,
-                    )
-                )
+            self._spark_ring(e.point, 6, float(e.tick), 0.03, 0.06, (0.6, 0.85, 1.0), key)
         elif isinstance(e, ev.Throw):
             self._caption(Caption(THROW_WORD, e.attacker, key))
         elif isinstance(e, ev.ThrowEscape):
@@ -277,6 +247,24 @@ class Presentation:
                     )
                 )
             self.shake = max(self.shake, 0.08)
+
+    def _spark_ring(
+        self,
+        point: Vec3,
+        count: int,
+        turn: float,
+        speed: float,
+        size: float,
+        color: tuple[float, float, float],
+        key: EventKey,
+    ) -> None:
+        """`count` sparks flying out from `point` in a ring (turned by `turn` radians)."""
+        for i in range(count):
+            angle = 2.0 * math.pi * i / count + turn
+            velocity = (math.cos(angle) * speed, math.sin(angle) * speed, 0.0)
+            self.particles.append(
+                Particle(2, point, velocity, size, 0.0, 0.0, color, 0, SPARK_TICKS, key)
+            )
 
     def _caption(self, caption: Caption) -> None:
         # One word a side: a newer one replaces the last.
