@@ -189,6 +189,18 @@ def test_a_buffered_press_keeps_the_direction_held_with_it(
         ('command = "D,F+P"', 'command = "D,D+P"', "moves.rising_uppercut.command"),
         ('command = "D,F+P"', 'command = "D,F"', "moves.rising_uppercut.command"),
         ('command = "D,F+P"', 'command = "D,F,B+P"', "moves.rising_uppercut.command"),
+        ('command = "U,U"', 'command = "F,F"', "moves.sidestep_in.command"),
+        ('command = "U,U"', 'command = "U"', "moves.sidestep_in.command"),
+        (
+            'kind = "crouch"\ncommand = "D"',
+            'kind = "crouch"\ncommand = "B,B"',
+            "moves.crouch.command",
+        ),
+        (
+            "evade_frames = [3, 12]     #",
+            "evade_frames = [3, 30]     #",
+            "moves.sidestep_in.evade_frames",
+        ),
         (
             'follows = "jab_punch"\nwindow = [7, 12]',
             'follows = "one_two_kick"\nwindow = [12, 14]',

@@ -698,7 +698,8 @@ def _travel(table: Table) -> tuple[float, float]:
 
 
 def _parse_sidestep(table: Table, command: Command | None) -> SidestepData:
-    if command is None or not command.motion or command.motion != command.direction:
+    double_tap = command is not None and command.motion == command.direction
+    if command is None or not double_tap or command.direction not in ("U", "D"):
         text = table.string("command")
         raise table.error(
             "command", f'a sidestep is a double tap of up or down ("U,U"), got "{clip(text)}"'
@@ -890,6 +891,11 @@ def _index_motions(path: Path, moves: dict[str, Move]) -> dict[tuple[str, str, i
         if move.follows is not None or _gets_up(move):
             raise AssetError(
                 f"{path}: moves.{move.name}.command: a motion starts a move from neutral"
+            )
+        if not command.buttons and move.kind is not ActionKind.SIDESTEP:
+            raise AssetError(
+                f"{path}: moves.{move.name}.command: a double tap ({command.text}) is a "
+                "sidestep's command"
             )
         key = (command.motion, command.direction, command.buttons)
         if key in motions:

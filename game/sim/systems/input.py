@@ -99,7 +99,7 @@ def _kids(tick: int, c: Controls, fighter: FighterDef, free: bool) -> int:
         return showcase[at]
     held = c.held
     fresh = held & ~c.previous & inputs.ATTACKS
-    if fresh and showcase:
+    if fresh and showcase and not c.showcase_armed:
         if fresh == c.repeat and tick - c.attack_tick <= KIDS_REPEAT_TICKS:
             c.repeats += 1
         else:
@@ -107,7 +107,9 @@ def _kids(tick: int, c: Controls, fighter: FighterDef, free: bool) -> int:
         if c.repeats >= KIDS_PRESSES:
             c.repeats = 0
             c.showcase_armed = True
-            held &= ~inputs.ATTACKS  # the third press is the combo's, not a move's
+    if c.showcase_armed:
+        # The third press, and any attack until the combo starts, are the combo's.
+        held &= ~inputs.ATTACKS
     if c.showcase_armed and free:
         c.showcase_armed = False
         c.showcase_tick = tick
