@@ -42,6 +42,14 @@ volumes):
 - against a fighter who keeps guarding, keep the pressure on: throw when in a throw's
   range, else mix in lows against a standing guard and mids against a crouching one;
 - when thrown, break free (P+G within the throw's escape window) at its level's rate;
+- strings: go on with its own once it knows how the last blow landed (`confirm_frames`),
+  or blind at `blind_chance`; never take its turn or punish while the opponent's string
+  may go on from a blow it blocked, and guard its next blow (`_string_guard`);
+- punish with what a blow is worth to it (`punish_value`: a string it can confirm, a
+  launcher's juggle), juggle a fighter sent up, strike a move it sees winding up before
+  it is live (a counter-hit), and wait out a jump close by rather than start a blow under
+  it;
+- lying down, choose how to get up: in place, a roll, or a rising attack in reach;
 - behind on health late in the round, press in and strike;
 - never press P a tick after G or G a tick after P unless it means a throw.
 
