@@ -117,3 +117,27 @@ def test_a_bad_showcase_names_file_and_field(tmp_path: Path, showcase: str, mess
         load_fighter(fighter, moveset_dir=fixtures.MOVESETS_DIR, poses_dir=fixtures.POSES_DIR)
     assert str(info.value).startswith(f"{fighter}: kids.showcase:")
     assert message in str(info.value)
+
+
+def test_a_showcase_resimulated_from_a_snapshot_gives_the_same_states(
+    roster: dict[str, FighterDef],
+) -> None:
+    """The presses counted and the combo playing are state: rolled back mid-combo and
+    played again, every tick's checksum is the same."""
+    from game.sim.state import checksum, load, save
+
+    state = fight_state(roster, ("tetsu", "kiko"), config=MatchConfig(kids=3))
+    for t in range(30):
+        step(state, (THREE_JABS.get(t, 0), THREE_JABS.get(t, 0)))
+    assert state.world.component(state.fighters[0], Controls).showcase_tick > 0
+    saved = save(state)
+    straight = []
+    for _ in range(80):
+        step(state, (KICK, 0))  # pressed during the combo: ignored, but input all the same
+        straight.append(checksum(state))
+    load(state, saved)
+    again = []
+    for _ in range(80):
+        step(state, (KICK, 0))
+        again.append(checksum(state))
+    assert again == straight
