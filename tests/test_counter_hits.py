@@ -97,3 +97,35 @@ def test_a_jump_attack_never_counter_hits(roster: dict[str, FighterDef]) -> None
     assert hit.move == "jump_kick" and name == "front_kick"
     assert frame < roster["tetsu"].moves["front_kick"].attack.first_active
     assert not hit.counter
+
+
+@pytest.mark.parametrize(
+    ("dx", "dz", "flank", "extra"), [(0.6, 0.0, "back", 6), (0.0, 0.6, "side", 3)]
+)
+def test_a_blow_from_behind_or_the_side_says_so_and_holds_longer(
+    roster: dict[str, FighterDef], dx: float, dz: float, flank: str, extra: int
+) -> None:
+    """Player 2 whiffs a front kick facing -x and cannot turn in its recovery; player 1
+    stands behind it (or off to its side) and jabs: the Hit says from where, and the
+    hitstun is the jab's and FLANK_HITSTUN_FRAMES more."""
+    from game.sim.components import Transform
+    from game.sim.systems.combat import FLANK_HITSTUN_FRAMES
+
+    state = fight_state(roster, distance=2.0)
+    step(state, (0, KICK))
+    for _ in range(9):
+        step(state, (0, 0))  # into its recovery
+    t2 = state.world.component(state.fighters[1], Transform)
+    t1 = state.world.component(state.fighters[0], Transform)
+    t1.x, t1.z = t2.x + dx, t2.z + dz
+    step(state, (0, 0))  # player 1 turns to face it; player 2 does not
+    struck: list[Hit] = []
+    stun = 0
+    for t in range(20):
+        struck += [e for e in step(state, (PUNCH if t == 0 else 0, 0)) if isinstance(e, Hit)]
+        action = state.world.component(state.fighters[1], Action)
+        if struck and action.kind is ActionKind.HITSTUN:
+            stun = max(stun, action.duration)
+    assert struck and struck[0].flank == flank
+    assert FLANK_HITSTUN_FRAMES[flank] == extra
+    assert stun == roster["kiko"].moves["jab_punch"].attack.hitstun_frames + extra

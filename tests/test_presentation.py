@@ -101,6 +101,9 @@ def test_a_counter_hit_is_captioned_and_rings_red_and_a_rollback_takes_both(
     assert red and len(counter.particles) == len(plain.particles) + len(red)
     counter.update(view, (), [blow])
     assert counter.captions == [] and counter.particles == []
+    behind = Presentation()
+    behind.update(view, [dataclasses.replace(hit(31, 1), flank="back")], ())
+    assert [(c.text, c.player) for c in behind.captions] == [("BACK HIT", 1)]
 
 
 def test_render_and_app_never_read_sim_components() -> None:

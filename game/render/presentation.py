@@ -51,7 +51,7 @@ SHAKE_DECAY = 0.82
 STAR_TICKS = 26
 DUST_TICKS = 34
 SPARK_TICKS = 14
-# A caption (THROW, ESCAPE, COUNTER) stays this long, under its player's health bar.
+# A caption (THROW, ESCAPE, COUNTER, BACK HIT) stays this long, under its player's bar.
 CAPTION_TICKS = 60
 CAPTION_FADE_TICKS = 15
 # What a throw event says, and on whose side (the thrower's, the one who broke free).
@@ -60,6 +60,8 @@ ESCAPE_WORD = "ESCAPE!"
 # A counter-hit's word (on the striker's side) and its ring of red sparks.
 COUNTER_WORD = "COUNTER"
 COUNTER_SPARKS = 10
+# A blow from the side or behind says so (a counter-hit's word wins).
+FLANK_WORDS = {"side": "SIDE HIT", "back": "BACK HIT"}
 
 Vec3 = tuple[float, float, float]
 
@@ -220,6 +222,8 @@ class Presentation:
                 # A counter-hit: a red ring of sparks round the star, and the word.
                 self._spark_ring(e.point, COUNTER_SPARKS, 0.0, 0.045, 0.07, (1.0, 0.25, 0.2), key)
                 self._caption(Caption(COUNTER_WORD, e.attacker, key))
+            elif e.flank in FLANK_WORDS:
+                self._caption(Caption(FLANK_WORDS[e.flank], e.attacker, key))
             if e.knockdown:
                 self.shake = max(self.shake, 0.16)
         elif isinstance(e, ev.Block):

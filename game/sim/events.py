@@ -32,6 +32,8 @@ class Hit:
     knockdown: bool
     # A counter-hit: it struck a fighter in the startup of its own attack or throw.
     counter: bool = False
+    # Where it struck from, relative to the defender's facing: "front", "side", "back".
+    flank: str = "front"
 
     @property
     def key(self) -> EventKey:

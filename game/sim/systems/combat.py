@@ -11,6 +11,11 @@ the juggled state: every blow that reaches it in the air pops it up a little
 (JUGGLE_POP_MPS) and does less damage than the one before (JUGGLE_DAMAGE_PCT), and the
 JUGGLE_LIMIT-th knocks it out of reach for the rest of its fall, so every juggle ends.
 
+A blow from the defender's side or back (`flank_of`: a sidestep round a fighter in an
+attack, who does not turn) says so in its Hit and holds the defender longer
+(FLANK_HITSTUN_FRAMES); the shock's direction in the head's axes already follows the
+geometry (the patent's X row for a blow into the side of the head).
+
 Whether a blow is blocked is the level rule, as in Virtua Fighter: a standing guard
 stops high and mid blows, a crouching guard low ones (`GUARD_STOPS`), and a high blow
 passes over any crouching fighter. A blow the guard stops is blocked when its sphere
@@ -19,6 +24,8 @@ disc; a blow the guard does not stop goes past the shield and hits if it reaches
 """
 
 from __future__ import annotations
+
+import math
 
 from game.sim import actions, geometry
 from game.sim.components import (
@@ -55,6 +62,10 @@ COUNTER_HITSTUN_FRAMES = 4
 # half up, at least 1), as many blows as there are shares; how fast each blow pops the
 # fighter up (metres per second), and how fast it carries it away.
 JUGGLE_DAMAGE_PCT = (70, 50, 35)
+# A blow from the side or from behind (a fighter who stepped round one that could not
+# turn): this much more hitstun. Within 60 degrees of the facing is the front.
+FLANK_HITSTUN_FRAMES = {"front": 0, "side": 3, "back": 6}
+FLANK_COS = 0.5
 JUGGLE_LIMIT = len(JUGGLE_DAMAGE_PCT)
 JUGGLE_POP_PER_TICK = 2.5 / TICK_HZ
 JUGGLE_CARRY_PER_TICK = 0.25 / TICK_HZ
@@ -165,6 +176,7 @@ def _apply_hit(
     ta = world.component(attacker, Transform)
     td = world.component(defender, Transform)
     m = world.component(defender, Motion)
+    flank = flank_of(td, ta)
     # Knockdown blows, the finishing blow, and any blow that catches a fighter in the air;
     # launchers, and blows that juggle.
     launch = attack.launch_per_tick > 0.0 and m.grounded and health.hp > 0
@@ -191,6 +203,7 @@ def _apply_hit(
         m.grounded = False
     else:
         stun = attack.hitstun_frames + (COUNTER_HITSTUN_FRAMES if counter else 0)
+        stun += FLANK_HITSTUN_FRAMES[flank]
         actions.enter(action, HITSTUN, stun, move.name)
         m.vx = ta.facing_x * attack.pushback_per_tick
         m.vz = ta.facing_z * attack.pushback_per_tick
@@ -214,10 +227,36 @@ def _apply_hit(
     world.component(defender, Struck).remember(move.name, attack.level.value, state.tick)
     p_att, p_def = _player(state, attacker), _player(state, defender)
     events.append(
-        Hit(state.tick, p_att, p_def, move.name, part, point, head_dir, damage, knockdown, counter)
+        Hit(
+            state.tick,
+            p_att,
+            p_def,
+            move.name,
+            part,
+            point,
+            head_dir,
+            damage,
+            knockdown,
+            counter,
+            flank,
+        )
     )
     if health.hp <= 0:
         events.append(KO(state.tick, p_def))
+
+
+def flank_of(defender: Transform, attacker: Transform) -> str:
+    """Which side of the defender the attacker strikes from: "front", "side" or "back",
+    by the angle between the defender's facing and the way to the attacker (within 60
+    degrees of the facing: front; more than 120: back)."""
+    dx, dz = attacker.x - defender.x, attacker.z - defender.z
+    length = math.hypot(dx, dz)
+    if length < 1e-9:
+        return "front"
+    along = (dx * defender.facing_x + dz * defender.facing_z) / length
+    if along >= FLANK_COS:
+        return "front"
+    return "back" if along <= -FLANK_COS else "side"
 
 
 def _player(state: GameState, entity: int) -> int:
