@@ -449,17 +449,15 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # A juggle: sent up (by its own launcher, most likely), it comes down within reach:
     # the quickest blow that reaches, pressed as it comes down (and the string goes on
     # from it in the air), at its punish rate, one answer per pop.
-    if their_action.kind is JUGGLED and free:  # noqa: SIM102 (the comment is the rule)
-        if their_move_chance(_JUGGLE) < level.punish_chance:
-            t_them = world.component(them, Transform)
-            falling = their_motion.vy < 0.0 and t_them.y < JUGGLE_STRIKE_HEIGHT_M
-            reaching = [m for m in _ground_attacks(fighter) if distance <= mine[(m.name, "stand")]]
-            first = _quickest(reaching)
-            if first is not None and falling:
-                return _press(first, held_before)
-            if first is None:
-                return inputs.FORWARD
-            return 0
+    juggling = their_action.kind is JUGGLED and free
+    if juggling and their_move_chance(_JUGGLE) < level.punish_chance:
+        t_them = world.component(them, Transform)
+        falling = their_motion.vy < 0.0 and t_them.y < JUGGLE_STRIKE_HEIGHT_M
+        reaching = [m for m in _ground_attacks(fighter) if distance <= mine[(m.name, "stand")]]
+        first = _quickest(reaching)
+        if first is None:
+            return inputs.FORWARD
+        return _press(first, held_before) if falling else 0
     # Guard held while blocking or landing counts too: it holds or rises as they end.
     can_guard = free or my_action.kind in (BLOCKSTUN, LAND)
     attack = opponent.moves[their_action.name].attack if their_action.kind is ATTACK else None
@@ -595,14 +593,14 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # and a low, a guess, or what they keep ending with (the habit read, below).
     # (Its own blockstun says the blow touched it: nothing fresh.)
     string_guard = (
-        going_on
+        string_move is not None
+        and going_on
         and not losing_on_time
         and can_guard
         and my_action.kind in (BLOCKSTUN, GUARD)
-        and string_move is not None
         and world.component(me, Struck).move in opponent.string_of(string_move)
     )
-    if string_guard and string_move is not None and their_move_chance(_STRING) < level.guard_chance:
+    if string_move is not None and string_guard and their_move_chance(_STRING) < level.guard_chance:
         crouch = _string_guard(opponent, string_move, their_move_chance(_ENDER))
         habit = _habit(state, me, opponent)
         read = habit is not None and their_move_chance(_HABIT) < _expectation(level, habit[1])
@@ -784,8 +782,7 @@ def _go_on(
         if roll >= level.pressure * 0.5:
             return None
         # The guard it sees: a crouching one does not stop a mid, a standing one a low.
-        crouching = world.component(them, Shield).crouching
-        beats = [m for m in nexts if _passes_guard(m, crouching)]
+        beats = _mixups(nexts, crouching=world.component(them, Shield).crouching)
         choice = beats[0] if beats else pick
     if not _link(choice).first - 1 <= action.frame <= _link(choice).last:
         return 0
@@ -831,12 +828,6 @@ def _get_up(
 def _link(move: Move) -> Follow:
     assert move.follows is not None  # a string's later move
     return move.follows
-
-
-def _passes_guard(move: Move, crouching: bool) -> bool:
-    """Whether the guard (crouching or not) fails to stop this blow."""
-    level = move.attack.level
-    return level is Level.MID if crouching else level is Level.LOW
 
 
 def _seen_string_move(fighter: FighterDef, action: Action, seen: bool) -> str | None:

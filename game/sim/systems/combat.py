@@ -8,7 +8,7 @@ blow thrown in the air is never one.
 
 A launcher (`launch_mps` in the move data) sends the fighter it hits straight up, into
 the juggled state: every blow that reaches it in the air pops it up a little
-(JUGGLE_POP_MPS) and does less damage than the one before (JUGGLE_DAMAGE_PCT), and the
+(JUGGLE_POP_PER_TICK) and does less damage than the one before (JUGGLE_DAMAGE_PCT), and the
 JUGGLE_LIMIT-th knocks it out of reach for the rest of its fall, so every juggle ends.
 
 A blow from the defender's side or back (`flank_of`: a sidestep round a fighter in an
@@ -62,13 +62,13 @@ COUNTER_HITSTUN_FRAMES = 4
 # half up, at least 1), as many blows as there are shares; how fast each blow pops the
 # fighter up (metres per second), and how fast it carries it away.
 JUGGLE_DAMAGE_PCT = (70, 50, 35)
+JUGGLE_LIMIT = len(JUGGLE_DAMAGE_PCT)
+JUGGLE_POP_PER_TICK = 2.5 / TICK_HZ
+JUGGLE_CARRY_PER_TICK = 0.25 / TICK_HZ
 # A blow from the side or from behind (a fighter who stepped round one that could not
 # turn): this much more hitstun. Within 60 degrees of the facing is the front.
 FLANK_HITSTUN_FRAMES = {"front": 0, "side": 3, "back": 6}
 FLANK_COS = 0.5
-JUGGLE_LIMIT = len(JUGGLE_DAMAGE_PCT)
-JUGGLE_POP_PER_TICK = 2.5 / TICK_HZ
-JUGGLE_CARRY_PER_TICK = 0.25 / TICK_HZ
 
 
 def detect_hits(state: GameState, tick_input: TickInput, events: list[Event]) -> None:
