@@ -286,6 +286,7 @@ def derived_digest(fighter: FighterDef) -> str:
             fighter.fall_shock_strength,
             fighter.launch_rise_per_tick,
             fighter.launch_travel_per_tick,
+            fighter.gravity_per_tick2,
             fighter.landing_pancake_c,
         )
     )

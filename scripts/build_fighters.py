@@ -37,7 +37,9 @@ class Look:
     trim: Color
     hair: Color
     eyes: Color
-    head_style: str  # "round" (ears), "hair" (a bun and a headband) or "robot"
+    # "round" (ears), "hair" (a bun and a headband), "robot", "pudding" (a caramel cap and
+    # a cherry) or "rock" (a lumpy stone with a moss cap and a brow)
+    head_style: str
 
 
 LOOKS = {
@@ -49,6 +51,12 @@ LOOKS = {
     ),
     "tetsu": Look(
         (176, 186, 198), (96, 108, 124), (230, 190, 40), (120, 130, 146), (40, 230, 255), "robot"
+    ),
+    "purin": Look(
+        (252, 222, 120), (255, 244, 214), (236, 120, 150), (150, 78, 30), (60, 30, 20), "pudding"
+    ),
+    "gan": Look(
+        (150, 146, 136), (104, 96, 88), (92, 140, 66), (82, 128, 58), (255, 150, 40), "rock"
     ),
 }
 
@@ -88,6 +96,18 @@ def box(
     return colored(mesh, color)
 
 
+def rock(radius: float, color: Color, seed: int) -> trimesh.Trimesh:
+    """A lumpy stone: a coarse sphere with each vertex pushed in or out a little (a
+    fixed seed, so the model builds the same every time)."""
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=radius)
+    rng = np.random.default_rng(seed)
+    bumps = 1.0 + rng.uniform(-0.07, 0.07, size=(len(mesh.vertices), 1))
+    mesh.vertices = mesh.vertices * bumps
+    # Faceted, like cut stone: no shared vertices, so each face keeps its own normal.
+    mesh.unmerge_vertices()
+    return colored(mesh, color)
+
+
 def head_parts(s: Skeleton, look: Look) -> dict[str, trimesh.Trimesh]:
     """The head and its decorations, all in the head joint's axes (origin = head centre)."""
     r = s.head_radius_m
@@ -101,10 +121,41 @@ def head_parts(s: Skeleton, look: Look) -> dict[str, trimesh.Trimesh]:
         parts["antenna_ball"] = sphere(0.14 * r, (0.0, 1.35 * r, 0.0), (240, 60, 60), detail=2)
         parts["ear_l"] = box((0.2 * r, 0.5 * r, 0.5 * r), (0.95 * r, 0.0, 0.0), look.trim)
         parts["ear_r"] = box((0.2 * r, 0.5 * r, 0.5 * r), (-0.95 * r, 0.0, 0.0), look.trim)
+    elif look.head_style == "rock":
+        parts["head_mesh"] = rock(r, look.skin, seed=3)
+        eye_z = 0.9 * r
+        parts["moss"] = sphere(
+            r * 0.9, (0.0, 0.5 * r, -0.05 * r), look.hair, scale=(1.0, 0.45, 1.0), detail=1
+        )
+        parts["brow"] = box(
+            (1.3 * r, 0.22 * r, 0.3 * r), (0.0, 0.32 * r, 0.78 * r), (112, 108, 100)
+        )
+        parts["crack"] = box(
+            (0.06 * r, 0.5 * r, 0.08 * r), (-0.55 * r, -0.1 * r, 0.8 * r), (70, 66, 60)
+        )
     else:
         parts["head_mesh"] = sphere(r, (0.0, 0.0, 0.0), look.skin, detail=3)
         eye_z = 0.9 * r
-        if look.head_style == "round":
+        if look.head_style == "pudding":
+            # The caramel cap poured over the top, dripping down the sides, and a cherry.
+            parts["caramel"] = sphere(
+                r * 1.04, (0.0, 0.56 * r, 0.0), look.hair, scale=(1.0, 0.5, 1.0), detail=3
+            )
+            for i, angle in enumerate((0.6, 1.9, 3.3, 4.5, 5.6)):
+                x, z = 0.86 * r * np.sin(angle), 0.86 * r * np.cos(angle)
+                if z > 0.6 * r:
+                    continue  # no drip over the face
+                parts[f"drip_{i}"] = sphere(
+                    0.2 * r, (x, 0.3 * r, z), look.hair, scale=(1.0, 1.6, 1.0), detail=1
+                )
+            parts["cream"] = sphere(
+                0.32 * r, (0.0, 1.05 * r, 0.0), (255, 252, 244), scale=(1.0, 0.7, 1.0)
+            )
+            parts["cherry"] = sphere(0.2 * r, (0.0, 1.35 * r, 0.0), (220, 30, 50))
+            parts["stem"] = box(
+                (0.04 * r, 0.3 * r, 0.04 * r), (0.04 * r, 1.6 * r, 0.0), (60, 120, 40)
+            )
+        elif look.head_style == "round":
             parts["hair"] = sphere(
                 r * 1.03, (0.0, 0.18 * r, -0.1 * r), look.hair, scale=(1.0, 0.8, 0.95), detail=2
             )
@@ -175,11 +226,17 @@ def joint_parts(name: str, s: Skeleton, look: Look) -> dict[str, trimesh.Trimesh
         return {"body": body, "belt": belt}
     if name == "head":
         return head_parts(s, look)
+    stone = look.head_style == "rock"
     if name.startswith("upper_arm"):
-        return {"sleeve": limb(upper, s.arm_radius_m * 1.1, look.outfit)}
+        parts = {"sleeve": limb(upper, s.arm_radius_m * 1.1, look.outfit)}
+        if stone:  # a boulder on each shoulder
+            parts["boulder"] = rock(s.arm_radius_m * 1.9, look.skin, seed=len(name))
+        return parts
     if name.startswith("lower_arm"):
         return {"forearm": limb(lower, s.arm_radius_m, look.skin)}
     if name.startswith("fist"):
+        if stone:
+            return {"fist_mesh": rock(s.fist_radius_m, look.skin, seed=len(name) + 7)}
         return {"fist_mesh": sphere(s.fist_radius_m, (0.0, 0.0, 0.0), look.trim, detail=2)}
     if name.startswith("thigh"):
         return {"leg": limb(thigh, s.leg_radius_m * 1.1, look.outfit)}

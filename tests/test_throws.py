@@ -243,7 +243,8 @@ def test_shipped_fighters_throw_forward_and_back_one_with_a_pancake(
 ) -> None:
     for fid, fighter in shipped_roster.items():
         throws = {m.command.text: m.throw for m in fighter.throws if m.command is not None}
-        assert set(throws) == {"P+G", "B+P+G"}, fid
+        # Every fighter throws forward and back; some have a special throw besides.
+        assert {"P+G", "B+P+G"} <= set(throws) <= {"P+G", "B+P+G", "F+P+G"}, fid
         assert throws["B+P+G"].pancake is not None, fid
         for data in throws.values():
             assert 8 <= data.escape_frames <= 12, fid

@@ -69,7 +69,7 @@ from dataclasses import dataclass
 from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
-from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, TICK_HZ
+from game.sim.constants import GROUND_FRICTION_PER_TICK, TICK_HZ
 from game.sim.fighters import (
     DIRECTION_KEYS,
     AttackData,
@@ -124,7 +124,6 @@ STANCES = ("stand", "crouch")
 # An opponent in the air this close may come down on it with a jump attack.
 ANTI_AIR_M = 1.4
 # Gravity as the motion system applies it (metres per tick per tick).
-GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
 MAX_AIR_TICKS = 120
 
 # Where a fighter stands to work out reaches: at the origin, facing +x.
@@ -1055,7 +1054,7 @@ def _seen_place(
         jump = _jump_of(fighter)
         if jump is None:
             return t.x, t.z, in_air
-        airtime = max(0, round((jump.rise_per_tick - motion.vy) / GRAVITY_PER_TICK2))
+        airtime = max(0, round((jump.rise_per_tick - motion.vy) / fighter.gravity_per_tick2))
         if airtime + jump.startup_frames >= jump_reaction:
             return t.x, t.z, True
         return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
@@ -1079,7 +1078,7 @@ def _jump_age(action: Action, fighter: FighterDef, motion: Motion) -> int:
     jump = _jump_of(fighter)
     if jump is None:
         return action.frame
-    airtime = max(0, round((jump.rise_per_tick - motion.vy) / GRAVITY_PER_TICK2))
+    airtime = max(0, round((jump.rise_per_tick - motion.vy) / fighter.gravity_per_tick2))
     return airtime + jump.startup_frames
 
 
@@ -1089,7 +1088,7 @@ def _jump_in_reach(fighter: FighterDef, ground_reach: float) -> float:
     jump = _jump_of(fighter)
     if jump is None:
         return ground_reach
-    flight = 2.0 * jump.rise_per_tick / GRAVITY_PER_TICK2
+    flight = 2.0 * jump.rise_per_tick / fighter.gravity_per_tick2
     return ground_reach + jump.travel_per_tick * flight
 
 
@@ -1126,7 +1125,7 @@ def _anti_air(
             for frame in range(box.first_frame, min(box.last_frame, within) + 1):
                 y, vy = them.y, motion.vy
                 for _ in range(frame):
-                    vy -= GRAVITY_PER_TICK2
+                    vy -= opponent.gravity_per_tick2
                     y += vy
                 if y <= 0.0:
                     break  # landed by then: the landing punish's business
@@ -1163,7 +1162,7 @@ def _landing_window(
     t = state.world.component(them, Transform)
     y, vy = t.y, motion.vy
     for ticks in range(1, MAX_AIR_TICKS):
-        vy -= GRAVITY_PER_TICK2
+        vy -= opponent.gravity_per_tick2
         y += vy
         if y <= 0.0:
             return ticks, landing_frames, t.x + motion.vx * ticks, t.z + motion.vz * ticks

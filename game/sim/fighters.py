@@ -32,7 +32,7 @@ from typing import Any
 from game.paths import FIGHTERS_DIR, MOVESETS_DIR, POSES_DIR
 from game.sim import inputs
 from game.sim.components import Vec3
-from game.sim.constants import GROUND_FRICTION_PER_TICK, TICK_HZ
+from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, TICK_HZ
 from game.sim.kinds import ATTACK, BUILT_IN_STATES, MOVE_KINDS, RULES, ActionKind, StanceRule
 from game.sim.poses import (
     NO_PHASES,
@@ -432,6 +432,9 @@ class FighterDef:
     down_frames: int
     launch_rise_per_tick: float
     launch_travel_per_tick: float
+    # How fast it falls: gravity on this fighter in the air (metres per tick per tick).
+    # A light fighter floats (higher jumps, longer juggles), a heavy one drops.
+    gravity_per_tick2: float
     head_shake_swings: int
     head_shake_swing_frames: int
     skeleton: Skeleton
@@ -988,6 +991,10 @@ def load_fighter(
     moveset = load_moveset(top.name("moveset"), moveset_dir=moveset_dir, poses_dir=poses_dir)
     moveset_path, base_moves, poses = moveset.path, moveset.raw_moves, moveset.poses
     model = top.name("model", default=f"{path.stem}.glb")
+    # The fighter's own poses (for its own moves), beside the move set's library.
+    own_poses_path = poses_dir / f"{top.name('poses')}.toml" if top.has("poses") else None
+    if own_poses_path is not None:
+        poses = _add_own_poses(poses, moveset.poses_path, own_poses_path)
 
     mat = top.table("material")
     material = Material(
@@ -1006,6 +1013,7 @@ def load_fighter(
     down_frames = body.integer("down_frames", minimum=1)
     launch_rise = _per_tick(body.number("knockdown_rise_mps", positive=True, maximum=20.0))
     launch_travel = _per_tick(body.number("knockdown_travel_mps", minimum=0.0, maximum=20.0))
+    gravity_pct = body.number("gravity_pct", minimum=50.0, maximum=200.0, default=100.0)
     swings = body.integer("head_shake_swings", minimum=1)
     swing_frames = body.integer("head_shake_swing_frames", minimum=2)
     body.finish()
@@ -1064,9 +1072,12 @@ def load_fighter(
     getups = _index_getups(path, moves)
     motions = _index_motions(path, moves)
 
-    check_pose_names(
-        moveset.poses_path, poses, [*BUILT_IN_POSES, *(m.pose_name for m in moves.values())]
-    )
+    # A missing pose is named in the library it belongs in: the move set's for shared
+    # moves, the fighter's own for its own moves.
+    shared = [m.pose_name for m in moves.values() if m.name in base_moves]
+    check_pose_names(moveset.poses_path, poses, [*BUILT_IN_POSES, *shared])
+    own = [m.pose_name for m in moves.values() if m.name not in base_moves]
+    check_pose_names(own_poses_path or moveset.poses_path, poses, own)
     hurt = {
         stance: _hurt_volumes(skeleton, pose_joints(skeleton, poses[pose_name], 0.0))
         for stance, pose_name in STANCE_POSES.items()
@@ -1103,6 +1114,7 @@ def load_fighter(
         down_frames=down_frames,
         launch_rise_per_tick=launch_rise,
         launch_travel_per_tick=launch_travel,
+        gravity_per_tick2=GRAVITY_MPS2 * gravity_pct / 100.0 / (TICK_HZ * TICK_HZ),
         head_shake_swings=swings,
         head_shake_swing_frames=swing_frames,
         skeleton=skeleton,
@@ -1111,10 +1123,26 @@ def load_fighter(
         model_file=path.parent / model,
         showcase=showcase,
         digest=hashlib.blake2b(
-            path.read_bytes() + moveset_path.read_bytes() + moveset.poses_path.read_bytes(),
+            path.read_bytes()
+            + moveset_path.read_bytes()
+            + moveset.poses_path.read_bytes()
+            + (b"" if own_poses_path is None else own_poses_path.read_bytes()),
             digest_size=8,
         ).hexdigest(),
     )
+
+
+def _add_own_poses(poses: dict[str, Pose], library_path: Path, own_path: Path) -> dict[str, Pose]:
+    """The move set's poses and a fighter's own library (its own moves' poses); a name
+    in both is an error, so a fighter never silently redraws a shared move."""
+    own = load_pose_library(own_path)
+    for name in own:
+        if name in poses:
+            raise AssetError(
+                f"{own_path}: {name}: already a pose of {library_path.name} (give this "
+                "fighter's move its own name, or a `pose` field)"
+            )
+    return {**poses, **own}
 
 
 _FEET = ("foot_l", "foot_r")

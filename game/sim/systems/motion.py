@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from game.sim import actions, geometry, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Motion, Shock, Transform, Vec3
-from game.sim.constants import GRAVITY_MPS2, GROUND_FRICTION_PER_TICK, OUTSIDE_FLOOR_M, TICK_HZ
+from game.sim.constants import GROUND_FRICTION_PER_TICK, OUTSIDE_FLOOR_M
 from game.sim.events import Event, Knockdown
 from game.sim.fighters import FighterDef, JumpData
 from game.sim.inputs import TickInput
@@ -36,7 +36,6 @@ from game.sim.kinds import (
 from game.sim.shock import initial_velocity, pancake_s0
 from game.sim.state import GameState
 
-GRAVITY_PER_TICK2 = GRAVITY_MPS2 / (TICK_HZ * TICK_HZ)
 # World up: the direction the floor strikes a falling fighter in (a ground contact).
 UP: Vec3 = (0.0, 1.0, 0.0)
 # How fast a fighter who fell out is moved clear of the ring's wall while falling, and a
@@ -80,7 +79,7 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
                 step = fighter.moves[action.name].sidestep
                 _roll(t, (step.travel_m, 0.0), step.frames, who.player)
         if not m.grounded:
-            m.vy -= GRAVITY_PER_TICK2
+            m.vy -= fighter.gravity_per_tick2
         t.x += m.vx
         t.y += m.vy
         t.z += m.vz
