@@ -34,7 +34,7 @@ from game.sim.cpu import (
     stopped_distance,
 )
 from game.sim.fighters import FighterDef
-from game.sim.inputs import ALL_BUTTONS, BACK, DOWN, GUARD, KICK, PUNCH
+from game.sim.inputs import ALL_BUTTONS, BACK, DOWN, FORWARD, GUARD, KICK, PUNCH
 from game.sim.kinds import ActionKind
 from game.sim.rng import seed_state
 from game.sim.state import GameState, checksum, new_game, save
@@ -506,3 +506,39 @@ def test_a_punish_is_chosen_by_what_follows_it(roster: Roster) -> None:
     uppercut = kiko.moves["rising_uppercut"]
     assert punish_value(kiko, uppercut, LEVELS["8"]) > punish_value(kiko, uppercut, LEVELS["2"])
     assert punish_value(kiko, uppercut, LEVELS["2"]) > uppercut.attack.damage
+
+
+def _first_choices(roster: Roster, level: str, distance: float, seeds: int) -> Counter[str]:
+    """What the CPU (player 1, Kiko against Tetsu standing still `distance` apart) does
+    on its first tick, over many seeds: "attack", "forward", or "other"."""
+    choices: Counter[str] = Counter()
+    for seed in range(seeds):
+        state = fight_state(roster, ("kiko", "tetsu"), distance)
+        state.rng = seed_state(seed)
+        buttons = cpu_input(state, 0, LEVELS[level])
+        if buttons & (PUNCH | KICK):
+            choices["attack"] += 1
+        elif buttons == FORWARD:
+            choices["forward"] += 1
+        else:
+            choices["other"] += 1
+    return choices
+
+
+def test_from_where_only_unsafe_blows_reach_a_cautious_cpu_walks_in(roster: Roster) -> None:
+    """Just inside the straight punch's reach (the farthest of Kiko's ground blows, and
+    punished when guarded) the most cautious level mostly walks in for its safer blows,
+    where a reckless one throws the straight from there."""
+    from game.sim.cpu import POKE_MARGIN_M, unsafe_on_block
+
+    kiko, tetsu = roster["kiko"], roster["tetsu"]
+    reach = hit_distances(kiko, tetsu)
+    ground = [m for m in kiko.openers if m.command is not None and not m.command.air]
+    farthest = max(reach[(m.name, "stand")] for m in ground)
+    distance = farthest - POKE_MARGIN_M - 0.01
+    pokes = [m for m in ground if reach[(m.name, "stand")] - POKE_MARGIN_M >= distance]
+    assert pokes and all(unsafe_on_block(m.attack, tetsu) for m in pokes)
+    cautious, reckless = (_first_choices(roster, lv, distance, 120) for lv in ("8", "1"))
+    assert cautious["attack"] and reckless["attack"]
+    assert cautious["forward"] > 1.5 * cautious["attack"], cautious
+    assert reckless["attack"] > 1.5 * cautious["attack"], (reckless, cautious)

@@ -193,13 +193,15 @@ def _own_moves(fighter: FighterDef) -> list[str]:
 NEW_FIGHTERS = ("purin", "gan")
 
 
-@pytest.mark.parametrize("fid", NEW_FIGHTERS)
-def test_new_fighters_have_eight_moves_of_their_own(
-    shipped_roster: dict[str, FighterDef], fid: str
-) -> None:
-    fighter = shipped_roster[fid]
+def test_every_fighter_has_eight_moves_of_its_own(shipped_roster: dict[str, FighterDef]) -> None:
+    assert len(shipped_roster) >= 5
+    for fighter in shipped_roster.values():
+        _check_own_moves(fighter)
+
+
+def _check_own_moves(fighter: FighterDef) -> None:
     own = [fighter.moves[name] for name in _own_moves(fighter)]
-    assert len(own) >= 8, [m.name for m in own]
+    assert len(own) >= 8, (fighter.id, [m.name for m in own])
     attacks = [m for m in own if m.kind is ActionKind.ATTACK]
     # String enders, a launcher, a special throw, an overhead (a mid that falls from
     # above) or a low.
@@ -236,3 +238,25 @@ def test_new_fighters_play_differently(shipped_roster: dict[str, FighterDef]) ->
     # Their heads: the softest and the hardest material in the game.
     hardness = sorted(shipped_roster.values(), key=lambda f: f.material.hardness_hz)
     assert hardness[0] is purin and hardness[-1] is gan
+
+
+def test_the_cpu_fights_with_each_fighters_own_moves(
+    shipped_roster: dict[str, FighterDef],
+) -> None:
+    """CPU level 6 with each fighter, two matches against the next fighter in the roster:
+    its own moves come out (struck or guarded) as well as the shared ones."""
+    from game.sim import events as ev
+    from tests.scenario import play_cpu
+
+    ids = list(shipped_roster)
+    for i, fid in enumerate(ids):
+        own = set(_own_moves(shipped_roster[fid]))
+        used: set[str] = set()
+        for seed in (11, 12):
+            run = play_cpu(shipped_roster, (fid, ids[(i + 1) % len(ids)]), ("6", "6"), seed=seed)
+            used |= {
+                e.move
+                for e in run.session.events.all_events()
+                if isinstance(e, ev.Hit | ev.Block | ev.Throw) and e.attacker == 0
+            }
+        assert len(used & own) >= 3, (fid, sorted(used & own))

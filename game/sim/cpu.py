@@ -151,7 +151,9 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _INTERRUPT,
     _GETUP,
     _GETUP_PICK,
-) = range(20)
+    _CLOSE_IN,
+    _COMMANDS,
+) = range(22)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -209,6 +211,9 @@ class CpuLevel:
     # (never under FELT_FRAMES): a string goes on by that, while its window is open.
     confirm_frames: int
     blind_chance: float  # share of its strings it plays on without waiting to see
+    # Share of plan windows it thinks of its harder commands (motions such as D,F+P, and
+    # presses of P and K together): a beginner keeps to one button and a direction.
+    command_chance: float
 
 
 def _level(number: int) -> CpuLevel:
@@ -235,6 +240,7 @@ def _level(number: int) -> CpuLevel:
         read_chance=between(0.1, 0.9),
         confirm_frames=round(between(24, FELT_FRAMES)),
         blind_chance=between(0.5, 0.1),
+        command_chance=between(0.15, 1.0),
     )
 
 
@@ -653,10 +659,12 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     where = their_stance if their_stance in STANCES else "stand"
     # Lower levels misjudge their reach a little, and whiff.
     misjudged = level.reach_error_m * window_chance(_MISJUDGE)
+    knows_all = window_chance(_COMMANDS) < level.command_chance
     pokes = [
         m
         for m in _ground_attacks(fighter)
         if distance <= mine[(m.name, where)] - POKE_MARGIN_M + misjudged
+        and (knows_all or not _hard_command(m))
     ]
     poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
     if losing_on_time:
@@ -706,6 +714,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
 
     # Neutral: one plan per window.
     if plan < level.aggression:
+        lone_risks = all(unsafe_on_block(m.attack, opponent) for m in pokes)
+        if pokes and lone_risks and window_chance(_CLOSE_IN) < level.caution:
+            # Only blows it would be punished for if guarded reach from here (a long
+            # low, a lunge): the more cautious, the more it walks in for its safer ones.
+            return inputs.FORWARD
         if pokes:
             pick = _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution)
             return _press(pick, held_before)
@@ -886,6 +899,14 @@ def _habit(state: GameState, me: int, opponent: FighterDef) -> tuple[Move, int] 
     if move.kind is not ATTACK and move.kind is not THROW:
         return None
     return move, streak
+
+
+def _hard_command(move: Move) -> bool:
+    """A command a beginner seldom thinks of: a motion, or P and K pressed together."""
+    command = move.command
+    return command is not None and (
+        bool(command.motion) or command.buttons & inputs.ATTACKS == inputs.ATTACKS
+    )
 
 
 def _quickest(moves: list[Move]) -> Move | None:
