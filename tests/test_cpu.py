@@ -542,3 +542,32 @@ def test_from_where_only_unsafe_blows_reach_a_cautious_cpu_walks_in(roster: Rost
     assert cautious["attack"] and reckless["attack"]
     assert cautious["forward"] > 1.5 * cautious["attack"], cautious
     assert reckless["attack"] > 1.5 * cautious["attack"], (reckless, cautious)
+
+
+def _kote_string(shipped: Roster, level: str, seed: int) -> tuple[bool, set[str]]:
+    """Kiko's own string B+P+K, P, P (the last two straight blows) on a CPU Tetsu at
+    `level`: (whether it sidestepped, the moves of hers that touched)."""
+    state = fight_state(shipped, ("kiko", "tetsu"), 0.62)
+    state.rng = seed_state(seed)
+    presses = {0: BACK | PUNCH | KICK, 12: PUNCH, 24: PUNCH}
+    stepped, touched = False, set()
+    for t in range(60):
+        events = step(state, (presses.get(t, 0), cpu_input(state, 1, LEVELS[level])))
+        stepped |= state.world.component(state.fighters[1], Action).kind is ActionKind.SIDESTEP
+        touched |= {e.move for e in events if isinstance(e, ev.Hit | ev.Block) and e.attacker == 0}
+    return stepped, touched
+
+
+def test_the_cpu_steps_aside_from_a_straight_string_it_blocked(shipped_roster: Roster) -> None:
+    """Kiko's kote string ends in two straight blows (not circular): level 8, having
+    blocked the first, steps aside from the rest often, and then the finishing chop
+    misses; level 1 never does."""
+    kiko = shipped_roster["kiko"]
+    assert not any(kiko.moves[n].attack.circular for n in kiko.next_moves["kote_do"])
+    top = [_kote_string(shipped_roster, "8", seed) for seed in range(30)]
+    steps = [touched for stepped, touched in top if stepped]
+    assert len(steps) >= 10, len(steps)
+    assert sum("kote_do_men" not in touched for touched in steps) >= 0.8 * len(steps)
+    assert not any(
+        stepped for stepped, _ in (_kote_string(shipped_roster, "1", s) for s in range(30))
+    )

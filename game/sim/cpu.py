@@ -69,7 +69,7 @@ from dataclasses import dataclass
 from game.sim import inputs, rng
 from game.sim.actions import stance
 from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
-from game.sim.constants import GROUND_FRICTION_PER_TICK, TICK_HZ
+from game.sim.constants import GROUND_FRICTION_PER_TICK, INPUT_BUFFER_TICKS, TICK_HZ
 from game.sim.fighters import (
     DIRECTION_KEYS,
     AttackData,
@@ -97,7 +97,7 @@ from game.sim.kinds import (
     WALK,
 )
 from game.sim.state import GameState
-from game.sim.systems.moves import THROW_PAIR_TICKS
+from game.sim.systems.moves import MOTION_TICKS, THROW_PAIR_TICKS
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
@@ -153,7 +153,9 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _GETUP_PICK,
     _CLOSE_IN,
     _COMMANDS,
-) = range(22)
+    _SIDESTEP,
+    _STEP_SIDE,
+) = range(24)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -214,6 +216,9 @@ class CpuLevel:
     # Share of plan windows it thinks of its harder commands (motions such as D,F+P, and
     # presses of P and K together): a beginner keeps to one button and a direction.
     command_chance: float
+    # Share of the linear strings it blocked part of that it steps aside from (the rest
+    # it guards): the next blow, a straight one, misses a sidestep.
+    sidestep_chance: float
 
 
 def _level(number: int) -> CpuLevel:
@@ -241,6 +246,7 @@ def _level(number: int) -> CpuLevel:
         confirm_frames=round(between(24, FELT_FRAMES)),
         blind_chance=between(0.5, 0.1),
         command_chance=between(0.15, 1.0),
+        sidestep_chance=between(0.0, 0.7),
     )
 
 
@@ -358,7 +364,29 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     """This tick's buttons for the CPU playing `player` (0 or 1)."""
     buttons = _decide(state, player, level)
     controls = state.world.component(state.fighters[player], Controls)
-    return _apart_from_throw(buttons, controls, state.tick)
+    fighter = state.fighter_def(state.fighters[player])
+    buttons = _apart_from_throw(buttons, controls, state.tick)
+    return _apart_from_motion(buttons, controls, fighter, state.tick)
+
+
+def _apart_from_motion(buttons: int, controls: Controls, fighter: FighterDef, tick: int) -> int:
+    """A press with a direction that a motion would take (B, F+P is Kiko's thrust, not
+    her straight) only because that motion's first direction was held a few ticks ago
+    for something else (a step back, say): held back, the direction alone, until the
+    motion's time is past. A motion it means has its first direction held the tick
+    before (`_press`), or now."""
+    if not buttons & ~controls.held & inputs.ATTACKS:
+        return buttons
+    for first, then, needs in fighter.motions:
+        first_bit = DIRECTION_KEYS[first]
+        if needs != buttons & inputs.ATTACKS or not buttons & DIRECTION_KEYS[then]:
+            continue
+        if (controls.held | buttons) & first_bit:
+            continue  # meant: it is the motion
+        last = controls.stick_ticks[inputs.STICK_BITS.index(first_bit)]
+        if tick - MOTION_TICKS <= last:
+            return buttons & inputs.DIRECTIONS
+    return buttons
 
 
 def _apart_from_throw(buttons: int, controls: Controls, tick: int) -> int:
@@ -605,6 +633,17 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         and my_action.kind in (BLOCKSTUN, GUARD)
         and world.component(me, Struck).move in opponent.string_of(string_move)
     )
+    if (
+        string_move is not None
+        and string_guard
+        and their_move_chance(_SIDESTEP) < (level.sidestep_chance)
+    ):
+        # All that may follow is straight: step aside from it (it misses a sidestep and
+        # is left to punish), tapped while the shield is still up in blockstun.
+        side = inputs.UP if their_move_chance(_STEP_SIDE) < 0.5 else inputs.DOWN
+        aside = _sidestep_against(fighter, opponent, string_move, their_action, my_action, side)
+        if aside is not None:
+            return inputs.GUARD | (side if not held_before & side else 0)
     if string_move is not None and string_guard and their_move_chance(_STRING) < level.guard_chance:
         crouch = _string_guard(opponent, string_move, their_move_chance(_ENDER))
         habit = _habit(state, me, opponent)
@@ -867,6 +906,41 @@ def _string_may_go_on(fighter: FighterDef, name: str, action: Action) -> bool:
     if action.frame >= FELT_FRAMES and not action.connected:
         return False
     return action.frame <= max(_link(fighter.moves[n]).last for n in nexts)
+
+
+def _sidestep_against(
+    fighter: FighterDef,
+    opponent: FighterDef,
+    name: str,
+    their_action: Action,
+    my_action: Action,
+    side: int,
+) -> Move | None:
+    """The sidestep (into the screen for UP, out for DOWN) that lets every blow the
+    opponent's string may go on with from `name` pass by: all of them straight (not
+    circular), and the quickest live while the step evades, stepping on the first tick
+    it is free. Only within the input buffer's reach of that tick (a double tap is
+    three ticks: tap, let go, tap), so it guards until then. None if no such step."""
+    key = "U" if side == inputs.UP else "D"
+    step_name = fighter.motions.get((key, key, 0))
+    nexts = [opponent.moves[n] for n in opponent.next_moves.get(name, ())]
+    if step_name is None or not nexts or any(m.attack.circular for m in nexts):
+        return None
+    step = fighter.moves[step_name].sidestep
+    free_in = _ticks_until_free(my_action)
+    if free_in > INPUT_BUFFER_TICKS - 3:
+        return None
+    if name != their_action.name:
+        # The next blow has begun (unseen): it is live this many ticks from now.
+        coming = opponent.moves[their_action.name].attack
+        earliest = coming.first_active - their_action.frame
+    else:
+        earliest = min(
+            max(1, _link(m).first - their_action.frame) + m.attack.startup_frames for m in nexts
+        )
+    if not free_in + step.evade_first <= earliest <= free_in + step.evade_last:
+        return None
+    return fighter.moves[step_name]
 
 
 def _string_guard(fighter: FighterDef, name: str, roll: float) -> bool:
