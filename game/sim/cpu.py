@@ -123,7 +123,7 @@ REACH_MAX_M = 2.0
 STANCES = ("stand", "crouch")
 # An opponent in the air this close may come down on it with a jump attack.
 ANTI_AIR_M = 1.4
-# Gravity as the motion system applies it (metres per tick per tick).
+# The longest flight it follows tick by tick (each fighter's own gravity).
 MAX_AIR_TICKS = 120
 
 # Where a fighter stands to work out reaches: at the origin, facing +x.
@@ -633,11 +633,8 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         and my_action.kind in (BLOCKSTUN, GUARD)
         and world.component(me, Struck).move in opponent.string_of(string_move)
     )
-    if (
-        string_move is not None
-        and string_guard
-        and their_move_chance(_SIDESTEP) < (level.sidestep_chance)
-    ):
+    stepping = their_move_chance(_SIDESTEP) < level.sidestep_chance
+    if string_move is not None and string_guard and stepping:
         # All that may follow is straight: step aside from it (it misses a sidestep and
         # is left to punish), tapped while the shield is still up in blockstun.
         side = inputs.UP if their_move_chance(_STEP_SIDE) < 0.5 else inputs.DOWN
