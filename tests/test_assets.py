@@ -522,14 +522,16 @@ def test_shipped_fighters_have_every_kind_of_attack(shipped_roster: dict[str, Fi
 def test_shipped_commands_are_unique(shipped_roster: dict[str, FighterDef]) -> None:
     for fid, fighter in shipped_roster.items():
         with_command = [m for m in fighter.moves.values() if m.command is not None]
-        # Each in its context: from neutral (ground or air), after a string's move, or
-        # getting up.
+        # Each in its context: from neutral (ground or air), after a string's move,
+        # getting up, or held on from the move it varies.
         keys = {
             (
                 m.follows.after
                 if m.follows
                 else "getting up"
                 if m.rising or m.kind is ActionKind.GETUP
+                else f"held {m.hold.of}"
+                if m.hold
                 else m.command.air,
                 m.command.text,
             )
@@ -537,7 +539,7 @@ def test_shipped_commands_are_unique(shipped_roster: dict[str, FighterDef]) -> N
         }
         assert len(keys) == len(with_command), f"{fid} has two moves on one command"
         indexed = len(fighter.commands) + len(fighter.follow_ups) + len(fighter.getups)
-        indexed += len(fighter.motions)
+        indexed += len(fighter.motions) + len(fighter.holds)
         assert indexed == len(with_command)
 
 

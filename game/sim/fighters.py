@@ -155,6 +155,15 @@ class Follow:
 
 
 @dataclass(frozen=True, slots=True)
+class Hold:
+    """A held variant: the move comes out of the attack `of` when that attack's buttons
+    are still held on its frame `frame` (a tap gives `of`, a hold this move)."""
+
+    of: str
+    frame: int
+
+
+@dataclass(frozen=True, slots=True)
 class AttackData:
     """An attack's frame data and what its blow does."""
 
@@ -336,6 +345,8 @@ class Move:
     follows: Follow | None = None
     # A rising attack: it comes out only as the fighter gets up, on its command.
     rising: bool = False
+    # A held variant: it comes out of another attack whose buttons are held on.
+    hold: Hold | None = None
 
     @property
     def pose_name(self) -> str:
@@ -425,6 +436,8 @@ class FighterDef:
     getups: dict[tuple[str, int], str]
     # (motion's first direction, then direction, buttons) -> move ("D,F+P")
     motions: dict[tuple[str, str, int], str]
+    # An attack -> (the frame its buttons must still be held on, its held variant)
+    holds: dict[str, tuple[int, str]]
     # A knocked-down fighter landing on the floor: |V| of that ground contact.
     fall_shock_strength: float
     # A jump landing: the pancake c of [0044], flattened along Y.
@@ -472,7 +485,7 @@ class FighterDef:
         return [
             m
             for m in self.moves.values()
-            if m.kind is ATTACK and m.follows is None and not m.rising
+            if m.kind is ATTACK and m.follows is None and not m.rising and m.hold is None
         ]
 
     def string_of(self, name: str) -> list[str]:
@@ -563,10 +576,15 @@ def parse_move(table: Table, name: str) -> Move:
     rising = table.boolean("rising", default=False)
     if rising and (kind is not ATTACK or follows is not None):
         raise table.error("rising", "only an attack that follows nothing can be a rising attack")
+    hold = None
+    if table.has("hold_of"):
+        if kind is not ATTACK or follows is not None or rising:
+            raise table.error("hold_of", "only an attack that follows nothing can be held on")
+        hold = Hold(table.string("hold_of"), table.integer("hold_frame", minimum=1))
     if rising and command is not None and command.air:
         raise table.error("command", "a rising attack comes out on the ground, not AIR+")
     table.finish()
-    return Move(name, kind, command, stance, payload, pose, follows, rising)
+    return Move(name, kind, command, stance, payload, pose, follows, rising, hold)
 
 
 def _parse_attack(table: Table, command: Command | None) -> AttackData:
@@ -860,6 +878,7 @@ def load_moveset(
     _index_follow_ups(path, {move.name: move for move in parsed})
     _index_getups(path, {move.name: move for move in parsed})
     _index_motions(path, {move.name: move for move in parsed})
+    _index_holds(path, {move.name: move for move in parsed})
     top.finish()
     poses = load_pose_library(poses_path)
     return Moveset(path, raw["moves"], poses_path, poses)
@@ -872,8 +891,8 @@ def _index_commands(path: Path, moves: list[Move]) -> dict[tuple[bool, str, int]
     for move in moves:
         if move.command is None or move.follows is not None or _gets_up(move):
             continue
-        if move.command.motion:
-            continue  # indexed apart: `motions`
+        if move.command.motion or move.hold is not None:
+            continue  # indexed apart: `motions`, `holds`
         key = (move.command.air, move.command.direction, move.command.buttons)
         if key in commands:
             raise AssetError(
@@ -931,6 +950,38 @@ def _index_getups(path: Path, moves: dict[str, Move]) -> dict[tuple[str, int], s
             )
         getups[key] = move.name
     return getups
+
+
+def _index_holds(path: Path, moves: dict[str, Move]) -> dict[str, tuple[int, str]]:
+    """An attack -> (frame, its held variant), each checked: the variant says the same
+    command as the ground attack it comes out of (the buttons held), on a frame of that
+    attack's startup, and an attack has at most one."""
+    holds: dict[str, tuple[int, str]] = {}
+    for move in moves.values():
+        hold = move.hold
+        if hold is None:
+            continue
+        where = f"{path}: moves.{move.name}"
+        base = moves.get(hold.of)
+        if base is None or base.kind is not ATTACK or base.hold is not None:
+            raise AssetError(f"{where}.hold_of: {clip(hold.of)} is not an attack of this fighter")
+        assert move.command is not None and base.command is not None  # attacks have one
+        if base.command.air or base.command.motion or base.command.text != move.command.text:
+            raise AssetError(
+                f"{where}.command: a held variant has the command of the ground attack it "
+                f"comes out of ({base.command.text}), got {move.command.text}"
+            )
+        if not hold.frame <= base.attack.startup_frames:
+            raise AssetError(
+                f"{where}.hold_frame: {hold.frame} must lie in {hold.of}'s startup "
+                f"[1, {base.attack.startup_frames}] (before it strikes)"
+            )
+        if hold.of in holds:
+            raise AssetError(
+                f"{where}.hold_of: {hold.of} already has a held variant, moves.{holds[hold.of][1]}"
+            )
+        holds[hold.of] = (hold.frame, move.name)
+    return holds
 
 
 # The most moves in one string (P, P, K is three).
@@ -1071,6 +1122,7 @@ def load_fighter(
     follow_ups = _index_follow_ups(path, moves)
     getups = _index_getups(path, moves)
     motions = _index_motions(path, moves)
+    holds = _index_holds(path, moves)
 
     # A missing pose is named in the library it belongs in: the move set's for shared
     # moves, the fighter's own for its own moves.
@@ -1105,6 +1157,7 @@ def load_fighter(
         follow_ups=follow_ups,
         getups=getups,
         motions=motions,
+        holds=holds,
         next_moves={
             after: tuple(n for (a, _, _), n in follow_ups.items() if a == after)
             for after in {a for a, _, _ in follow_ups}

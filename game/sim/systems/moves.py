@@ -114,6 +114,14 @@ def _choose(
     kind = action.kind
     commands = fighter.commands
 
+    if kind is ATTACK and action.name in fighter.holds:
+        # Its buttons still held on the frame its held variant names: that comes out.
+        frame, variant = fighter.holds[action.name]
+        command = fighter.moves[action.name].command
+        assert command is not None  # an attack always has one
+        if action.frame == frame and held & command.buttons == command.buttons:
+            actions.start_move(action, fighter, variant)
+            return
     if kind is ATTACK and action.frame <= 2 and controls.guard_tick == tick:
         # P then G a tick later: the punch that came out first turns into the throw.
         begun = fighter.moves[action.name].command
