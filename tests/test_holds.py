@@ -125,3 +125,27 @@ def test_tetsus_rocket_punch_held_fires_at_full_power(
     held, tapped = tetsu.moves[variant].attack, tetsu.moves["rocket_punch"].attack
     assert held.damage > tapped.damage and held.knockdown and not tapped.knockdown
     assert frame + held.startup_frames > tapped.startup_frames  # slower: it is the risk
+
+
+def _cpu_holds_on(shipped: dict[str, FighterDef], level: str, seeds: int) -> int:
+    """Tetsu's rocket punch started by a press, then the CPU at `level` plays him: in how
+    many of `seeds` tries it held the buttons on into the full-power one."""
+    from game.sim.cpu import LEVELS, cpu_input
+    from game.sim.rng import seed_state
+    from game.sim.step import step
+
+    held = 0
+    for seed in range(seeds):
+        state = fight_state(shipped, ("tetsu", "kiko"), 2.5)
+        state.rng = seed_state(seed)
+        step(state, (inputs.FORWARD | inputs.PUNCH | inputs.KICK, 0))
+        for _ in range(12):
+            step(state, (cpu_input(state, 0, LEVELS[level]), 0))
+        held += state.world.component(state.fighters[0], Action).name == "rocket_punch_max"
+    return held
+
+
+def test_the_cpu_holds_on_more_the_higher_its_level(shipped_roster: dict[str, FighterDef]) -> None:
+    top, bottom = _cpu_holds_on(shipped_roster, "8", 60), _cpu_holds_on(shipped_roster, "1", 60)
+    assert 10 <= top <= 40, top
+    assert bottom < top / 2, (bottom, top)

@@ -155,7 +155,8 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _COMMANDS,
     _SIDESTEP,
     _STEP_SIDE,
-) = range(24)
+    _HOLD_ON,
+) = range(25)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -166,6 +167,9 @@ FELT_FRAMES = 10
 # quicker-sighted levels chose tight punishes that failed (level 8 beat level 6 in 72 %
 # of 160 matches with none, 93 % with two ticks).
 PUNISH_SLACK_TICKS = 2
+# Of the moves with a held variant it starts, the share it holds on (times its
+# command_chance): the variant is slower and punished harder when guarded.
+HOLD_SHARE = 0.3
 # How much it keeps to quick blows when it must strike now.
 HURRY_CAUTION = 0.8
 # With this little of the round left and less health than the opponent (time-over's
@@ -473,6 +477,14 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     if my_action.kind is DOWN:
         return _get_up(state, player, my_action, distance, mine, held_before, my_move_chance)
 
+    if my_action.kind is ATTACK and my_action.name in fighter.holds:
+        # A move with a held variant: held on through its frame (a harder, slower blow),
+        # as often as it thinks of its harder commands, decided once per move.
+        frame, _ = fighter.holds[my_action.name]
+        command = fighter.moves[my_action.name].command
+        keep = my_move_chance(_HOLD_ON) < level.command_chance * HOLD_SHARE
+        if command is not None and my_action.frame < frame and keep:
+            return command.direction_bit | command.buttons
     if my_action.kind is ATTACK and my_action.name in fighter.next_moves:
         go_on = _go_on(state, player, level, my_move_chance, held_before)
         if go_on is not None:
