@@ -185,7 +185,7 @@ def test_gravity_out_of_range_names_the_field(tmp_path: Path, value: str) -> Non
 
 
 def _own_moves(fighter: FighterDef) -> list[str]:
-    shared = load_roster()  # any fighter that adds nothing shows the shared set
+    shared = load_roster()  # the moves every shipped fighter has are the shared set
     base = set.intersection(*(set(f.moves) for f in shared.values()))
     return [name for name in fighter.moves if name not in base]
 
@@ -212,7 +212,7 @@ def _check_own_moves(fighter: FighterDef) -> None:
         m.attack.level is Level.LOW or (m.attack.level is Level.MID and m.attack.blow[1] < -0.5)
         for m in attacks
     )
-    # Each own move is drawn by its own pose, from the fighter's own library.
+    # Each own move is drawn by a pose of its own name (in the fighter's own library).
     assert all(m.pose_name == m.name for m in own)
 
 
