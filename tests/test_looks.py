@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -66,10 +65,9 @@ def test_markers_shields_and_second_colours_tell_the_players_apart(
 ) -> None:
     view = extract(new_game(roster, ("kiko", "kiko")))
     shape = roster["kiko"].shield_shape(False)
-    guarded = dataclasses.replace(
-        view,
+    guarded = view._replace(
         fighters=(
-            dataclasses.replace(view.fighters[0], shield=ShieldView(shape, False, 0.0)),
+            view.fighters[0]._replace(shield=ShieldView(shape, False, 0.0)),
             view.fighters[1],
         ),
     )
@@ -88,7 +86,5 @@ def test_markers_shields_and_second_colours_tell_the_players_apart(
     tint = shielded[changed][:, :3].astype(float).mean(axis=0)
     assert tint[0] > tint[2], tint  # red over blue
     # In the mirror match player 2 wears other colours: swap the palette and it changes.
-    same = dataclasses.replace(
-        view, fighters=(view.fighters[0], dataclasses.replace(view.fighters[1], palette=0))
-    )
+    same = view._replace(fighters=(view.fighters[0], view.fighters[1]._replace(palette=0)))
     assert not np.array_equal(np.asarray(target.frame(same, None, hud)), plain)

@@ -133,11 +133,10 @@ def _placed(view: MatchView, a: tuple[float, float], b: tuple[float, float]) -> 
     p1, p2 = view.fighters
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     fx, fz = (b[0] - a[0]) / length, (b[1] - a[1]) / length
-    return dataclasses.replace(
-        view,
+    return view._replace(
         fighters=(
-            dataclasses.replace(p1, position=(a[0], 0.0, a[1]), facing=(fx, fz)),
-            dataclasses.replace(p2, position=(b[0], 0.0, b[1]), facing=(-fx, -fz)),
+            p1._replace(position=(a[0], 0.0, a[1]), facing=(fx, fz)),
+            p2._replace(position=(b[0], 0.0, b[1]), facing=(-fx, -fz)),
         ),
     )
 
@@ -209,11 +208,10 @@ def test_fighters_on_top_of_each_other_keep_the_camera_on_its_side(
     base = extract(new_game(roster, ("kiko", "bonbon")))
     apart = camera_target(_placed(base, (-0.5, 0.0), (0.5, 0.0)))
     p1, p2 = base.fighters
-    overlapping = dataclasses.replace(
-        base,
+    overlapping = base._replace(
         fighters=(
-            dataclasses.replace(p1, position=(0.0, 0.0, 0.0), facing=(1.0, 0.0)),
-            dataclasses.replace(p2, position=(-0.01, 0.0, 0.004), facing=(-1.0, 0.0)),
+            p1._replace(position=(0.0, 0.0, 0.0), facing=(1.0, 0.0)),
+            p2._replace(position=(-0.01, 0.0, 0.004), facing=(-1.0, 0.0)),
         ),
     )
     close = camera_target(overlapping)

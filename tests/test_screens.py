@@ -115,8 +115,8 @@ def test_the_results_menu_is_redrawn_for_each_match(roster: dict[str, FighterDef
     flow = Flow(roster, screen="results")
     bindings = default_bindings()
     first = extract(new_game(roster, ("kiko", "bonbon")))
-    second = dataclasses.replace(first, winner="p2", results=first.results)
-    won = dataclasses.replace(first, winner="p1")
+    second = first._replace(winner="p2", results=first.results)
+    won = first._replace(winner="p1")
     assert menu_key(flow, bindings, True, won) != menu_key(flow, bindings, True, second)
 
 
@@ -132,7 +132,7 @@ def test_the_title_camera_stands_back_so_the_name_is_not_over_the_heads(
 def test_a_mirror_match_names_the_winning_player(roster: dict[str, FighterDef]) -> None:
     from game.app.screens import _results
 
-    view = dataclasses.replace(extract(new_game(roster, ("kiko", "kiko"))), winner="p2")
+    view = extract(new_game(roster, ("kiko", "kiko")))._replace(winner="p2")
     texts: list[str] = []
 
     class Batch:

@@ -7,7 +7,6 @@ bytes; and that the blend differs from both ends, so the check can fail.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from typing import Any
 
@@ -31,8 +30,8 @@ def base(roster: dict[str, FighterDef]) -> MatchView:
 
 
 def with_p1(view: MatchView, **changes: Any) -> MatchView:
-    fighter: FighterView = dataclasses.replace(view.fighters[0], **changes)
-    return dataclasses.replace(view, fighters=(fighter, view.fighters[1]))
+    fighter: FighterView = view.fighters[0]._replace(**changes)
+    return view._replace(fighters=(fighter, view.fighters[1]))
 
 
 def picture(

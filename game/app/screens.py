@@ -6,7 +6,6 @@ match is read from its `MatchView` only; the flow gives the menus' own state.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 from game.app.controls import ACTIONS, Bindings
@@ -121,12 +120,12 @@ def preview(flow: Flow, turn_ticks: int) -> MatchView:
     shown = []
     for i, fighter in enumerate(view.fighters):
         loop = flow.roster[fighter.fighter_id].poses[fighter.pose].loop_frames or 1
-        fighter = dataclasses.replace(fighter, frame=1 + turn_ticks % loop)
+        fighter = fighter._replace(frame=1 + turn_ticks % loop)
         if flow.screen == "select":
             angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
-            fighter = dataclasses.replace(fighter, facing=(math.cos(angle), math.sin(angle)))
+            fighter = fighter._replace(facing=(math.cos(angle), math.sin(angle)))
         shown.append(fighter)
-    return dataclasses.replace(view, fighters=(shown[0], shown[1]))
+    return view._replace(fighters=(shown[0], shown[1]))
 
 
 def menu_key(

@@ -12,7 +12,6 @@ small turn of the same joint.
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from collections.abc import Mapping
@@ -488,8 +487,7 @@ def _between(previous: FighterView | None, current: FighterView, alpha: float) -
         facing = (fx / length, fz / length)
     else:  # turning right round passes through zero half way: the nearer tick's facing
         facing = current.facing if alpha >= 0.5 else previous.facing
-    return dataclasses.replace(
-        current,
+    return current._replace(
         position=_lerp(previous.position, current.position, alpha),
         facing=facing,
         head_scale=_lerp(previous.head_scale, current.head_scale, alpha),

@@ -8,13 +8,15 @@ live and what the big banner says are all decided here, next to the rules they c
 
 Everything in a view is a number, a string, a bool or a tuple of them, in world space
 (metres) unless the name says otherwise, so a view can be kept, compared and drawn
-between two ticks (`alpha`) without reaching back into the state.
+between two ticks (`alpha`) without reaching back into the state. The views are named
+tuples (copy one changed with `_replace`): a frozen dataclass costs twice as much to
+build, and two fighter views a tick were a fifth of the fight tick's budget.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from game.sim import actions, shock
 from game.sim.components import (
@@ -46,8 +48,7 @@ WHITE, GOLD, RED = "white", "gold", "red"
 REASON_TONE = {"ko": RED, "double_ko": RED, "ring_out": GOLD, "time": WHITE}
 
 
-@dataclass(frozen=True, slots=True)
-class ShieldView:
+class ShieldView(NamedTuple):
     """A raised mesh shield: its disc (fighter-local shape) and how bright a blow left it."""
 
     shape: ShieldShape
@@ -56,8 +57,7 @@ class ShieldView:
     flash: float
 
 
-@dataclass(frozen=True, slots=True)
-class FighterView:
+class FighterView(NamedTuple):
     player: int
     fighter_id: str
     name: str
@@ -93,8 +93,7 @@ class FighterView:
     palette: int = 0
 
 
-@dataclass(frozen=True, slots=True)
-class MatchView:
+class MatchView(NamedTuple):
     tick: int
     fighters: tuple[FighterView, FighterView]
     phase: str
