@@ -155,6 +155,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--sim", action="store_true", help="time the simulation and rollback")
     bench.add_argument("--render", action="store_true", help="time a full frame at 1280x720")
     bench.add_argument(
+        "--audio", action="store_true", help="time the mixer: one 20 ms buffer, 16 voices"
+    )
+    bench.add_argument(
         "--latency",
         action="store_true",
         help="key down to the frame showing the move, in the game window",
@@ -399,8 +402,8 @@ def cmd_shock_trace(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    if not args.sim and not args.render and not args.latency:
-        raise CliError("bench: say what to measure: --sim, --render and/or --latency")
+    if not (args.sim or args.render or args.latency or args.audio):
+        raise CliError("bench: say what to measure: --sim, --render, --audio and/or --latency")
     roster = _load_roster()
     result: dict[str, Any] = {}
     if args.sim:
@@ -412,6 +415,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         result.update(_gl(lambda: bench_render(roster, frames=frames)))
     if args.latency:
         result.update(_latency(roster))
+    if args.audio:
+        from game.audio.offline import bench_mixer
+
+        result.update(bench_mixer(roster))
     if args.json:
         print(json.dumps(result))
         return 0
@@ -445,6 +452,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"{result['median_ms']:.1f} ms, worst {result['max_ms']:.1f} ms over "
             f"{int(result['presses'])} presses; shown on the move's first tick: "
             f"{'yes' if result['ticks_late'] == 0 else 'no'}"
+        )
+    if args.audio:
+        buffer = result["buffer_ms"]
+        print(
+            f"mixer:      p50 {buffer['p50']:.3f} ms, p99 {buffer['p99']:.3f} ms, worst "
+            f"{buffer['max']:.3f} ms per {result['buffer_frames']}-frame (20 ms) buffer, "
+            f"{result['voices']} voices"
         )
     if args.render:
         fps = 1000.0 / result["frame_ms"]

@@ -384,6 +384,14 @@ def test_bench_sim_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert result["fight_ticks"] > 0 and result["rollbacks"] > 0
 
 
+def test_bench_audio_json(capsys: pytest.CaptureFixture[str]) -> None:
+    result = _json(capsys, ["bench", "--audio", "--json"])
+    spread = result["buffer_ms"]
+    assert set(spread) == {"p50", "p99", "max"}
+    assert 0 < spread["p50"] <= spread["p99"] <= spread["max"]
+    assert result["buffer_frames"] == 960 and result["voices"] == 16
+
+
 @pytest.mark.parametrize(
     ("argv", "quit_after", "size"),
     [

@@ -26,6 +26,9 @@ from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardH
 from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
+from game.audio.cues import SoundCues
+from game.audio.mixer import Mixer
+from game.audio.output import Output, open_output
 from game.render.offscreen import save_png
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import Presentation
@@ -50,6 +53,8 @@ class RunOptions:
     # For tests and screenshots: stop after this many seconds and save the last frame.
     quit_after_s: float | None = None
     capture: Path | None = None
+    # Open the sound device (without one, or with sound off, the game plays silent).
+    sound: bool = True
 
 
 class GameWindow:
@@ -95,6 +100,11 @@ class GameWindow:
             KeyboardHalf("keyboard (player 1 keys)", self._key_down, keys[0], MENU_CONFIRM_KEYS),
             KeyboardHalf("keyboard (player 2 keys)", self._key_down, keys[1]),
         ]
+        # Sound: the cues follow the match's event log; the device pulls from the mixer on
+        # its own thread. Without a device the mixer still runs (and is silent).
+        self.mixer = Mixer()
+        self.sound = SoundCues(roster, self.mixer)
+        self.output: Output | None = open_output(self.mixer) if options.sound else None
         self.gamepads = [
             Gamepad(jid, f"gamepad {jid + 1}", _gamepad_state, bindings.pad)
             for jid in range(GAMEPAD_SLOTS)
@@ -111,6 +121,8 @@ class GameWindow:
         self._key_went_down = True  # any key, bound or not: ends the attract mode
         if key == glfw.KEY_F11 or (key == glfw.KEY_ENTER and mods & glfw.MOD_ALT):
             self.toggle_fullscreen()
+        elif key == glfw.KEY_M:
+            self.mixer.muted = not self.mixer.muted
 
     def toggle_fullscreen(self) -> None:
         monitor = glfw.get_window_monitor(self.window)
@@ -184,11 +196,14 @@ class GameWindow:
                 if session is not shown:
                     # A new match (or none): no effects carried over from the last one.
                     presentation, shown = Presentation(), session
+                    self.sound.reset()
                 running = session is not None and session.tick != tick_before
                 if session is not None and running:
-                    # Effects come from the session's event log: fired once per event,
-                    # cancelled if a rollback took the event back.
-                    presentation.update(session.view, *session.drain_effects())
+                    # Effects and sounds come from the session's event log: fired once
+                    # per event, cancelled if a rollback took the event back.
+                    fired, cancelled = session.drain_effects()
+                    presentation.update(session.view, fired, cancelled)
+                    self.sound.update(session.tick, session.view, fired, cancelled)
             view = shown.view if shown is not None else None
             previous = shown.previous_view if shown is not None and running else None
             final = quit_after is not None and clock() - started >= quit_after
@@ -254,6 +269,8 @@ class GameWindow:
         save_png(image, path)
 
     def close(self) -> None:
+        if self.output is not None:
+            self.output.close()
         self.ctx.release()
         glfw.destroy_window(self.window)
         glfw.terminate()

@@ -1,0 +1,153 @@
+"""A small numpy mixer: 48 kHz stereo, a fixed number of voices, a limiter.
+
+`play` starts a clip on a voice (with its key, gain, pan and how far into the clip to
+start), `stop` fades a keyed voice out over a few milliseconds, `render(frames)` mixes
+the next `frames` samples as a (frames, 2) float32 array. The device's thread calls
+`render` while the game's thread calls `play` and `stop`: a lock keeps them apart, held
+only while voices are added, removed or mixed.
+
+The limiter keeps every sample at or under the ceiling (-1 dBFS): its gain drops at once
+to whatever the loudest sample needs and recovers linearly over `RELEASE_S`. Computed
+per block without a loop over samples: g[n] = min over m <= n of (need[m] + (n - m) r),
+a running minimum.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Hashable
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from game.audio.synth import RATE, Clip
+
+CEILING = 10.0 ** (-1.0 / 20.0)  # -1 dBFS
+RELEASE_S = 0.25
+FADE_S = 0.004  # a cancelled cue's fade-out
+VOICES = 16
+BUSES = ("effects", "voice", "music")
+
+Block = npt.NDArray[np.float32]
+
+
+@dataclass
+class Voice:
+    key: Hashable
+    clip: Clip
+    position: int
+    left: float
+    right: float
+    bus: str
+    fade_left: int = -1  # frames of fade-out still to go; -1 = not fading
+
+
+def pan_gains(gain: float, pan: float) -> tuple[float, float]:
+    """Constant-power pan: -1 hard left, 0 centre, +1 hard right."""
+    angle = (max(-1.0, min(1.0, pan)) + 1.0) * math.pi / 4.0
+    return gain * math.cos(angle), gain * math.sin(angle)
+
+
+class Mixer:
+    def __init__(self, voices: int = VOICES, rate: int = RATE) -> None:
+        self.rate = rate
+        self.voice_count = voices
+        self.voices: list[Voice] = []
+        self.master = 1.0
+        self.bus_gain = dict.fromkeys(BUSES, 1.0)
+        self.muted = False
+        self._limit = 1.0  # the limiter's gain at the end of the last block
+        self._release = 1.0 / (RELEASE_S * rate)
+        self._fade = max(1, round(FADE_S * rate))
+        self._lock = threading.Lock()
+
+    # -- from the game's thread ---------------------------------------------------------
+
+    def play(
+        self,
+        key: Hashable,
+        clip: Clip,
+        *,
+        gain: float = 1.0,
+        pan: float = 0.0,
+        offset: int = 0,
+        bus: str = "effects",
+    ) -> bool:
+        """Start `clip` `offset` frames in (a cue confirmed late joins where it would be).
+        False if the offset is past its end. With every voice busy, the one nearest its
+        end gives way."""
+        if offset >= len(clip):
+            return False
+        left, right = pan_gains(gain, pan)
+        voice = Voice(key, clip, max(0, offset), left, right, bus)
+        with self._lock:
+            if len(self.voices) >= self.voice_count:
+                self.voices.remove(min(self.voices, key=lambda v: len(v.clip) - v.position))
+            self.voices.append(voice)
+        return True
+
+    def stop(self, key: Hashable) -> None:
+        """Fade out (over FADE_S) every voice playing `key`."""
+        with self._lock:
+            for voice in self.voices:
+                if voice.key == key and voice.fade_left < 0:
+                    voice.fade_left = self._fade
+
+    def stop_all(self) -> None:
+        with self._lock:
+            for voice in self.voices:
+                if voice.fade_left < 0:
+                    voice.fade_left = self._fade
+
+    def playing(self, key: Hashable) -> bool:
+        with self._lock:
+            return any(v.key == key and v.fade_left < 0 for v in self.voices)
+
+    # -- from the device's thread (or a test, offline) ---------------------------------
+
+    def render(self, frames: int) -> Block:
+        out = np.zeros((frames, 2), dtype=np.float32)
+        with self._lock:
+            kept = []
+            for voice in self.voices:
+                if self._mix_voice(voice, out):
+                    kept.append(voice)
+            self.voices = kept
+        gain = 0.0 if self.muted else self.master
+        if gain != 1.0:
+            out *= gain
+        return self._limited(out)
+
+    def _mix_voice(self, voice: Voice, out: Block) -> bool:
+        """Add `voice`'s next samples to `out`; False when it has ended."""
+        frames = len(out)
+        n = min(frames, len(voice.clip) - voice.position)
+        if voice.fade_left >= 0:
+            n = min(n, voice.fade_left)
+        if n <= 0:
+            return False
+        samples = voice.clip[voice.position : voice.position + n]
+        bus = self.bus_gain.get(voice.bus, 1.0)
+        if voice.fade_left >= 0:
+            ramp = (voice.fade_left - np.arange(n, dtype=np.float32)) / np.float32(self._fade)
+            samples = (samples * ramp).astype(np.float32)
+            voice.fade_left -= n
+        out[:n, 0] += samples * (voice.left * bus)
+        out[:n, 1] += samples * (voice.right * bus)
+        voice.position += n
+        return voice.position < len(voice.clip) and voice.fade_left != 0
+
+    def _limited(self, out: Block) -> Block:
+        loud = np.abs(out).max(axis=1)
+        if self._limit >= 1.0 and float(loud.max(initial=0.0)) <= CEILING:
+            return out
+        # A hair under the ceiling, so rounding to float32 cannot lift a sample over it.
+        need = np.minimum(1.0, CEILING * 0.999 / np.maximum(loud, 1e-12))
+        steps = np.arange(1, len(out) + 1, dtype=np.float64) * self._release
+        # g[n] = min(limit + (n + 1) r, min over m <= n of need[m] + (n - m) r), at most 1.
+        running = np.minimum.accumulate(need - steps) + steps
+        gain = np.minimum(np.minimum(running, self._limit + steps), 1.0)
+        self._limit = float(gain[-1])
+        return (out * gain[:, None].astype(np.float32)).astype(np.float32)

@@ -1,0 +1,93 @@
+"""The sound device: miniaudio pulls blocks from the mixer on its own thread.
+
+`open_output(mixer)` opens the default playback device at 48 kHz stereo float with a
+~20 ms buffer and returns it, or returns None after one warning line naming what failed
+(no device, as on CI or a server; no miniaudio installed): the game then runs silent and
+nothing else changes. The C library's own complaints (ALSA prints a screenful when there
+is no card) are kept off the terminal while the device opens.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import sys
+from collections.abc import Generator, Iterator
+from typing import Any
+
+from game.audio.mixer import Mixer
+from game.audio.synth import RATE
+
+log = logging.getLogger(__name__)
+
+BUFFER_MS = 20
+
+
+class Output:
+    """An open playback device fed by `mixer`; `close()` stops it."""
+
+    def __init__(self, device: Any, mixer: Mixer) -> None:
+        self._device = device
+        self.mixer = mixer
+        self.name = str(getattr(device, "backend", "audio device"))
+        stream = _stream(mixer)
+        next(stream)
+        device.start(stream)
+
+    def close(self) -> None:
+        with contextlib.suppress(Exception):
+            self._device.close()
+
+
+def _stream(mixer: Mixer) -> Generator[bytes, int, None]:
+    """miniaudio's pull protocol: it sends how many frames it wants, we yield them."""
+    frames = yield b""
+    while True:
+        frames = yield mixer.render(frames).tobytes()
+
+
+@contextlib.contextmanager
+def _quiet_stderr() -> Iterator[None]:
+    """Send file descriptor 2 to /dev/null for a while (C libraries write there)."""
+    try:
+        fd = sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):
+        yield
+        return
+    sys.stderr.flush()
+    saved = os.dup(fd)
+    try:
+        with open(os.devnull, "w", encoding="utf-8") as null:
+            os.dup2(null.fileno(), fd)
+            yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+
+
+def open_output(mixer: Mixer) -> Output | None:
+    try:
+        import miniaudio  # type: ignore[import-untyped]  # noqa: PLC0415 (silent without it)
+    except ImportError:
+        log.warning("sound: the miniaudio package is not installed; playing silent")
+        return None
+    try:
+        with _quiet_stderr():
+            device = miniaudio.PlaybackDevice(
+                output_format=miniaudio.SampleFormat.FLOAT32,
+                nchannels=2,
+                sample_rate=RATE,
+                buffersize_msec=BUFFER_MS,
+                app_name="Chibi Shock",
+            )
+            return Output(device, mixer)
+    except Exception as error:  # miniaudio raises its own error kinds, and OSError
+        log.warning("sound: no playback device (%s); playing silent", _reason(error))
+        return None
+
+
+def _reason(error: Exception) -> str:
+    """miniaudio's errors carry (message, code): say the message."""
+    first = error.args[0] if error.args else error
+    return str(first) if str(first) else type(error).__name__

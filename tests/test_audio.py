@@ -1,0 +1,260 @@
+"""Sound: the clips, the mixer, and the cues that follow a match's event log.
+
+Everything renders offline (no device): a scripted CPU match played through the session
+and the mixer, its samples checked for when each cue starts, that silence is silent,
+that nothing passes the -1 dBFS ceiling, that the materials sound in the order of their
+hardness, and that rollbacks leave the soundtrack as a straight run's.
+"""
+
+from __future__ import annotations
+
+import logging
+import wave
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import pytest
+
+from game.audio import output, synth
+from game.audio.cues import SoundCues
+from game.audio.mixer import CEILING, FADE_S, VOICES, Mixer, pan_gains
+from game.audio.offline import Soundtrack, write_wav
+from game.audio.synth import RATE, TICK_FRAMES
+from game.controllers import CpuController, PatternController, ReplayController
+from game.session import MatchSession
+from game.sim import events as ev
+from game.sim.fighters import FighterDef
+from game.sim.inputs import KICK, PUNCH
+from game.sim.state import GameState
+from game.sim.view import MatchView
+
+Roster = Mapping[str, FighterDef]
+Samples = npt.NDArray[np.float32]
+TICKS = 900
+
+
+def _cpu(roster: Roster, seed: int = 4) -> MatchSession:
+    cpus = [CpuController("hard"), CpuController("hard")]
+    return MatchSession(roster, ("kiko", "bonbon"), cpus, seed=seed)
+
+
+def _recorded(
+    roster: Roster, ticks: int = TICKS
+) -> tuple[MatchSession, Soundtrack, list[tuple[int, MatchView, list[ev.Event], list[ev.Event]]]]:
+    """A CPU match with its soundtrack, and every event it drained, tick by tick."""
+    session = _cpu(roster)
+    track = Soundtrack(session)
+    drained = []
+    while session.tick < ticks:
+        session.advance()
+        fired, cancelled = session.drain_effects()
+        drained.append((session.tick, session.view, fired, cancelled))
+        track.cues.update(session.tick, session.view, fired, cancelled)
+        track.blocks.append(track.mixer.render(TICK_FRAMES))
+    return session, track, drained
+
+
+def _replayed(roster: Roster, drained: Sequence, skip: ev.EventKey | None = None) -> Samples:
+    """The same cues mixed again, with one event left out."""
+    cues = SoundCues(roster, Mixer())
+    blocks = []
+    for tick, view, fired, cancelled in drained:
+        cues.update(tick, view, [e for e in fired if e.key != skip], cancelled)
+        blocks.append(cues.mixer.render(TICK_FRAMES))
+    return np.concatenate(blocks)
+
+
+def test_each_cue_starts_in_the_tick_of_its_event(roster: Roster) -> None:
+    """Mix the match again without one event: the two soundtracks part at that event's
+    sound, which must begin within the tick of the event (here: the block mixed right
+    after the tick that made it)."""
+    _, track, drained = _recorded(roster)
+    full = track.samples()
+    events = [e for _, _, fired, _ in drained for e in fired]
+    kinds = {"hit": 3, "block": 3, "round_start": 1, "fight": 1, "knockdown": 1}
+    chosen = []
+    for kind, count in kinds.items():
+        chosen += [e for e in events if e.key[1] == kind][:count]
+    assert len(chosen) >= 7, [e.key for e in events]
+    for event in chosen:
+        without = _replayed(roster, drained, skip=event.key)
+        differs = np.flatnonzero(np.abs(full - without).max(axis=1) > 1e-6)
+        assert len(differs), f"{event.key} made no sound"
+        onset_tick = differs[0] // TICK_FRAMES
+        assert onset_tick - event.tick in (0, 1), (event.key, onset_tick)
+
+
+def test_silence_is_silent(roster: Roster) -> None:
+    mixer = Mixer()
+    assert not np.any(mixer.render(4800))
+    # Two fighters standing still: the bells of the intro, then nothing at all.
+    idle = PatternController(lambda tick: 0)
+    session = MatchSession(roster, ("kiko", "bonbon"), [idle, idle], seed=1)
+    track = Soundtrack(session)
+    for _ in range(600):
+        session.advance()
+        track.follow()
+    samples = track.samples()
+    assert np.abs(samples[: 120 * TICK_FRAMES]).max() > 0.05  # ROUND 1, FIGHT!
+    assert not np.any(samples[-120 * TICK_FRAMES :])  # and then exact zeros
+
+
+def test_the_peak_never_passes_minus_one_dbfs(roster: Roster) -> None:
+    _, track, _ = _recorded(roster)
+    assert 0.2 < np.abs(track.samples()).max() <= CEILING
+    # Every voice at once, the loudest clip at full gain, hard left and right.
+    mixer = Mixer()
+    heavy = synth.hit(roster["kiko"].material, kick=True, heavy=True)
+    for i in range(VOICES):
+        mixer.play(i, heavy, gain=1.0, pan=(-1.0, 1.0)[i % 2])
+    loud = np.concatenate([mixer.render(960) for _ in range(40)])
+    assert np.abs(loud).max() <= CEILING
+    assert np.abs(loud).max() > 0.8 * CEILING  # limited, not silenced
+
+
+def _pitch(clip: Samples) -> float:
+    spectrum = np.abs(np.fft.rfft(clip * np.hanning(len(clip))))
+    return float(np.fft.rfftfreq(len(clip), 1.0 / RATE)[spectrum.argmax()])
+
+
+def test_hit_sounds_rise_in_pitch_with_hardness_and_ring_with_the_half_life(
+    shipped_roster: Roster,
+) -> None:
+    materials = sorted({f.material for f in shipped_roster.values()}, key=lambda m: m.hardness_hz)
+    assert len(materials) >= 3
+    pitches = [_pitch(synth.hit(m, kick=False, heavy=False)) for m in materials]
+    assert pitches == sorted(pitches), list(zip([m.name for m in materials], pitches, strict=True))
+    for material, pitch in zip(materials, pitches, strict=True):
+        assert pitch == pytest.approx(synth.body_hz(material), rel=0.05)
+    # The body rings for the material's half-life: jelly hums on, stone is over at once.
+    lengths = {m.name: len(synth.hit(m, kick=False, heavy=False)) for m in materials}
+    by_half_life = sorted(materials, key=lambda m: m.half_life_ms)
+    assert lengths[by_half_life[0].name] < lengths[by_half_life[-1].name] / 3
+    # Kicks sound lower than punches on the same head.
+    wood = shipped_roster["kiko"].material
+    assert _pitch(synth.hit(wood, kick=True, heavy=False)) < _pitch(
+        synth.hit(wood, kick=False, heavy=False)
+    )
+
+
+def test_a_cancelled_cue_fades_out_within_a_few_milliseconds() -> None:
+    mixer = Mixer()
+    tone = np.ones(RATE, dtype=np.float32) * 0.5
+    mixer.play("a", tone)
+    assert np.abs(mixer.render(480)).max() > 0.3
+    mixer.stop("a")
+    faded = mixer.render(480)
+    fade = round(FADE_S * RATE)
+    assert np.abs(faded[:4]).max() > 0.2  # no click: it ramps down
+    assert not np.any(faded[fade:])
+    assert not mixer.voices
+
+
+def test_a_late_cue_joins_its_clip_where_it_would_be() -> None:
+    clip = np.linspace(0.1, 0.5, 4000, dtype=np.float32)
+    early, late = Mixer(), Mixer()
+    early.play("x", clip)
+    on_time = np.concatenate([early.render(TICK_FRAMES) for _ in range(4)])
+    late.play("x", clip, offset=2 * TICK_FRAMES)
+    joined = np.concatenate([late.render(TICK_FRAMES) for _ in range(2)])
+    assert np.array_equal(joined, on_time[2 * TICK_FRAMES :])
+    assert not late.play("y", clip, offset=len(clip))  # already over: nothing to play
+
+
+def test_the_mixer_pans_and_gives_way_to_new_voices() -> None:
+    left, right = pan_gains(1.0, -1.0)
+    assert left == pytest.approx(1.0) and right == pytest.approx(0.0, abs=1e-9)
+    middle = pan_gains(1.0, 0.0)
+    assert middle[0] == pytest.approx(middle[1]) == pytest.approx(2**-0.5)
+    mixer = Mixer()
+    long, short = np.ones(10_000, np.float32) * 0.01, np.ones(100, np.float32) * 0.01
+    for i in range(VOICES - 1):
+        mixer.play(("long", i), long)
+    mixer.play("short", short)
+    mixer.play("new", long)  # every voice busy: the one nearest its end gives way
+    assert len(mixer.voices) == VOICES
+    assert not mixer.playing("short") and mixer.playing("new")
+    mixer.muted = True
+    assert not np.any(mixer.render(256))
+
+
+class _Late:
+    """A remote player whose inputs never arrive in time: the session predicts them."""
+
+    label = "remote"
+
+    def buttons(self, state: GameState, player: int) -> int | None:
+        return None
+
+
+def test_rollbacks_give_the_soundtrack_of_a_straight_run(roster: Roster) -> None:
+    """Re-simulating the same inputs adds nothing; a remote side whose inputs come 10
+    ticks late, predicted wrongly first, still ends with the same cues and, tick by tick,
+    the straight run's loudness."""
+    straight, track, _ = _recorded(roster)
+    truth = straight.inputs
+    straight_keys = {e.key for t in straight.events.by_tick.values() for e in t}
+
+    # 1. Roll back 8 ticks every 10 and re-run the same inputs: the same samples exactly.
+    session = MatchSession(roster, ("kiko", "bonbon"), [ReplayController(truth)] * 2, seed=4)
+    again = Soundtrack(session)
+    while session.tick < TICKS:
+        session.advance()
+        if session.tick % 10 == 0:
+            session.rollback_to(session.tick - 8)
+            session.resimulate(session.tick + 8)
+        again.follow()
+    assert np.array_equal(again.samples(), track.samples())
+
+    # 2. Player 2 remote, 10 ticks late, wrongly predicted first, then corrected.
+    session = MatchSession(roster, ("kiko", "bonbon"), [ReplayController(truth), _Late()], seed=4)
+    online = Soundtrack(session)
+    while session.tick < TICKS:
+        session.advance()
+        now = session.tick
+        if now % 10 == 0:
+            for t in range(now - 8, now):
+                session.set_input(t, 1, truth[t][1] ^ (PUNCH | KICK), confirmed=False)
+            session.rollback_to(now - 8)
+            session.resimulate(now)
+            online.follow()  # this tick's sound, with the wrong guess in it
+            for t in range(now - 10, now):
+                session.set_input(t, 1, truth[t][1])
+            session.rollback_to(now - 10)
+            session.resimulate(now)
+            # The truth is cued at once and heard from the next tick's sound on.
+            online.cues.update(session.tick, session.view, *session.drain_effects())
+        else:
+            online.follow()
+    online_keys = {e.key for t in session.events.by_tick.values() for e in t}
+    assert online_keys == straight_keys
+    assert online.cues.started > track.cues.started  # some cues were guessed and taken back
+    loud_a = np.sqrt((track.samples() ** 2).reshape(-1, TICK_FRAMES * 2).mean(axis=1))
+    loud_b = np.sqrt((online.samples() ** 2).reshape(-1, TICK_FRAMES * 2).mean(axis=1))
+    assert np.corrcoef(loud_a, loud_b)[0, 1] > 0.9
+
+
+def test_no_device_means_one_warning_and_silence(
+    monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    import miniaudio  # type: ignore[import-untyped]
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise miniaudio.MiniaudioError("failed to init device", -401)
+
+    monkeypatch.setattr(miniaudio, "PlaybackDevice", refuse)
+    with caplog.at_level(logging.WARNING):
+        assert output.open_output(Mixer()) is None
+    lines = [r.getMessage() for r in caplog.records]
+    assert len(lines) == 1 and lines[0].startswith("sound: no playback device"), lines
+
+
+def test_a_match_writes_a_wav(roster: Roster, tmp_path: Path) -> None:
+    _, track, _ = _recorded(roster, ticks=240)
+    path = tmp_path / "match.wav"
+    write_wav(path, track.samples())
+    with wave.open(str(path)) as wav:
+        assert (wav.getnchannels(), wav.getsampwidth(), wav.getframerate()) == (2, 2, RATE)
+        assert wav.getnframes() == 240 * TICK_FRAMES
