@@ -9,6 +9,7 @@ hardness, and that rollbacks leave the soundtrack as a straight run's.
 from __future__ import annotations
 
 import logging
+import time
 import wave
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -73,11 +74,11 @@ def test_each_cue_starts_in_the_tick_of_its_event(roster: Roster) -> None:
     _, track, drained = _recorded(roster)
     full = track.samples()
     events = [e for _, _, fired, _ in drained for e in fired]
-    kinds = {"hit": 3, "block": 3, "round_start": 1, "fight": 1, "knockdown": 1}
+    kinds = {"hit": 3, "block": 3, "swing": 3, "round_start": 1, "fight": 1, "knockdown": 1}
     chosen = []
     for kind, count in kinds.items():
         chosen += [e for e in events if e.key[1] == kind][:count]
-    assert len(chosen) >= 7, [e.key for e in events]
+    assert len(chosen) >= 10, [e.key for e in events]
     for event in chosen:
         without = _replayed(roster, drained, skip=event.key)
         differs = np.flatnonzero(np.abs(full - without).max(axis=1) > 1e-6)
@@ -249,6 +250,29 @@ def test_no_device_means_one_warning_and_silence(
         assert output.open_output(Mixer()) is None
     lines = [r.getMessage() for r in caplog.records]
     assert len(lines) == 1 and lines[0].startswith("sound: no playback device"), lines
+
+
+def test_the_device_pulls_twenty_millisecond_blocks_from_the_mixer() -> None:
+    """miniaudio's null backend plays nowhere but pulls in real time, as a card does."""
+    pulled: list[int] = []
+
+    class Counting(Mixer):
+        def render(self, frames: int) -> Samples:
+            pulled.append(frames)
+            return super().render(frames)
+
+    mixer = Counting()
+    mixer.play("tone", np.full(RATE, 0.1, dtype=np.float32))
+    out = output.open_output(mixer, null_device=True)
+    assert out is not None
+    try:
+        deadline = time.monotonic() + 5.0
+        while sum(pulled) < RATE // 5 and time.monotonic() < deadline:
+            time.sleep(0.01)
+    finally:
+        out.close()
+    assert sum(pulled) >= RATE // 5, pulled
+    assert max(pulled) <= RATE // 50 * 2  # blocks of about the 20 ms buffer
 
 
 def test_a_match_writes_a_wav(roster: Roster, tmp_path: Path) -> None:

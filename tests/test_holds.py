@@ -11,7 +11,7 @@ import pytest
 
 from game.sim import inputs
 from game.sim.components import Action
-from game.sim.events import Hit
+from game.sim.events import Hit, Swing
 from game.sim.fighters import FighterDef, load_fighter, load_roster
 from game.sim.tables import AssetError
 from tests import fixtures
@@ -149,3 +149,15 @@ def test_the_cpu_holds_on_more_the_higher_its_level(shipped_roster: dict[str, Fi
     top, bottom = _cpu_holds_on(shipped_roster, "8", 60), _cpu_holds_on(shipped_roster, "1", 60)
     assert 10 <= top <= 40, top
     assert bottom < top / 2, (bottom, top)
+
+
+def test_a_held_move_swings_once(tmp_path: Path) -> None:
+    """The sound of a blow beginning (a Swing event) comes once for the press: the turn
+    into the held variant is the same swing going on."""
+    roster = _roster(tmp_path)
+    for held_ticks in (1, 12):
+        state = fight_state(roster, ("kiko", "tetsu"), 2.5)
+        events = hold(state, inputs.FORWARD | inputs.PUNCH, 0, held_ticks)
+        events += hold(state, 0, 0, 30)
+        swings = [e for e in events if isinstance(e, Swing) and e.player == 0]
+        assert [s.move for s in swings] == ["straight_punch"], held_ticks

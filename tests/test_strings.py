@@ -11,7 +11,7 @@ import pytest
 
 from game.sim.components import Action
 from game.sim.constants import INPUT_BUFFER_TICKS
-from game.sim.events import Block, Event, Hit
+from game.sim.events import Block, Event, Hit, Swing
 from game.sim.fighters import FighterDef
 from game.sim.inputs import DOWN, FORWARD, GUARD, KICK, PUNCH
 from game.sim.kinds import ActionKind
@@ -71,6 +71,10 @@ def test_a_string_combos_on_hit(roster: dict[str, FighterDef], ender: int, name:
         if trail[i][1] == 1 and trail[i][0] in ("one_two", name)
     ]
     assert starts == [("jab_punch", 6), ("one_two", 7)]
+    # Each blow of the string begins with its own swing (its whoosh), on its frame 1.
+    first_tick = state.tick - len(trail)
+    swings = [(e.move, trail[e.tick - first_tick][:2]) for e in events if isinstance(e, Swing)]
+    assert swings == [(m, (m, 1)) for m in ("jab_punch", "one_two", name)]
 
 
 @pytest.mark.parametrize(

@@ -34,6 +34,9 @@ PAN_HALF_WIDTH_M = 2.0
 PAN_MAX = 0.8
 HEAVY_DAMAGE = 14  # a blow this strong sounds heavy even if it does not knock down
 COUNTER_GAIN = 1.25
+# A swing that another of the same fighter's follows this soon was a move turning into
+# another (P, then P+K a tick later): its whoosh gives way.
+SWING_TURN_TICKS = 3
 
 
 class SoundBank:
@@ -45,6 +48,11 @@ class SoundBank:
         for material in self.materials.values():
             if material.name not in self._by_material:
                 self._by_material[material.name] = _material_clips(material)
+        self.whooshes = {
+            (kick, heavy): synth.whoosh(kick=kick, heavy=heavy)
+            for kick in (False, True)
+            for heavy in (False, True)
+        }
         self.block = synth.block()
         self.grab = synth.grab()
         self.escape = synth.escape()
@@ -85,10 +93,12 @@ class SoundCues:
         self.mixer = mixer
         self.bank = bank if bank is not None else SoundBank(roster)
         self.started = 0  # cues started (a test's count)
+        self._swings: dict[int, ev.Swing] = {}  # each fighter's last whoosh
 
     def reset(self) -> None:
         """A new match: its event keys start again from tick 0, so nothing carries over."""
         self.mixer.stop_all()
+        self._swings.clear()
 
     def update(
         self,
@@ -102,6 +112,11 @@ class SoundCues:
         for event in cancelled:
             self.mixer.stop(event.key)
         for event in fired:
+            if isinstance(event, ev.Swing):
+                last = self._swings.get(event.player)
+                if last is not None and 0 < event.tick - last.tick <= SWING_TURN_TICKS:
+                    self.mixer.stop(last.key)
+                self._swings[event.player] = event
             cue = self._cue(view, event)
             if cue is None:
                 continue
@@ -121,6 +136,11 @@ class SoundCues:
             name = "heavy" if heavy else "kick" if attack.limb is Limb.KICK else "punch"
             gain = 0.7 + min(0.3, e.damage / 40.0)
             return bank.of(struck, name), gain * (COUNTER_GAIN if e.counter else 1.0), e.point
+        if isinstance(e, ev.Swing):
+            attack = self.roster[ids[e.player]].moves[e.move].attack
+            heavy = attack.knockdown or attack.damage >= HEAVY_DAMAGE
+            clip = bank.whooshes[attack.limb is Limb.KICK, heavy]
+            return clip, 0.6 + min(0.4, attack.damage / 40.0), view.fighters[e.player].position
         if isinstance(e, ev.Block):
             return bank.block, 0.8, e.point
         if isinstance(e, ev.Throw):

@@ -66,7 +66,9 @@ def _quiet_stderr() -> Iterator[None]:
         os.close(saved)
 
 
-def open_output(mixer: Mixer) -> Output | None:
+def open_output(mixer: Mixer, *, null_device: bool = False) -> Output | None:
+    """The default playback device, or with `null_device` miniaudio's null backend (it
+    pulls in real time and plays nowhere: the tests' device)."""
     try:
         import miniaudio  # type: ignore[import-untyped]  # noqa: PLC0415 (silent without it)
     except ImportError:
@@ -80,6 +82,7 @@ def open_output(mixer: Mixer) -> Output | None:
                 sample_rate=RATE,
                 buffersize_msec=BUFFER_MS,
                 app_name="Chibi Shock",
+                backends=[miniaudio.Backend.NULL] if null_device else None,
             )
             return Output(device, mixer)
     except Exception as error:  # miniaudio raises its own error kinds, and OSError

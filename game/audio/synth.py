@@ -149,6 +149,20 @@ def ko(material: Material) -> Clip:
     return _finish(_mix((boom, 1.0), (ring, 0.5), (tail, 0.25)), 0.9)
 
 
+def whoosh(*, kick: bool, heavy: bool) -> Clip:
+    """An attack cutting the air: band-passed noise swelling to the blow and away; kicks
+    lower and longer than punches, heavy blows lower and longer still."""
+    seconds = (0.22 if kick else 0.15) * (1.35 if heavy else 1.0)
+    t = _times(seconds)
+    low, high = (500.0, 1600.0) if kick else (900.0, 3200.0)
+    if heavy:
+        low, high = low * 0.7, high * 0.7
+    noise = _noise(len(t), 23 + (1 if kick else 0) + (2 if heavy else 0))
+    band = _lowpass(noise, high) - _lowpass(noise, low)
+    swell = np.sin(np.pi * np.minimum(1.0, t / seconds) ** 0.7) ** 2
+    return _finish(band * swell, 0.3 if heavy else 0.22)
+
+
 def block() -> Clip:
     """The mesh shield stopping a blow: a short, bright electric buzz, quieter than a hit."""
     t = _times(0.14)

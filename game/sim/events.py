@@ -41,6 +41,20 @@ class Hit:
 
 
 @dataclass(frozen=True, slots=True)
+class Swing:
+    """An attack began: a new move's first frame (a string's next blow and a rising
+    attack too; not a held move turning into its variant)."""
+
+    tick: int
+    player: int
+    move: str
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "swing", self.player)
+
+
+@dataclass(frozen=True, slots=True)
 class Block:
     tick: int
     attacker: int
@@ -176,6 +190,7 @@ class MatchEnd:
 
 Event = (
     Hit
+    | Swing
     | Block
     | Throw
     | ThrowEscape

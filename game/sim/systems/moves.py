@@ -10,7 +10,7 @@ from typing import TypeVar
 from game.sim import actions, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
 from game.sim.constants import INPUT_BUFFER_TICKS
-from game.sim.events import Event
+from game.sim.events import Event, Swing
 from game.sim.fighters import DIRECTION_KEYS, THROW_BUTTONS, FighterDef
 from game.sim.inputs import TickInput
 from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES
@@ -42,6 +42,14 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
             # A new attack or throw, not one move turning into another (P then P+K).
             if action.frame == 1 and RULES[action.kind].offence and not RULES[before].offence:
                 _count_attack(state, who.player)
+            # A blow begins (a string's next one too); a held move turning into its
+            # variant goes on with the same swing.
+            if (
+                action.frame == 1
+                and action.kind is ATTACK
+                and fighter.moves[action.name].hold is None
+            ):
+                events.append(Swing(state.tick, who.player, action.name))
         elif RULES[action.kind].can_act and action.kind is not IDLE:
             actions.enter(action, IDLE)
 
