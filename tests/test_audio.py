@@ -18,8 +18,8 @@ import numpy as np
 import numpy.typing as npt
 import pytest
 
-from game.audio import output, synth
-from game.audio.cues import SoundCues
+from game.audio import clips, output, synth
+from game.audio.cues import SoundBank, SoundCues
 from game.audio.mixer import CEILING, FADE_S, VOICES, Mixer, pan_gains
 from game.audio.offline import Soundtrack, write_wav
 from game.audio.synth import RATE, TICK_FRAMES
@@ -29,7 +29,7 @@ from game.sim import events as ev
 from game.sim.fighters import FighterDef
 from game.sim.inputs import KICK, PUNCH
 from game.sim.state import GameState
-from game.sim.view import MatchView
+from game.sim.view import WINNER_AFTER_TICKS, MatchView
 
 Roster = Mapping[str, FighterDef]
 Samples = npt.NDArray[np.float32]
@@ -282,3 +282,96 @@ def test_a_match_writes_a_wav(roster: Roster, tmp_path: Path) -> None:
     with wave.open(str(path)) as wav:
         assert (wav.getnchannels(), wav.getsampwidth(), wav.getframerate()) == (2, 2, RATE)
         assert wav.getnframes() == 240 * TICK_FRAMES
+
+
+def test_the_announcer_calls_the_round_the_fight_the_finish_and_the_winner(
+    roster: Roster,
+) -> None:
+    """Voice lines go on the voice bus when their events fire; the winner's name comes
+    WINNER_AFTER_TICKS after the round's end, as the banner names the winner."""
+    lines = {
+        name: np.full(200, 0.2, dtype=np.float32)
+        for name in ("round_1", "final_round", "fight", "ko", "wins_kiko", "draw")
+    }
+    mixer = Mixer()
+    cues = SoundCues(roster, mixer, SoundBank(roster, voice=lines))
+    view = _cpu(roster).view
+    said: list[tuple[object, str]] = []
+
+    def played(events: list[ev.Event], tick: int) -> list[tuple[object, str]]:
+        mixer.voices.clear()
+        cues.update(tick, view, events, [])
+        return [(v.key, v.bus) for v in mixer.voices if v.bus == "voice"]
+
+    said = played([ev.RoundStart(0, 1)], 1)
+    assert [k for k, _ in said] == [(0, "round_start", 1, 1)]
+    assert mixer.voices[-1].clip is lines["round_1"]
+    final = 2 * view.rounds_to_win - 1
+    played([ev.RoundStart(500, final)], 501)
+    assert any(v.clip is lines["final_round"] for v in mixer.voices)
+    played([ev.Fight(90, 1)], 91)
+    assert any(v.clip is lines["fight"] for v in mixer.voices)
+    played([ev.RoundEnd(300, 1, "p1", "ko")], 301)
+    ko, winner = (v for v in mixer.voices if v.bus == "voice")
+    assert ko.clip is lines["ko"] and ko.position == 0
+    assert winner.clip is lines["wins_kiko"]  # player 1 is Kiko in _cpu
+    assert winner.position == -WINNER_AFTER_TICKS * TICK_FRAMES
+    # Taken back by a rollback before it was said: the delayed name goes too.
+    cues.update(302, view, [], [ev.RoundEnd(300, 1, "p1", "ko")])
+    mixer.render(TICK_FRAMES)
+    assert not any(v.bus == "voice" for v in mixer.voices)
+    # A line that is not there (a time-over with no "time" file) is silence, not an error.
+    played([ev.RoundEnd(400, 2, "draw", "time")], 401)
+    assert [v.clip is lines["draw"] for v in mixer.voices if v.bus == "voice"] == [True]
+
+
+def test_the_shipped_announcer_has_every_line(shipped_roster: Roster) -> None:
+    voice = clips.announcer()
+    wanted = {"round_1", "round_2", "final_round", "fight", "ko", "double_ko", "time"}
+    wanted |= {"ring_out", "draw"} | {f"wins_{fid}" for fid in shipped_roster}
+    assert wanted <= set(voice), wanted - set(voice)
+    for name, clip in voice.items():
+        assert 0.3 < len(clip) / RATE < 3.0, name
+        assert 0.5 < np.abs(clip).max() <= 1.0, name
+
+
+def _wav(
+    path: Path, *, channels: int = 1, width: int = 2, rate: int = RATE, frames: int = 480
+) -> Path:
+    with wave.open(str(path), "wb") as wav:
+        wav.setnchannels(channels)
+        wav.setsampwidth(width)
+        wav.setframerate(rate)
+        wav.writeframes(b"\x01\x00" * channels * (width // 2) * frames)
+    return path
+
+
+def test_a_bad_voice_file_is_one_line_naming_it(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    good = clips.load_wav(_wav(tmp_path / "good.wav"))
+    assert good.dtype == np.float32 and len(good) == 480
+    cases = {
+        "stereo.wav": (_wav(tmp_path / "stereo.wav", channels=2), "expected mono 16-bit"),
+        "slow.wav": (_wav(tmp_path / "slow.wav", rate=22050), "22050 Hz"),
+        "long.wav": (_wav(tmp_path / "long.wav", frames=11 * RATE), "longer than 10"),
+        "huge.wav": (_wav(tmp_path / "huge.wav", frames=25 * RATE), "larger than 2 MiB"),
+        "empty.wav": (_wav(tmp_path / "empty.wav", frames=0), "truncated"),
+    }
+    junk = tmp_path / "junk.wav"
+    junk.write_bytes(b"RIFF\x00\x00\x00\x00not a wave at all")
+    cases["junk.wav"] = (junk, "not a WAV file")
+    cut = tmp_path / "cut.wav"
+    cut.write_bytes(_wav(tmp_path / "whole.wav", frames=4800).read_bytes()[:3000])
+    cases["cut.wav"] = (cut, "truncated")
+    for name, (path, words) in cases.items():
+        with pytest.raises(clips.ClipError) as caught:
+            clips.load_wav(path)
+        message = str(caught.value)
+        assert message.startswith(str(path)) and words in message, (name, message)
+        assert "\n" not in message
+    # In the announcer's folder, a broken line is one warning and that line is silent.
+    with caplog.at_level(logging.WARNING):
+        voice = clips.announcer(tmp_path)
+    assert "good" in voice and "junk" not in voice
+    assert any("junk.wav" in r.getMessage() for r in caplog.records)

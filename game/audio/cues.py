@@ -21,14 +21,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
-from game.audio import synth
+from game.audio import clips, synth
 from game.audio.mixer import Mixer
 from game.audio.synth import TICK_FRAMES, Clip
 from game.sim import events as ev
 from game.sim.components import Vec3
 from game.sim.fighters import FighterDef, Limb, Material
-from game.sim.view import MatchView
+from game.sim.state import DRAW, PLAYER_NAMES
+from game.sim.view import WINNER_AFTER_TICKS, MatchView
 
 PAN_HALF_WIDTH_M = 2.0
 PAN_MAX = 0.8
@@ -39,10 +41,25 @@ COUNTER_GAIN = 1.25
 SWING_TURN_TICKS = 3
 
 
+@dataclass(frozen=True)
+class Sound:
+    """One clip an event plays: `part` 0 is keyed by the event's key, further parts by
+    (key..., part); `delay_ticks` after the event (the winner's name after the K.O.)."""
+
+    clip: Clip
+    gain: float
+    where: Vec3 | None  # None: the middle (the announcer, the bell)
+    bus: str = "effects"
+    part: int = 0
+    delay_ticks: int = 0
+
+
 class SoundBank:
     """Every clip the cues play, made once: per material the hits, fall and KO."""
 
-    def __init__(self, roster: Mapping[str, FighterDef]) -> None:
+    def __init__(
+        self, roster: Mapping[str, FighterDef], voice: Mapping[str, Clip] | None = None
+    ) -> None:
         self.materials = {fid: f.material for fid, f in roster.items()}
         self._by_material: dict[str, dict[str, Clip]] = {}
         for material in self.materials.values():
@@ -59,6 +76,14 @@ class SoundBank:
         self.landing = synth.landing()
         self.ring_out = synth.ring_out()
         self.bells = {n: synth.bell(n) for n in (1, 2, 3)}
+        self.voice = clips.announcer() if voice is None else voice
+
+    def say(self, line: str, *, part: int, delay_ticks: int = 0) -> list[Sound]:
+        """The announcer's `line`, if there is one (a missing file is silent)."""
+        clip = self.voice.get(line)
+        if clip is None:
+            return []
+        return [Sound(clip, 1.0, None, "voice", part, delay_ticks)]
 
     def of(self, fighter_id: str, name: str) -> Clip:
         return self._by_material[self.materials[fighter_id].name][name]
@@ -110,23 +135,28 @@ class SoundCues:
         """`tick` is the session's tick after the step `view` shows (the first tick not
         yet run): an event of tick `tick - 1` is on time."""
         for event in cancelled:
-            self.mixer.stop(event.key)
+            self.stop_cue(event)
         for event in fired:
             if isinstance(event, ev.Swing):
                 last = self._swings.get(event.player)
                 if last is not None and 0 < event.tick - last.tick <= SWING_TURN_TICKS:
                     self.mixer.stop(last.key)
                 self._swings[event.player] = event
-            cue = self._cue(view, event)
-            if cue is None:
-                continue
-            clip, gain, where = cue
-            late = max(0, tick - 1 - event.tick)
-            pan = 0.0 if where is None else pan_of(view, where)
-            if self.mixer.play(event.key, clip, gain=gain, pan=pan, offset=late * TICK_FRAMES):
-                self.started += 1
+            late = max(0, tick - 1 - event.tick) * TICK_FRAMES
+            for sound in self._sounds(view, event):
+                pan = 0.0 if sound.where is None else pan_of(view, sound.where)
+                key = event.key if sound.part == 0 else (*event.key, sound.part)
+                offset = late - sound.delay_ticks * TICK_FRAMES
+                if self.mixer.play(
+                    key, sound.clip, gain=sound.gain, pan=pan, offset=offset, bus=sound.bus
+                ):
+                    self.started += 1
 
-    def _cue(self, view: MatchView, e: ev.Event) -> tuple[Clip, float, Vec3 | None] | None:
+    def stop_cue(self, event: ev.Event) -> None:
+        """Fade out everything `event` started (its key, and its further parts)."""
+        self.mixer.stop_prefix(event.key)
+
+    def _sounds(self, view: MatchView, e: ev.Event) -> list[Sound]:
         bank = self.bank
         ids = (view.fighters[0].fighter_id, view.fighters[1].fighter_id)
         if isinstance(e, ev.Hit):
@@ -134,31 +164,39 @@ class SoundCues:
             attack = self.roster[ids[e.attacker]].moves[e.move].attack
             heavy = e.knockdown or e.damage >= HEAVY_DAMAGE
             name = "heavy" if heavy else "kick" if attack.limb is Limb.KICK else "punch"
-            gain = 0.7 + min(0.3, e.damage / 40.0)
-            return bank.of(struck, name), gain * (COUNTER_GAIN if e.counter else 1.0), e.point
+            gain = (0.7 + min(0.3, e.damage / 40.0)) * (COUNTER_GAIN if e.counter else 1.0)
+            return [Sound(bank.of(struck, name), gain, e.point)]
         if isinstance(e, ev.Swing):
             attack = self.roster[ids[e.player]].moves[e.move].attack
             heavy = attack.knockdown or attack.damage >= HEAVY_DAMAGE
             clip = bank.whooshes[attack.limb is Limb.KICK, heavy]
-            return clip, 0.6 + min(0.4, attack.damage / 40.0), view.fighters[e.player].position
+            gain = 0.6 + min(0.4, attack.damage / 40.0)
+            return [Sound(clip, gain, view.fighters[e.player].position)]
         if isinstance(e, ev.Block):
-            return bank.block, 0.8, e.point
+            return [Sound(bank.block, 0.8, e.point)]
         if isinstance(e, ev.Throw):
-            return bank.grab, 0.9, e.point
+            return [Sound(bank.grab, 0.9, e.point)]
         if isinstance(e, ev.ThrowEscape):
-            return bank.escape, 0.9, view.fighters[e.defender].position
+            return [Sound(bank.escape, 0.9, view.fighters[e.defender].position)]
         if isinstance(e, ev.Knockdown):
-            return bank.of(ids[e.player], "fall"), 0.9, e.point
+            return [Sound(bank.of(ids[e.player], "fall"), 0.9, e.point)]
         if isinstance(e, ev.ShockEvent) and e.cause == "landing":
-            return bank.landing, 0.8, view.fighters[e.player].position
+            return [Sound(bank.landing, 0.8, view.fighters[e.player].position)]
         if isinstance(e, ev.RingOut):
-            return bank.ring_out, 1.0, view.fighters[e.player].position
+            return [Sound(bank.ring_out, 1.0, view.fighters[e.player].position)]
         if isinstance(e, ev.KO):
-            return bank.of(ids[e.player], "ko"), 1.0, view.fighters[e.player].position
+            return [Sound(bank.of(ids[e.player], "ko"), 1.0, view.fighters[e.player].position)]
         if isinstance(e, ev.RoundStart):
-            return bank.bells[1], 0.8, None
+            final = e.round == 2 * view.rounds_to_win - 1
+            line = "final_round" if final else f"round_{e.round}"
+            return [Sound(bank.bells[1], 0.6, None), *bank.say(line, part=1)]
         if isinstance(e, ev.Fight):
-            return bank.bells[2], 0.8, None
+            return [Sound(bank.bells[2], 0.6, None), *bank.say("fight", part=1)]
         if isinstance(e, ev.RoundEnd):
-            return bank.bells[3], 0.8, None
-        return None
+            winner = "draw" if e.winner == DRAW else f"wins_{ids[PLAYER_NAMES.index(e.winner)]}"
+            return [
+                Sound(bank.bells[3], 0.6, None),
+                *bank.say(e.reason, part=1),
+                *bank.say(winner, part=2, delay_ticks=WINNER_AFTER_TICKS),
+            ]
+        return []

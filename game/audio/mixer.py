@@ -75,13 +75,13 @@ class Mixer:
         offset: int = 0,
         bus: str = "effects",
     ) -> bool:
-        """Start `clip` `offset` frames in (a cue confirmed late joins where it would be).
-        False if the offset is past its end. With every voice busy, the one nearest its
-        end gives way."""
+        """Start `clip` `offset` frames in (a cue confirmed late joins where it would be;
+        a negative offset starts it that many frames from now). False if the offset is
+        past its end. With every voice busy, the one nearest its end gives way."""
         if offset >= len(clip):
             return False
         left, right = pan_gains(gain, pan)
-        voice = Voice(key, clip, max(0, offset), left, right, bus)
+        voice = Voice(key, clip, offset, left, right, bus)
         with self._lock:
             if len(self.voices) >= self.voice_count:
                 self.voices.remove(min(self.voices, key=lambda v: len(v.clip) - v.position))
@@ -93,6 +93,17 @@ class Mixer:
         with self._lock:
             for voice in self.voices:
                 if voice.key == key and voice.fade_left < 0:
+                    voice.fade_left = self._fade
+
+    def stop_prefix(self, key: tuple[object, ...]) -> None:
+        """Fade out the voice keyed `key` and those keyed by `key` plus more (an event's
+        further parts)."""
+        n = len(key)
+        with self._lock:
+            for voice in self.voices:
+                k = voice.key
+                ours = k == key or (isinstance(k, tuple) and len(k) > n and k[:n] == key)
+                if ours and voice.fade_left < 0:
                     voice.fade_left = self._fade
 
     def stop_all(self) -> None:
@@ -123,6 +134,15 @@ class Mixer:
     def _mix_voice(self, voice: Voice, out: Block) -> bool:
         """Add `voice`'s next samples to `out`; False when it has ended."""
         frames = len(out)
+        if voice.position < 0:  # not started yet
+            wait = -voice.position
+            if voice.fade_left >= 0:
+                return False  # stopped before it began
+            if wait >= frames:
+                voice.position += frames
+                return True
+            voice.position = 0
+            return self._mix_voice(voice, out[wait:])
         n = min(frames, len(voice.clip) - voice.position)
         if voice.fade_left >= 0:
             n = min(n, voice.fade_left)
