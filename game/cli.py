@@ -211,7 +211,12 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--seconds", type=float, help="how much of the match, with --headless (default 20)"
     )
-    demo.add_argument("--out", type=Path, help="the animated GIF to write (implies --headless)")
+    demo.add_argument(
+        "--out",
+        type=Path,
+        help="FILE.gif: the match as an animated GIF; FILE.wav: its soundtrack (implies "
+        "--headless)",
+    )
     demo.add_argument(
         "--size",
         default=argparse.SUPPRESS,
@@ -555,10 +560,17 @@ def cmd_demo(args: argparse.Namespace) -> int:
         args.seconds = 20.0
     if not 0 < args.seconds <= 600:
         raise CliError(f"--seconds: must be in (0, 600], got {args.seconds}")
-    from game.render.demo import render_demo
-
+    suffix = args.out.suffix.lower()
+    if suffix not in (".gif", ".wav"):
+        raise CliError(
+            f"--out: {clip(str(args.out))} must end in .gif (the match) or .wav (its sound)"
+        )
     roster = _load_roster()
     fighters = _fighter_pair(args.fighters, roster)
+    if suffix == ".wav":
+        return _demo_wav(args, roster, fighters)
+    from game.render.demo import render_demo
+
     size = _size(args.size or "640x360", "--size")
 
     def progress(done: int, total: int) -> None:
@@ -582,6 +594,21 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     frames = _gl(work)
     print(f"\ndemo: wrote {args.out} ({frames} frames)", file=sys.stderr)
+    return 0
+
+
+def _demo_wav(
+    args: argparse.Namespace, roster: dict[str, FighterDef], fighters: tuple[str, str]
+) -> int:
+    """The attract match's soundtrack, without drawing it."""
+    from game.audio.offline import record_demo, write_wav
+
+    samples = record_demo(roster, fighters, seconds=args.seconds, seed=_seed(args.seed))
+    try:
+        write_wav(args.out, samples)
+    except OSError as exc:
+        raise CliError(f"{args.out}: cannot write: {exc.strerror}") from None
+    print(f"demo: wrote {args.out} ({len(samples) / 48_000:.1f} s of sound)", file=sys.stderr)
     return 0
 
 
@@ -644,18 +671,24 @@ def _window(
     from game.app.controls import controls_path, load_bindings
     from game.app.flow import Flow
     from game.app.replays import ReplayStore, replays_dir
+    from game.app.sound_settings import load_volumes, sound_path
     from game.app.window import GameWindow, RunOptions, WindowError
     from game.render.gl import RenderError
 
     roster = _load_roster()
     bindings, warnings = load_bindings(controls_path())
-    for warning in warnings:
+    volumes, sound_warnings = load_volumes(sound_path())
+    for warning in warnings + sound_warnings:
         logging.warning("%s", warning)
     size = _size(getattr(args, "size", None) or "1280x720", "--size")
     if args.capture is not None:
         _output(args.capture, "--capture")
     options = RunOptions(
-        size=size, fullscreen=args.fullscreen, quit_after_s=args.quit_after, capture=args.capture
+        size=size,
+        fullscreen=args.fullscreen,
+        quit_after_s=args.quit_after,
+        capture=args.capture,
+        volumes=volumes,
     )
     flow = Flow(roster, store=ReplayStore(replays_dir()))
     if start == "play":

@@ -298,6 +298,7 @@ def test_shock_trace_rehit(capsys: pytest.CaptureFixture[str]) -> None:
         ["render", "--scene", "idle", "--out", "/"],
         ["render", "--scene", "idle", "--out", ""],
         ["demo", "--seconds", "1", "--out", "."],
+        ["demo", "--seconds", "1", "--out", "clip.mp3"],
         ["sim", "--ticks", "10", "--record", "/"],
     ],
 )
@@ -410,6 +411,21 @@ def test_window_options_count_before_or_after_the_command(
     args = build_parser().parse_args(argv)
     assert args.quit_after == quit_after
     assert args.size == size
+
+
+def test_demo_writes_the_attract_match_s_soundtrack_as_a_wav(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    import wave
+
+    out = tmp_path / "track.wav"
+    code, _, err = _run(capsys, ["demo", "--seconds", "3", "--out", str(out)])
+    assert code == 0, err
+    assert "wrote" in err
+    with wave.open(str(out)) as wav:
+        assert (wav.getnchannels(), wav.getframerate()) == (2, 48_000)
+        assert wav.getnframes() == 3 * 48_000
+        assert any(wav.readframes(wav.getnframes()))  # the bell and ROUND 1: not silence
 
 
 def test_demo_out_implies_headless_and_seconds_alone_is_an_error(

@@ -13,7 +13,7 @@ import gc
 import logging
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import cast
 
@@ -26,6 +26,7 @@ from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardH
 from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
+from game.app.sound_settings import Volumes
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
 from game.audio.output import Output, open_output
@@ -55,6 +56,7 @@ class RunOptions:
     capture: Path | None = None
     # Open the sound device (without one, or with sound off, the game plays silent).
     sound: bool = True
+    volumes: Volumes = field(default_factory=Volumes)
 
 
 class GameWindow:
@@ -103,6 +105,7 @@ class GameWindow:
         # Sound: the cues follow the match's event log; the device pulls from the mixer on
         # its own thread. Without a device the mixer still runs (and is silent).
         self.mixer = Mixer()
+        options.volumes.apply(self.mixer)
         self.sound = SoundCues(roster, self.mixer)
         self.output: Output | None = open_output(self.mixer) if options.sound else None
         self.gamepads = [

@@ -19,8 +19,10 @@ import numpy.typing as npt
 from game.audio.cues import SoundBank, SoundCues
 from game.audio.mixer import Mixer
 from game.audio.synth import RATE, TICK_FRAMES
+from game.controllers import CpuController
 from game.files import atomic_write
 from game.session import MatchSession
+from game.sim.constants import TICK_HZ
 from game.sim.fighters import FighterDef
 
 
@@ -61,6 +63,19 @@ def wav_bytes(samples: npt.NDArray[np.float32]) -> bytes:
 
 def write_wav(path: Path, samples: npt.NDArray[np.float32]) -> None:
     atomic_write(path, wav_bytes(samples))
+
+
+def record_demo(
+    roster: Mapping[str, FighterDef], fighters: tuple[str, str], *, seconds: float, seed: int
+) -> npt.NDArray[np.float32]:
+    """The attract match (CPU against CPU) as `demo --out FILE.wav` hears it."""
+    cpus = [CpuController(), CpuController()]
+    session = MatchSession(roster, fighters, cpus, seed=seed)
+    track = Soundtrack(session)
+    for _ in range(max(1, round(seconds * TICK_HZ))):
+        session.advance()
+        track.follow()
+    return track.samples()
 
 
 def bench_mixer(roster: Mapping[str, FighterDef], *, buffers: int = 2000) -> dict[str, object]:
