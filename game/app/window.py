@@ -27,6 +27,7 @@ from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
 from game.app.sound_settings import Volumes
+from game.app.ui_sound import Glance, UiSound
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
 from game.audio.output import Output, open_output
@@ -107,6 +108,7 @@ class GameWindow:
         self.mixer = Mixer()
         options.volumes.apply(self.mixer)
         self.sound = SoundCues(roster, self.mixer)
+        self.ui_sound = UiSound(self.mixer)  # the menus' sounds and the music
         self.output: Output | None = open_output(self.mixer) if options.sound else None
         self.gamepads = [
             Gamepad(jid, f"gamepad {jid + 1}", _gamepad_state, bindings.pad)
@@ -193,7 +195,9 @@ class GameWindow:
                 glfw.poll_events()
                 pads = self.read_pads()
                 tick_before = flow.session.tick if flow.session is not None else -1
+                glance = Glance.of(flow)
                 flow.tick(pads, key=self._key_went_down)
+                self.ui_sound.update(glance, flow)
                 self._key_went_down = False
                 session = flow.session
                 if session is not shown:

@@ -28,6 +28,8 @@ CEILING = 10.0 ** (-1.0 / 20.0)  # -1 dBFS
 RELEASE_S = 0.25
 FADE_S = 0.004  # a cancelled cue's fade-out
 VOICES = 16
+DUCK = 0.35  # the music's level while the announcer speaks
+DUCK_S = 0.08  # how fast it goes down and comes back
 BUSES = ("effects", "voice", "music")
 
 Block = npt.NDArray[np.float32]
@@ -42,6 +44,8 @@ class Voice:
     right: float
     bus: str
     fade_left: int = -1  # frames of fade-out still to go; -1 = not fading
+    fade_total: int = 1  # the whole fade's frames (the ramp runs fade_left / fade_total)
+    loop: bool = False  # music: from its end straight back to its start
 
 
 def pan_gains(gain: float, pan: float) -> tuple[float, float]:
@@ -61,6 +65,7 @@ class Mixer:
         self._limit = 1.0  # the limiter's gain at the end of the last block
         self._release = 1.0 / (RELEASE_S * rate)
         self._fade = max(1, round(FADE_S * rate))
+        self._duck = 1.0  # the music bus's ducking at the end of the last block
         self._lock = threading.Lock()
 
     # -- from the game's thread ---------------------------------------------------------
@@ -74,6 +79,7 @@ class Mixer:
         pan: float = 0.0,
         offset: int = 0,
         bus: str = "effects",
+        loop: bool = False,
     ) -> bool:
         """Start `clip` `offset` frames in (a cue confirmed late joins where it would be;
         a negative offset starts it that many frames from now). False if the offset is
@@ -81,19 +87,22 @@ class Mixer:
         if offset >= len(clip):
             return False
         left, right = pan_gains(gain, pan)
-        voice = Voice(key, clip, offset, left, right, bus)
+        voice = Voice(key, clip, offset, left, right, bus, loop=loop)
         with self._lock:
             if len(self.voices) >= self.voice_count:
-                self.voices.remove(min(self.voices, key=lambda v: len(v.clip) - v.position))
+                # Never the music: it never nears an end.
+                short = [v for v in self.voices if not v.loop] or self.voices
+                self.voices.remove(min(short, key=lambda v: len(v.clip) - v.position))
             self.voices.append(voice)
         return True
 
-    def stop(self, key: Hashable) -> None:
-        """Fade out (over FADE_S) every voice playing `key`."""
+    def stop(self, key: Hashable, fade_s: float = FADE_S) -> None:
+        """Fade out (over `fade_s`) every voice playing `key`."""
+        frames = max(1, round(fade_s * self.rate))
         with self._lock:
             for voice in self.voices:
                 if voice.key == key and voice.fade_left < 0:
-                    voice.fade_left = self._fade
+                    voice.fade_left = voice.fade_total = frames
 
     def stop_prefix(self, key: tuple[object, ...]) -> None:
         """Fade out the voice keyed `key` and those keyed by `key` plus more (an event's
@@ -104,13 +113,13 @@ class Mixer:
                 k = voice.key
                 ours = k == key or (isinstance(k, tuple) and len(k) > n and k[:n] == key)
                 if ours and voice.fade_left < 0:
-                    voice.fade_left = self._fade
+                    voice.fade_left = voice.fade_total = self._fade
 
     def stop_all(self) -> None:
         with self._lock:
             for voice in self.voices:
                 if voice.fade_left < 0:
-                    voice.fade_left = self._fade
+                    voice.fade_left = voice.fade_total = self._fade
 
     def playing(self, key: Hashable) -> bool:
         with self._lock:
@@ -121,9 +130,11 @@ class Mixer:
     def render(self, frames: int) -> Block:
         out = np.zeros((frames, 2), dtype=np.float32)
         with self._lock:
+            speaking = any(v.bus == "voice" and v.position >= 0 for v in self.voices)
+            duck = self._duck_ramp(frames, DUCK if speaking else 1.0)
             kept = []
             for voice in self.voices:
-                if self._mix_voice(voice, out):
+                if self._mix_voice(voice, out, duck if voice.bus == "music" else None):
                     kept.append(voice)
             self.voices = kept
         gain = 0.0 if self.muted else self.master
@@ -131,9 +142,32 @@ class Mixer:
             out *= gain
         return self._limited(out)
 
-    def _mix_voice(self, voice: Voice, out: Block) -> bool:
-        """Add `voice`'s next samples to `out`; False when it has ended."""
+    def _duck_ramp(self, frames: int, target: float) -> Block:
+        """The music's gain over this block, moving towards `target` at DUCK_S a step."""
+        step = (1.0 - DUCK) / (DUCK_S * self.rate)
+        change = np.arange(1, frames + 1, dtype=np.float64) * step
+        if target < self._duck:
+            ramp = np.maximum(target, self._duck - change)
+        else:
+            ramp = np.minimum(target, self._duck + change)
+        self._duck = float(ramp[-1])
+        return ramp.astype(np.float32)
+
+    def _mix_voice(self, voice: Voice, out: Block, duck: Block | None = None) -> bool:
+        """Add `voice`'s next samples to `out` (the music's times `duck`); False when it
+        has ended."""
         frames = len(out)
+        if voice.loop and voice.position >= len(voice.clip):
+            voice.position = 0  # it ended on the last block's last sample
+        if voice.loop and voice.position >= 0 and voice.position + frames > len(voice.clip):
+            # Round the end of a loop: this block in two parts, the end and the start.
+            first = len(voice.clip) - voice.position
+            alive = self._mix_voice(voice, out[:first], None if duck is None else duck[:first])
+            if not alive:
+                return False
+            voice.position = 0
+            rest = None if duck is None else duck[first:]
+            return self._mix_voice(voice, out[first:], rest)
         if voice.position < 0:  # not started yet
             wait = -voice.position
             if voice.fade_left >= 0:
@@ -142,7 +176,7 @@ class Mixer:
                 voice.position += frames
                 return True
             voice.position = 0
-            return self._mix_voice(voice, out[wait:])
+            return self._mix_voice(voice, out[wait:], None if duck is None else duck[wait:])
         n = min(frames, len(voice.clip) - voice.position)
         if voice.fade_left >= 0:
             n = min(n, voice.fade_left)
@@ -151,13 +185,17 @@ class Mixer:
         samples = voice.clip[voice.position : voice.position + n]
         bus = self.bus_gain.get(voice.bus, 1.0)
         if voice.fade_left >= 0:
-            ramp = (voice.fade_left - np.arange(n, dtype=np.float32)) / np.float32(self._fade)
-            samples = (samples * ramp).astype(np.float32)
+            left = voice.fade_left - np.arange(n, dtype=np.float32)
+            samples = (samples * (left / np.float32(voice.fade_total))).astype(np.float32)
             voice.fade_left -= n
+        if duck is not None:
+            samples = (samples * duck[:n]).astype(np.float32)
         out[:n, 0] += samples * (voice.left * bus)
         out[:n, 1] += samples * (voice.right * bus)
         voice.position += n
-        return voice.position < len(voice.clip) and voice.fade_left != 0
+        if voice.fade_left == 0:
+            return False
+        return voice.loop or voice.position < len(voice.clip)
 
     def _limited(self, out: Block) -> Block:
         loud = np.abs(out).max(axis=1)

@@ -227,3 +227,31 @@ def bell(strikes: int) -> Clip:
     for i in range(strikes):
         out[i * gap : i * gap + len(t)] += ding
     return _finish(out, 0.6)
+
+
+def _notes(notes: tuple[tuple[float, float], ...], *, bright: float) -> npt.NDArray[np.float64]:
+    """Short tones one after another: (Hz, seconds) each, with a touch of the octave."""
+    parts = []
+    for hz, seconds in notes:
+        t = _times(seconds)
+        tone = np.sin(2.0 * math.pi * hz * t) + bright * np.sin(4.0 * math.pi * hz * t)
+        parts.append(tone * _decay(t, seconds / 2.5))
+    return np.concatenate(parts)
+
+
+def menu(kind: str) -> Clip:
+    """The menus' sounds: `move` (a blip), `confirm` (a rising pair), `back` (a falling
+    pair), `pick` (the select screen's bright stab), `pause` (a falling three-note sting)."""
+    if kind == "move":
+        return _finish(_notes(((1200.0, 0.035),), bright=0.2), 0.25)
+    if kind == "confirm":
+        return _finish(_notes(((880.0, 0.06), (1320.0, 0.09)), bright=0.3), 0.3)
+    if kind == "back":
+        return _finish(_notes(((990.0, 0.06), (660.0, 0.09)), bright=0.3), 0.28)
+    if kind == "pick":
+        t = _times(0.35)
+        chord = sum(np.sin(2.0 * math.pi * hz * t) for hz in (440.0, 554.4, 659.3, 880.0))
+        return _finish(np.asarray(chord) * _decay(t, 0.08), 0.4)
+    if kind == "pause":
+        return _finish(_notes(((880.0, 0.08), (659.3, 0.08), (440.0, 0.2)), bright=0.4), 0.35)
+    raise ValueError(f"no menu sound {kind!r}")

@@ -1,0 +1,86 @@
+"""The menus' sounds and the music, from what the screens do.
+
+After each tick of the flow the window compares what is on screen with the tick before
+(`Glance`: the screen, the cursor, who has picked on the select screen) and plays one
+menu sound for the change: the cursor moving, a screen opening (confirm) or closing
+(back), a fighter picked, the game paused. The music follows the screen: the title
+track in the menus, the match track during a fight (also watched: attract, replays),
+cross-faded over half a second; the mixer ducks it under the announcer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from game.app.flow import Flow
+from game.audio import music, synth
+from game.audio.mixer import Mixer
+from game.audio.synth import Clip
+
+MATCH_SCREENS = ("match", "pause", "attract", "replay")
+# Screens further in than the title: going to one confirms, coming back from one is back.
+DEPTH = {"title": 0, "select": 1, "controls": 2, "replays": 1, "results": 2, "match": 2}
+MUSIC_FADE_S = 0.5
+MENU_GAIN = 0.8
+MUSIC_GAIN = 0.7
+
+
+@dataclass(frozen=True)
+class Glance:
+    screen: str
+    cursor: int
+    picked: tuple[bool, ...]
+
+    @staticmethod
+    def of(flow: Flow) -> Glance:
+        return Glance(flow.screen, flow.cursor, tuple(side.ready for side in flow.sides))
+
+
+def menu_sound(before: Glance, after: Glance) -> str | None:
+    """Which menu sound the change from `before` to `after` makes, if any."""
+    if after.screen != before.screen:
+        if after.screen == "pause":
+            return "pause"
+        if before.screen == "pause":
+            return "confirm" if after.screen == "match" else "back"
+        if before.screen == "attract" or after.screen in ("attract", "replay"):
+            return None  # the attract mode comes and goes by itself
+        deeper = DEPTH.get(after.screen, 1) > DEPTH.get(before.screen, 1)
+        return "confirm" if deeper else "back"
+    if after.screen == "select" and sum(after.picked) > sum(before.picked):
+        return "pick"
+    if after.screen == "select" and sum(after.picked) < sum(before.picked):
+        return "back"
+    if after.cursor != before.cursor and after.screen not in MATCH_SCREENS:
+        return "move"
+    return None
+
+
+class UiSound:
+    def __init__(self, mixer: Mixer) -> None:
+        self.mixer = mixer
+        self.clips: dict[str, Clip] = {
+            kind: synth.menu(kind) for kind in ("move", "confirm", "back", "pick", "pause")
+        }
+        self.tracks = music.tracks()
+        self.track: str | None = None
+        self._count = 0
+
+    def update(self, before: Glance, flow: Flow) -> None:
+        after = Glance.of(flow)
+        kind = menu_sound(before, after)
+        if kind is not None:
+            self._count += 1
+            self.mixer.play(("menu", self._count), self.clips[kind], gain=MENU_GAIN)
+        self.follow_music(after.screen)
+
+    def follow_music(self, screen: str) -> None:
+        track = "match" if screen in MATCH_SCREENS else "title"
+        if track == self.track:
+            return
+        if self.track is not None:
+            self.mixer.stop(("music", self.track), fade_s=MUSIC_FADE_S)
+        self.track = track
+        self.mixer.play(
+            ("music", track), self.tracks[track], gain=MUSIC_GAIN, bus="music", loop=True
+        )
