@@ -214,8 +214,8 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--out",
         type=Path,
-        help="FILE.gif: the match as an animated GIF; FILE.wav: its soundtrack (implies "
-        "--headless)",
+        help="FILE.gif: the match as an animated GIF; FILE.mp4: as a video with its sound; "
+        "FILE.wav: its soundtrack alone (implies --headless)",
     )
     demo.add_argument(
         "--size",
@@ -561,17 +561,19 @@ def cmd_demo(args: argparse.Namespace) -> int:
     if not 0 < args.seconds <= 600:
         raise CliError(f"--seconds: must be in (0, 600], got {args.seconds}")
     suffix = args.out.suffix.lower()
-    if suffix not in (".gif", ".wav"):
+    if suffix not in (".gif", ".wav", ".mp4"):
         raise CliError(
-            f"--out: {clip(str(args.out))} must end in .gif (the match) or .wav (its sound)"
+            f"--out: {clip(str(args.out))} must end in .gif or .mp4 (the match; the MP4 "
+            "with its sound) or .wav (its sound)"
         )
     roster = _load_roster()
     fighters = _fighter_pair(args.fighters, roster)
     if suffix == ".wav":
         return _demo_wav(args, roster, fighters)
-    from game.render.demo import render_demo
+    from game.render.demo import render_demo, render_demo_video
 
     size = _size(args.size or "640x360", "--size")
+    render = render_demo_video if suffix == ".mp4" else render_demo
 
     def progress(done: int, total: int) -> None:
         if done == 1 or done % 60 < 3 or done == total:
@@ -580,7 +582,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     def work() -> int:
         try:
-            return render_demo(
+            return render(
                 roster,
                 fighters,
                 seconds=args.seconds,

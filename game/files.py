@@ -15,6 +15,7 @@ import errno
 import os
 import stat
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 NEW_FILE_MODE = 0o666  # before the umask, as open() would create it
@@ -25,6 +26,18 @@ def atomic_write(path: Path, data: bytes) -> None:
     file keeps its permission bits; a new one gets the usual ones (not mkstemp's 0600).
     A symlink is written through (the file it points to is replaced, the link stays); a
     directory, a device or a FIFO is refused before anything is written."""
+
+    def write(tmp: Path) -> None:
+        with tmp.open("wb") as f:
+            f.write(data)
+
+    atomic_write_with(path, write)
+
+
+def atomic_write_with(path: Path, write: Callable[[Path], None]) -> None:
+    """`atomic_write` for a file too big to hold in memory (a video): `write(tmp)` fills
+    a temporary file beside `path` however it likes (another process may write it),
+    then it is flushed to the disk and renamed over `path`; on any failure it is gone."""
     if path.is_symlink():
         path = path.resolve()
     if path.is_dir():
@@ -37,11 +50,11 @@ def atomic_write(path: Path, data: bytes) -> None:
         mode = stat.S_IMODE(path.stat().st_mode)
     except FileNotFoundError:
         mode = NEW_FILE_MODE & ~_umask()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=directory)
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
+        os.close(fd)
+        write(Path(tmp))
+        with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
         os.chmod(tmp, mode)
         os.replace(tmp, path)

@@ -196,6 +196,29 @@ def test_demo_headless_writes_an_animated_gif(
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d.gif"]
 
 
+def test_demo_writes_a_video_with_its_soundtrack(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    import subprocess
+
+    import imageio_ffmpeg  # type: ignore[import-untyped]
+
+    out = tmp_path / "clip.mp4"
+    code, _, err = _run(capsys, ["demo", "--seconds", "2", "--out", str(out), "--size", "160x90"])
+    assert code == 0, err
+    assert f"wrote {out}" in err and "60 frames" in err
+    probe = subprocess.run(
+        [imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-i", str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+    ).stderr
+    assert "Video: h264" in probe and "160x90" in probe and "30 fps" in probe, probe
+    assert "Audio: aac" in probe and "48000 Hz, stereo" in probe, probe
+    assert "Duration: 00:00:02.0" in probe, probe
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["clip.mp4"]  # no temporary left
+
+
 def test_demo_progress_reaches_100_percent(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:

@@ -65,17 +65,45 @@ def write_wav(path: Path, samples: npt.NDArray[np.float32]) -> None:
     atomic_write(path, wav_bytes(samples))
 
 
+def demo_session(
+    roster: Mapping[str, FighterDef], fighters: tuple[str, str], seed: int
+) -> MatchSession:
+    """The attract match: CPU against CPU (the same seed, the same match)."""
+    return MatchSession(roster, fighters, [CpuController(), CpuController()], seed=seed)
+
+
 def record_demo(
     roster: Mapping[str, FighterDef], fighters: tuple[str, str], *, seconds: float, seed: int
 ) -> npt.NDArray[np.float32]:
-    """The attract match (CPU against CPU) as `demo --out FILE.wav` hears it."""
-    cpus = [CpuController(), CpuController()]
-    session = MatchSession(roster, fighters, cpus, seed=seed)
+    """The attract match as `demo --out FILE.wav` hears it."""
+    session = demo_session(roster, fighters, seed)
     track = Soundtrack(session)
     for _ in range(max(1, round(seconds * TICK_HZ))):
         session.advance()
         track.follow()
     return track.samples()
+
+
+def stream_demo_wav(
+    roster: Mapping[str, FighterDef],
+    fighters: tuple[str, str],
+    *,
+    seconds: float,
+    seed: int,
+    path: Path,
+) -> None:
+    """The same soundtrack written to `path` a tick at a time (memory stays flat)."""
+    session = demo_session(roster, fighters, seed)
+    cues = SoundCues(roster, Mixer())
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(2)
+        out.setsampwidth(2)
+        out.setframerate(RATE)
+        for _ in range(max(1, round(seconds * TICK_HZ))):
+            session.advance()
+            cues.update(session.tick, session.view, *session.drain_effects())
+            block = cues.mixer.render(TICK_FRAMES)
+            out.writeframes((np.clip(block, -1.0, 1.0) * 32767.0).round().astype("<i2").tobytes())
 
 
 def bench_mixer(roster: Mapping[str, FighterDef], *, buffers: int = 2000) -> dict[str, object]:
