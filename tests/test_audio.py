@@ -75,6 +75,7 @@ def test_each_cue_starts_in_the_tick_of_its_event(roster: Roster) -> None:
     full = track.samples()
     events = [e for _, _, fired, _ in drained for e in fired]
     kinds = {"hit": 3, "block": 3, "swing": 3, "round_start": 1, "fight": 1, "knockdown": 1}
+    kinds |= {"take_off": 1}
     chosen = []
     for kind, count in kinds.items():
         chosen += [e for e in events if e.key[1] == kind][:count]
@@ -375,3 +376,15 @@ def test_a_bad_voice_file_is_one_line_naming_it(
         voice = clips.announcer(tmp_path)
     assert "good" in voice and "junk" not in voice
     assert any("junk.wav" in r.getMessage() for r in caplog.records)
+
+
+def test_a_jump_and_its_landing_are_heard(roster: Roster) -> None:
+    mixer = Mixer()
+    cues = SoundCues(roster, mixer, SoundBank(roster, voice={}))
+    view = _cpu(roster).view
+    cues.update(11, view, [ev.TakeOff(10, 0)], [])
+    assert [v.clip is cues.bank.jump for v in mixer.voices] == [True]
+    assert mixer.voices[0].left > mixer.voices[0].right  # player 1 starts on the left
+    landing = ev.ShockEvent(40, 0, "landing", (0.0, -0.1, 0.0), (0.0, 0.0, 0.0))
+    cues.update(41, view, [landing], [])
+    assert mixer.voices[-1].clip is cues.bank.landing

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from game.sim.components import Action, Transform
-from game.sim.events import Hit
+from game.sim.events import Hit, TakeOff
 from game.sim.fighters import FighterDef
 from game.sim.inputs import BACK, DOWN, PUNCH, UP
 from game.sim.kinds import ActionKind
@@ -76,12 +76,18 @@ def test_a_straight_blow_misses_a_sidestep_a_circular_one_hits(
 def test_up_held_jumps_and_a_tap_does_not(roster: dict[str, FighterDef]) -> None:
     jump = roster["kiko"].moves["jump"].jump
     state = fight_state(roster, distance=2.0)
+    events = []
     for _ in range(jump.startup_frames + 3):
-        step(state, (UP, 0))
+        events += step(state, (UP, 0))
     assert action(state, 0).kind is ActionKind.JUMP
     assert state.world.component(state.fighters[0], Transform).y > 0.0
+    # The take-off is an event (its sound), once, on the tick the feet leave the floor.
+    take_offs = [e for e in events if isinstance(e, TakeOff)]
+    assert [(e.player, e.tick - take_offs[0].tick) for e in take_offs] == [(0, 0)]
     state = fight_state(roster, distance=2.0)
+    events = []
     for t in range(20):
-        step(state, (UP if t < 2 else 0, 0))
+        events += step(state, (UP if t < 2 else 0, 0))
     assert action(state, 0).kind is ActionKind.IDLE
     assert state.world.component(state.fighters[0], Transform).y == 0.0
+    assert not any(isinstance(e, TakeOff) for e in events)

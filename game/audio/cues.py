@@ -73,6 +73,7 @@ class SoundBank:
         self.block = synth.block()
         self.grab = synth.grab()
         self.escape = synth.escape()
+        self.jump = synth.jump()
         self.landing = synth.landing()
         self.ring_out = synth.ring_out()
         self.bells = {n: synth.bell(n) for n in (1, 2, 3)}
@@ -180,6 +181,8 @@ class SoundCues:
             return [Sound(bank.escape, 0.9, view.fighters[e.defender].position)]
         if isinstance(e, ev.Knockdown):
             return [Sound(bank.of(ids[e.player], "fall"), 0.9, e.point)]
+        if isinstance(e, ev.TakeOff):
+            return [Sound(bank.jump, 0.8, view.fighters[e.player].position)]
         if isinstance(e, ev.ShockEvent) and e.cause == "landing":
             return [Sound(bank.landing, 0.8, view.fighters[e.player].position)]
         if isinstance(e, ev.RingOut):

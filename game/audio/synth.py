@@ -191,6 +191,15 @@ def fall(material: Material) -> Clip:
     return _finish(_mix((_thump(60.0, 0.07, 0.5), 1.0), (dust, 0.5), (knock, 0.35)), 0.85)
 
 
+def jump() -> Clip:
+    """Off the floor: a scuff of the feet and a short spring rising in pitch."""
+    t = _times(0.16)
+    f = 260.0 * (1.0 + 1.2 * t / 0.16)
+    spring = np.sin(2.0 * math.pi * np.cumsum(f) / RATE) * _decay(t, 0.04)
+    scuff = _transient(0.03, 3000.0, 29)
+    return _finish(_mix((scuff, 0.8), (spring, 0.5)), 0.3)
+
+
 def landing() -> Clip:
     """Feet back on the floor after a jump: a soft thump."""
     return _finish(

@@ -1,4 +1,4 @@
-"""Drawing frames without a window: an EGL context, a framebuffer, PNG and GIF files."""
+"""Drawing frames without a window: an EGL context, a framebuffer, PNG files."""
 
 from __future__ import annotations
 
@@ -70,20 +70,4 @@ def save_png(image: Image.Image, path: Path) -> None:
     """Write atomically (`files.atomic_write`), so a failed write leaves no half image."""
     data = io.BytesIO()
     image.save(data, format="PNG")
-    atomic_write(path, data.getvalue())
-
-
-def save_gif(frames: list[Image.Image], path: Path, frame_ms: int) -> None:
-    """An animated GIF (looping), written atomically."""
-    data = io.BytesIO()
-    first, rest = frames[0], frames[1:]
-    first.save(
-        data,
-        format="GIF",
-        save_all=True,
-        append_images=rest,
-        duration=frame_ms,
-        loop=0,
-        optimize=False,
-    )
     atomic_write(path, data.getvalue())

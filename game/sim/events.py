@@ -55,6 +55,18 @@ class Swing:
 
 
 @dataclass(frozen=True, slots=True)
+class TakeOff:
+    """A jump left the floor (its landing is a ShockEvent, cause "landing")."""
+
+    tick: int
+    player: int
+
+    @property
+    def key(self) -> EventKey:
+        return (self.tick, "take_off", self.player)
+
+
+@dataclass(frozen=True, slots=True)
 class Block:
     tick: int
     attacker: int
@@ -191,6 +203,7 @@ class MatchEnd:
 Event = (
     Hit
     | Swing
+    | TakeOff
     | Block
     | Throw
     | ThrowEscape

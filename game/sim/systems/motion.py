@@ -18,7 +18,7 @@ from __future__ import annotations
 from game.sim import actions, geometry, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Motion, Shock, Transform, Vec3
 from game.sim.constants import GROUND_FRICTION_PER_TICK, OUTSIDE_FLOOR_M
-from game.sim.events import Event, Knockdown
+from game.sim.events import Event, Knockdown, TakeOff
 from game.sim.fighters import FighterDef, JumpData
 from game.sim.inputs import TickInput
 from game.sim.kinds import (
@@ -67,6 +67,7 @@ def move_fighters(state: GameState, tick_input: TickInput, events: list[Event]) 
                 jump = fighter.moves[action.name].jump
                 if action.frame > jump.startup_frames:
                     _take_off(world.component(entity, Controls).held, t, m, jump)
+                    events.append(TakeOff(state.tick, who.player))
             elif kind is ATTACK:
                 attack = fighter.moves[action.name].attack
                 if action.frame <= attack.last_active:
