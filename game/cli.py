@@ -690,9 +690,8 @@ def _window(
         fullscreen=args.fullscreen,
         quit_after_s=args.quit_after,
         capture=args.capture,
-        volumes=volumes,
     )
-    flow = Flow(roster, store=ReplayStore(replays_dir()))
+    flow = Flow(roster, store=ReplayStore(replays_dir()), volumes=volumes, sound_file=sound_path())
     if start == "play":
         flow.start_match(
             play_sides(args.p1, args.p2, args.cpu_level, args.fighters, roster, args.kids)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+from pathlib import Path
 
 from game.app.devices import Pad
 from game.app.flow import (
@@ -11,9 +12,11 @@ from game.app.flow import (
     MENU_AFTER_MATCH_TICKS,
     RESULTS_AFTER_TICKS,
     Flow,
+    Side,
     level_index,
 )
 from game.app.replays import ReplayStore
+from game.app.sound_settings import load_volumes
 from game.replay import load_replay
 from game.sim import events as ev
 from game.sim.components import Health
@@ -192,8 +195,43 @@ def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
     assert flow.screen == "title"
     assert flow.cursor == 4  # back on CONTROLS, where it was
     press(flow, DOWN)
+    press(flow, DOWN)
     press(flow, PUNCH)
     assert flow.quit
+
+
+def test_the_sound_screen_sets_and_saves_the_volumes(
+    roster: dict[str, FighterDef], tmp_path: Path
+) -> None:
+    saved = tmp_path / "sound.toml"
+    flow = Flow(roster, sound_file=saved)
+    for _ in range(5):
+        press(flow, DOWN)
+    press(flow, PUNCH)  # SOUND
+    assert flow.screen == "sound" and flow.cursor == 0
+    press(flow, Pad(right=True))  # master 80 -> 90
+    press(flow, DOWN)
+    press(flow, DOWN)
+    press(flow, DOWN)  # music
+    for _ in range(9):
+        press(flow, Pad(left=True))  # 70 -> 0, and no lower
+    assert flow.volumes.of("master") == 90 and flow.volumes.of("music") == 0
+    assert not saved.exists()  # written when leaving, once
+    press(flow, KICK)
+    assert flow.screen == "title" and flow.cursor == 5  # back on SOUND
+    volumes, warnings = load_volumes(saved)
+    assert warnings == [] and volumes == flow.volumes
+    # From the pause menu too, back to the pause menu; nothing changed, nothing written.
+    saved.unlink()
+    flow.start_match([Side(cpu=False, device=0), Side(cpu=True, device=-1, fighter=1)])
+    press(flow, START)
+    for _ in range(3):
+        press(flow, DOWN)
+    press(flow, PUNCH)
+    assert flow.screen == "sound"
+    press(flow, START)
+    assert flow.screen == "pause" and flow.cursor == 3
+    assert not saved.exists()
 
 
 def test_a_new_challenger_joins_a_match_against_the_cpu(roster: dict[str, FighterDef]) -> None:

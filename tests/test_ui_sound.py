@@ -25,6 +25,14 @@ TITLE = Glance("title", 0, ())
         (Glance("pause", 0, ()), Glance("match", 0, ()), "confirm"),
         (Glance("pause", 1, ()), Glance("title", 0, ()), "back"),
         (Glance("controls", 0, ()), TITLE, "back"),
+        (TITLE, Glance("sound", 0, ()), "confirm"),
+        (Glance("pause", 3, ()), Glance("sound", 0, ()), "confirm"),
+        (Glance("sound", 4, ()), Glance("pause", 3, ()), "back"),
+        (
+            Glance("sound", 0, (), (("master", 80),)),
+            Glance("sound", 0, (), (("master", 90),)),
+            "move",
+        ),
         (Glance("match", 0, ()), Glance("match", 3, ()), None),  # not a menu
         (TITLE, Glance("attract", 0, ()), None),  # by itself, after a while
         (Glance("attract", 0, ()), TITLE, None),

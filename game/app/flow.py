@@ -28,6 +28,7 @@ from game.app.devices import (
     to_buttons,
 )
 from game.app.replays import ReplayStore
+from game.app.sound_settings import CHANNELS, Volumes, save_volumes
 from game.controllers import CpuController, HeldController
 from game.replay import Replay, ReplayError, check_fighters
 from game.session import Controller, MatchSession, replay_session
@@ -41,8 +42,11 @@ from game.sim.state import GameState, MatchConfig
 ATTRACT_AFTER_TICKS = 20 * TICK_HZ
 UNJOINED = -2  # a person's side no device has claimed yet (2P versus, before P2 joins)
 RESULTS_AFTER_TICKS = 2 * TICK_HZ  # the match-over banner shows this long first
-TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "REPLAYS", "CONTROLS", "QUIT")
-PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "QUIT TO TITLE")
+TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "REPLAYS", "CONTROLS", "SOUND", "QUIT")
+PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "SOUND", "QUIT TO TITLE")
+# The SOUND screen: a volume a line (left / right: VOLUME_STEP percent), then BACK.
+SOUND_ITEMS = (*(c.upper() for c in CHANNELS), "BACK")
+VOLUME_STEP = 10
 RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
 REPLAYS_SHOWN = 8  # lines of the replay list on screen at once
 # A menu that follows the match (results) answers only once every control has been let go
@@ -108,6 +112,11 @@ class Flow:
     saved_to: Path | None = None
     # The screen and cursor CONTROLS was opened from, to come back to.
     previous_cursor: int = 0
+    # The sound volumes (the window's mixer follows them), and the file the SOUND screen
+    # saves them to when they were changed (None: not saved).
+    volumes: Volumes = field(default_factory=Volumes)
+    sound_file: Path | None = None
+    volumes_changed: bool = False
     # Ticks (and a release of every control) before the results menu answers.
     menu_lock_ticks: int = 0
     menu_locked: bool = False
@@ -221,6 +230,8 @@ class Flow:
                 self._to_replays()
             elif choice == "CONTROLS":
                 self._to_controls("title")
+            elif choice == "SOUND":
+                self._to_sound("title")
             else:
                 self.quit = True
         elif self.idle_ticks >= ATTRACT_AFTER_TICKS:
@@ -399,6 +410,8 @@ class Flow:
                 self.screen = "match"
             elif choice == "CONTROLS":
                 self._to_controls("pause")
+            elif choice == "SOUND":
+                self._to_sound("pause")
             else:
                 self._to_title()
         return []
@@ -433,6 +446,33 @@ class Flow:
             self.screen = self.previous_screen or "title"
             self.cursor = self.previous_cursor
         return []
+
+    def _tick_sound(
+        self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
+    ) -> list[Event]:
+        press = _first(presses)
+        self.cursor = _move(self.cursor, press, len(SOUND_ITEMS))
+        on_back = SOUND_ITEMS[self.cursor] == "BACK"
+        if not on_back and (press.left or press.right):
+            channel = CHANNELS[self.cursor]
+            step = VOLUME_STEP if press.right else -VOLUME_STEP
+            self.volumes = self.volumes.changed(channel, self.volumes.of(channel) + step)
+            self.volumes_changed = True
+        if press.back or press.start or (press.confirm and on_back):
+            if self.volumes_changed and self.sound_file is not None:
+                try:
+                    save_volumes(self.sound_file, self.volumes)
+                except OSError as exc:
+                    self.announce(f"CANNOT SAVE {self.sound_file.name}: {exc.strerror}")
+            self.volumes_changed = False
+            self.screen = self.previous_screen or "title"
+            self.cursor = self.previous_cursor
+        return []
+
+    def _to_sound(self, came_from: str) -> None:
+        self.previous_screen, self.previous_cursor = came_from, self.cursor
+        self.screen = "sound"
+        self.cursor = 0
 
     def _to_controls(self, came_from: str) -> None:
         self.previous_screen, self.previous_cursor = came_from, self.cursor

@@ -14,6 +14,7 @@ from game.app.flow import (
     PAUSE_ITEMS,
     REPLAYS_SHOWN,
     RESULT_ITEMS,
+    SOUND_ITEMS,
     TITLE_ITEMS,
     UNJOINED,
     Flow,
@@ -146,6 +147,7 @@ def menu_key(
         id(bindings),
         results,
         tuple(flow.replay_files) if flow.screen == "replays" else (),
+        flow.volumes if flow.screen == "sound" else None,
     )
 
 
@@ -173,7 +175,7 @@ def draw_menu(
             shadow=(0.3, 0.05, 0.0, 0.9),
         )
         batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
-        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 300 * u, u)
+        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 296 * u, u, spacing=52.0)
         batch.text(
             title_hint(bindings),
             width / 2,
@@ -184,7 +186,7 @@ def draw_menu(
         )
     elif screen == "select":
         _select(batch, flow, width, height, u)
-    elif screen in ("pause", "results", "controls"):
+    elif screen in ("pause", "results", "controls", "sound"):
         batch.box(0, 0, width, height, DIM)
         if screen == "pause":
             batch.text("PAUSE", width / 2, 150 * u, 96 * u, GOLD, align="center")
@@ -207,6 +209,8 @@ def draw_menu(
             _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
             if flow.message:  # SAVE REPLAY: where it went, or why not
                 batch.text(flow.message, width / 2, 655 * u, 24 * u, GREY, align="center")
+        elif screen == "sound":
+            _sound(batch, flow, width, u)
         else:
             _controls(batch, bindings, width, u)
     elif screen == "replays":
@@ -291,12 +295,38 @@ def _replays(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
 
 
 def _items(
-    batch: OverlayBatch, items: tuple[str, ...], cursor: int, x: float, y: float, u: float
+    batch: OverlayBatch,
+    items: tuple[str, ...],
+    cursor: int,
+    x: float,
+    y: float,
+    u: float,
+    spacing: float = 62.0,
 ) -> None:
     for i, item in enumerate(items):
         selected = i == cursor
         text = f"> {item} <" if selected else item
-        batch.text(text, x, y + i * 62 * u, 44 * u, GOLD if selected else WHITE, align="center")
+        batch.text(
+            text, x, y + i * spacing * u, 44 * u, GOLD if selected else WHITE, align="center"
+        )
+
+
+def _sound(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
+    """The SOUND screen: each channel's volume, left / right to change it."""
+    batch.text("SOUND", width / 2, 60 * u, 72 * u, GOLD, align="center")
+    lines = tuple(
+        f"{item}  {flow.volumes.of(item.lower())} %" if item != "BACK" else item
+        for item in SOUND_ITEMS
+    )
+    _items(batch, lines, flow.cursor, width / 2, 200 * u, u)
+    batch.text(
+        "UP / DOWN: choose   LEFT / RIGHT: volume   KICK: back (saved)   M: mute",
+        width / 2,
+        650 * u,
+        26 * u,
+        GREY,
+        align="center",
+    )
 
 
 def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) -> None:

@@ -1,6 +1,7 @@
 """Sound volumes: `sound.toml` beside controls.toml, read by the same rules (the first
 run writes the defaults; a file that cannot be used is one warning naming the line and
-the field, the defaults play and the file is left as it was).
+the field, the defaults play and the file is left as it was). The SOUND screen writes it
+when the player changes a volume there.
 
     [volume]      # percent, 0 to 100
     master = 80
@@ -18,6 +19,7 @@ from pathlib import Path
 from game.app import settings
 from game.app.settings import BadField
 from game.audio.mixer import BUSES, Mixer
+from game.files import atomic_write
 
 CHANNELS = ("master", *BUSES)
 DEFAULT_PERCENT = {"master": 80, "effects": 100, "voice": 100, "music": 70}
@@ -32,6 +34,11 @@ class Volumes:
     def of(self, channel: str) -> int:
         return dict(self.percent)[channel]
 
+    def changed(self, channel: str, percent: int) -> Volumes:
+        """These volumes with `channel` at `percent` (kept within 0-100)."""
+        value = max(0, min(100, percent))
+        return Volumes(tuple((c, value if c == channel else p) for c, p in self.percent))
+
     def apply(self, mixer: Mixer) -> None:
         mixer.master = self.of("master") / 100.0
         for bus in BUSES:
@@ -42,14 +49,22 @@ def sound_path(environ: dict[str, str] | os._Environ[str] = os.environ) -> Path:
     return settings.config_path("sound.toml", environ)
 
 
-def default_text() -> str:
+def default_text(volumes: Volumes | None = None) -> str:
+    """The file's text for `volumes` (the defaults if None)."""
+    volumes = volumes if volumes is not None else Volumes()
     lines = [
         "# Chibi Shock sound volumes, in percent (0 to 100). M mutes while playing.",
         "",
         "[volume]",
     ]
-    lines += [f"{channel} = {DEFAULT_PERCENT[channel]}" for channel in CHANNELS]
+    lines += [f"{channel} = {volumes.of(channel)}" for channel in CHANNELS]
     return "\n".join(lines) + "\n"
+
+
+def save_volumes(path: Path, volumes: Volumes) -> None:
+    """What the SOUND screen set, written whole (atomic_write). Raises OSError."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(path, default_text(volumes).encode("utf-8"))
 
 
 def load_volumes(path: Path) -> tuple[Volumes, list[str]]:

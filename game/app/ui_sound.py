@@ -19,7 +19,8 @@ from game.audio.synth import Clip
 
 MATCH_SCREENS = ("match", "pause", "attract", "replay")
 # Screens further in than the title: going to one confirms, coming back from one is back.
-DEPTH = {"title": 0, "select": 1, "controls": 2, "replays": 1, "results": 2, "match": 2}
+DEPTH = {"title": 0, "select": 1, "controls": 2, "sound": 2, "replays": 1, "results": 2}
+DEPTH["match"] = 2
 MUSIC_FADE_S = 0.5
 MENU_GAIN = 0.8
 MUSIC_GAIN = 0.7
@@ -30,19 +31,23 @@ class Glance:
     screen: str
     cursor: int
     picked: tuple[bool, ...]
+    volumes: tuple[tuple[str, int], ...] = ()
 
     @staticmethod
     def of(flow: Flow) -> Glance:
-        return Glance(flow.screen, flow.cursor, tuple(side.ready for side in flow.sides))
+        picked = tuple(side.ready for side in flow.sides)
+        return Glance(flow.screen, flow.cursor, picked, flow.volumes.percent)
 
 
 def menu_sound(before: Glance, after: Glance) -> str | None:
     """Which menu sound the change from `before` to `after` makes, if any."""
     if after.screen != before.screen:
-        if after.screen == "pause":
+        if after.screen == "pause" and before.screen == "match":
             return "pause"
         if before.screen == "pause":
-            return "confirm" if after.screen == "match" else "back"
+            return "back" if after.screen == "title" else "confirm"
+        if after.screen == "pause":
+            return "back"  # from CONTROLS or SOUND opened in the pause menu
         if before.screen == "attract" or after.screen in ("attract", "replay"):
             return None  # the attract mode comes and goes by itself
         deeper = DEPTH.get(after.screen, 1) > DEPTH.get(before.screen, 1)
@@ -53,6 +58,8 @@ def menu_sound(before: Glance, after: Glance) -> str | None:
         return "back"
     if after.cursor != before.cursor and after.screen not in MATCH_SCREENS:
         return "move"
+    if after.volumes != before.volumes:
+        return "move"  # a volume turned up or down on the SOUND screen
     return None
 
 

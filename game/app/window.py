@@ -13,7 +13,7 @@ import gc
 import logging
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import cast
 
@@ -26,7 +26,6 @@ from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardH
 from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
-from game.app.sound_settings import Volumes
 from game.app.ui_sound import Glance, UiSound
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
@@ -57,7 +56,6 @@ class RunOptions:
     capture: Path | None = None
     # Open the sound device (without one, or with sound off, the game plays silent).
     sound: bool = True
-    volumes: Volumes = field(default_factory=Volumes)
 
 
 class GameWindow:
@@ -106,7 +104,6 @@ class GameWindow:
         # Sound: the cues follow the match's event log; the device pulls from the mixer on
         # its own thread. Without a device the mixer still runs (and is silent).
         self.mixer = Mixer()
-        options.volumes.apply(self.mixer)
         self.sound = SoundCues(roster, self.mixer)
         self.ui_sound = UiSound(self.mixer)  # the menus' sounds and the music
         self.output: Output | None = open_output(self.mixer) if options.sound else None
@@ -197,6 +194,7 @@ class GameWindow:
                 tick_before = flow.session.tick if flow.session is not None else -1
                 glance = Glance.of(flow)
                 flow.tick(pads, key=self._key_went_down)
+                flow.volumes.apply(self.mixer)  # the SOUND screen may have changed them
                 self.ui_sound.update(glance, flow)
                 self._key_went_down = False
                 session = flow.session
