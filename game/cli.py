@@ -545,16 +545,16 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     if args.out is not None:
-        args.headless = True  # a GIF is only ever rendered offscreen
+        args.headless = True  # a clip is only ever rendered offscreen
     if not args.headless:
         if args.seconds is not None:
             raise CliError(
-                "demo: --seconds is for the GIF (with --out FILE.gif); "
+                "demo: --seconds is for a clip (with --out FILE.gif, .mp4 or .wav); "
                 "the window runs until a key (or --quit-after SECONDS)"
             )
         return _window(args, "attract")
     if args.out is None:
-        raise CliError("demo: give --out FILE.gif")
+        raise CliError("demo: give --out FILE.gif, FILE.mp4 or FILE.wav")
     _output(args.out, "--out")
     if args.seconds is None:
         args.seconds = 20.0

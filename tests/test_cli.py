@@ -445,4 +445,4 @@ def test_demo_out_implies_headless_and_seconds_alone_is_an_error(
     assert calls and calls[0]["seconds"] == 1.0 and calls[0]["out"] == out
     assert main(["demo", "--seconds", "1"]) == 2
     err = capsys.readouterr().err
-    assert "--seconds is for the GIF" in err and err.count("error") == 1
+    assert "--seconds is for a clip" in err and err.count("error") == 1
