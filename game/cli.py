@@ -602,15 +602,21 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def _demo_wav(
     args: argparse.Namespace, roster: dict[str, FighterDef], fighters: tuple[str, str]
 ) -> int:
-    """The attract match's soundtrack, without drawing it."""
-    from game.audio.offline import record_demo, write_wav
+    """The attract match's soundtrack, without drawing it: streamed to the file a tick at a
+    time (memory stays flat), written whole or not at all."""
+    from game.audio.offline import stream_demo_wav
+    from game.files import atomic_write_with
 
-    samples = record_demo(roster, fighters, seconds=args.seconds, seed=_seed(args.seed))
+    seed = _seed(args.seed)
+
+    def write(tmp: Path) -> None:
+        stream_demo_wav(roster, fighters, seconds=args.seconds, seed=seed, path=tmp)
+
     try:
-        write_wav(args.out, samples)
+        atomic_write_with(args.out, write)
     except OSError as exc:
         raise CliError(f"{args.out}: cannot write: {exc.strerror}") from None
-    print(f"demo: wrote {args.out} ({len(samples) / 48_000:.1f} s of sound)", file=sys.stderr)
+    print(f"demo: wrote {args.out} ({args.seconds:.1f} s of sound)", file=sys.stderr)
     return 0
 
 

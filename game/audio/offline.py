@@ -72,18 +72,6 @@ def demo_session(
     return MatchSession(roster, fighters, [CpuController(), CpuController()], seed=seed)
 
 
-def record_demo(
-    roster: Mapping[str, FighterDef], fighters: tuple[str, str], *, seconds: float, seed: int
-) -> npt.NDArray[np.float32]:
-    """The attract match as `demo --out FILE.wav` hears it."""
-    session = demo_session(roster, fighters, seed)
-    track = Soundtrack(session)
-    for _ in range(max(1, round(seconds * TICK_HZ))):
-        session.advance()
-        track.follow()
-    return track.samples()
-
-
 def stream_demo_wav(
     roster: Mapping[str, FighterDef],
     fighters: tuple[str, str],
@@ -92,7 +80,8 @@ def stream_demo_wav(
     seed: int,
     path: Path,
 ) -> None:
-    """The same soundtrack written to `path` a tick at a time (memory stays flat)."""
+    """The attract match's soundtrack (`demo --out FILE.wav`, and the MP4's), written to
+    `path` a tick at a time: memory stays flat however long."""
     session = demo_session(roster, fighters, seed)
     cues = SoundCues(roster, Mixer())
     with wave.open(str(path), "wb") as out:
