@@ -570,10 +570,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
     fighters = _fighter_pair(args.fighters, roster)
     if suffix == ".wav":
         return _demo_wav(args, roster, fighters)
-    from game.render.demo import render_demo, render_demo_video
+    from game.render.demo import render_demo
 
     size = _size(args.size or "640x360", "--size")
-    render = render_demo_video if suffix == ".mp4" else render_demo
 
     def progress(done: int, total: int) -> None:
         if done == 1 or done % 60 < 3 or done == total:
@@ -582,7 +581,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     def work() -> int:
         try:
-            return render(
+            return render_demo(
                 roster,
                 fighters,
                 seconds=args.seconds,
@@ -590,6 +589,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
                 size=size,
                 seed=_seed(args.seed),
                 progress=progress,
+                video=suffix == ".mp4",
             )
         except OSError as exc:
             raise CliError(f"{args.out}: cannot write: {exc.strerror}") from None

@@ -26,6 +26,7 @@ from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardH
 from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
+from game.app.sound_settings import Volumes
 from game.app.ui_sound import Glance, UiSound
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
@@ -174,6 +175,7 @@ class GameWindow:
         clock = time.perf_counter
         step = FixedStep()
         presentation = Presentation()
+        applied: Volumes | None = None
         shown = flow.session
         # Whether the match on screen ran in the last tick: drawing between its last two
         # views only makes sense while it does (paused, or a replay at its end, it holds).
@@ -194,7 +196,9 @@ class GameWindow:
                 tick_before = flow.session.tick if flow.session is not None else -1
                 glance = Glance.of(flow)
                 flow.tick(pads, key=self._key_went_down)
-                flow.volumes.apply(self.mixer)  # the SOUND screen may have changed them
+                if flow.volumes is not applied:  # set at start, or on the SOUND screen
+                    applied = flow.volumes
+                    applied.apply(self.mixer)
                 self.ui_sound.update(glance, flow)
                 self._key_went_down = False
                 session = flow.session

@@ -35,36 +35,10 @@ def render_demo(
     size: tuple[int, int],
     seed: int,
     progress: Callable[[int, int], None],
+    video: bool = False,
 ) -> int:
-    """Simulate at 60 Hz, keep every third tick as a GIF frame; return the frame count."""
-    return _encode(roster, fighters, seconds, out, size, seed, progress, video=False)
-
-
-def render_demo_video(
-    roster: Mapping[str, FighterDef],
-    fighters: tuple[str, str],
-    *,
-    seconds: float,
-    out: Path,
-    size: tuple[int, int],
-    seed: int,
-    progress: Callable[[int, int], None],
-) -> int:
-    """The match as H.264 at 30 fps with its AAC soundtrack; return the frame count."""
-    return _encode(roster, fighters, seconds, out, size, seed, progress, video=True)
-
-
-def _encode(
-    roster: Mapping[str, FighterDef],
-    fighters: tuple[str, str],
-    seconds: float,
-    out: Path,
-    size: tuple[int, int],
-    seed: int,
-    progress: Callable[[int, int], None],
-    *,
-    video: bool,
-) -> int:
+    """Simulate at 60 Hz and encode every third tick as a GIF frame, or with `video`
+    every second tick as H.264 with the AAC soundtrack; return the frame count."""
     import imageio_ffmpeg  # type: ignore[import-untyped]  # noqa: PLC0415 (only for clips)
 
     from game.audio.offline import demo_session, stream_demo_wav  # noqa: PLC0415
