@@ -193,6 +193,19 @@ class MatchSession:
     def inputs(self) -> tuple[TickInput, ...]:
         return tuple(self._inputs)
 
+    @property
+    def logged(self) -> int:
+        """Ticks in the input log (more than `tick` after a rollback stopped short)."""
+        return len(self._inputs)
+
+    def snapshot_at(self, tick: int) -> Snapshot | None:
+        """The state at the start of `tick`, if the session still has it: the current
+        tick, or one of the last `snapshot_ticks` in the ring."""
+        if tick == self.state.tick:
+            return save(self.state)
+        slot = self._ring[tick % len(self._ring)] if 0 <= tick < self.state.tick else None
+        return slot[1] if slot is not None and slot[0] == tick else None
+
     def is_confirmed(self, tick: int, player: int) -> bool:
         return 0 <= tick < len(self._known) and self._known[tick][player]
 
@@ -295,10 +308,16 @@ class MatchSession:
         load(self.state, slot[1])
         self.events.undo_from(tick)
 
-    def resimulate(self, until: int) -> None:
-        """After a rollback: advance through the log back up to tick `until`. Views are
-        extracted only for the last two ticks, the ones presentation draws between."""
+    def resimulate(self, until: int, *, stop_when_over: bool = False) -> None:
+        """After a rollback: advance through the log back up to tick `until` (or, with
+        `stop_when_over`, to the tick the match ends on if that comes first: an online
+        match ends on the first tick it is over). Views are extracted only for the last
+        two ticks, the ones presentation draws between."""
         while self.state.tick < until:
+            if stop_when_over and self.over:
+                if self._views:
+                    self.previous_view = self.view = extract(self.state)
+                return
             self._advance(view=self.state.tick >= until - 2)
 
     def peek(self, tick_input: TickInput) -> MatchView:

@@ -69,6 +69,7 @@ class FakeNetwork:
     now_ms: float = 0.0
     _queue: list[tuple[float, int, int, bytes]] = field(default_factory=list)
     _order: int = 0
+    cut_off: bool = False
 
     def __post_init__(self) -> None:
         self._links = (
@@ -85,10 +86,15 @@ class FakeNetwork:
     def endpoint(self, side: int) -> Endpoint:
         return Endpoint(self, side)
 
+    def cut(self) -> None:
+        """Pull the cable: nothing in flight arrives, nothing sent from now on does."""
+        self.cut_off = True
+        self._queue.clear()
+
     def send(self, side: int, data: bytes) -> None:
         link = self._links[side]
         link.sent += 1
-        if link.lost_now():
+        if self.cut_off or link.lost_now():
             link.lost += 1
             return
         copies = 2 if link.rng.random() < link.damage.duplicate else 1

@@ -1,43 +1,73 @@
 """The rollback protocol's messages, packed with `struct`: small, fixed layouts, checked
 field by field on the way in.
 
-Every datagram starts with a header: the magic b"CS", the protocol version and the
-message type. `decode` accepts exactly the layouts below and raises `ProtocolError` for
-anything else (too short, too long, a foreign or future packet, a count out of range,
-buttons outside the 8 the game has), so whatever a packet holds, the worst it can do is
-be counted and dropped.
+Every datagram starts with a header: the magic b"CS", the protocol version, the
+message type and the session token (a random number the host draws for the match: a
+packet of another match, an earlier one on the same ports, is not this one's), and ends
+with a CRC-32 of everything before it (a packet damaged on the way is dropped, not
+believed). `decode` accepts exactly the layouts below and raises `ProtocolError` for
+anything else (too short, too long, a foreign or future packet, a bad CRC, a count out
+of range, buttons outside the 8 the game has), so whatever a packet holds, the worst it
+can do is be counted and dropped.
 
 - `Inputs`: this side's inputs from `first_tick` on (1 to `MAX_INPUTS`: every one the
   peer has not acknowledged, so a lost packet is covered by the next, not resent), and
   `ack`, the last tick of the peer's inputs received in order (-1: none yet).
-- `Quality`: how far ahead this side runs (frames, averaged) and a timestamp to echo;
+- `Quality`: how far ahead this side runs (frames), a timestamp to echo and its number;
   `QualityReply` echoes it, for the round-trip time.
 - `Checksum`: the state checksum of a *confirmed* tick, for desync detection.
+- `Sync`: the handshake's request, a fresh random nonce each time, and what the two sides
+  must agree on before a match (the game version, the digests of the fighter data and
+  of the state encoding) and what each side brings to it (its fighter, who plays it;
+  the host also the match's seed and rules, which win). `SyncReply` echoes the nonce.
+- `Bye`: this side is leaving (the match ends for the other at once, not after 5 s).
+
+A packet with our magic but another protocol version raises `ForeignVersion`, so the
+handshake can say "the other side runs a different version" rather than time out.
 """
 
 from __future__ import annotations
 
 import struct
+import zlib
 from dataclasses import dataclass
 
 from game.sim.inputs import ALL_BUTTONS
+from game.sim.state import CONFIG_RANGES, MatchConfig
 
 MAGIC = b"CS"
 VERSION = 1
 MAX_INPUTS = 64  # GGPO's redundancy: up to 64 unacknowledged ticks a packet
 MAX_TICK = (1 << 31) - 1
+MAX_DELAY = 4  # input delay, ticks
 
-_HEADER = struct.Struct("<2sBB")
+_HEADER = struct.Struct("<2sBBI")  # magic, version, type, session token
+_CRC = struct.Struct("<I")
 _INPUTS = struct.Struct("<IiB")  # first tick, ack, count; then count bytes of buttons
-_QUALITY = struct.Struct("<bI")  # frame advantage, timestamp (ms)
+_QUALITY = struct.Struct("<bII")  # frame advantage, timestamp (ms), report number
 _QUALITY_REPLY = struct.Struct("<I")
 _CHECKSUM = struct.Struct("<IQ")
+# nonce, role, input delay, seed, round seconds, rounds to win, kids, ring half size, the fighter
+# data digest, the state encoding digest; then three short strings (version, fighter,
+# label), each a length byte and that many printable ASCII bytes.
+_SYNC = struct.Struct("<IBBQHBBd8s8s")
+_SYNC_REPLY = struct.Struct("<I")
+MAX_TEXT = 32
+HOST, GUEST = 0, 1
 
-INPUTS, QUALITY, QUALITY_REPLY, CHECKSUM = 1, 2, 3, 4
+INPUTS, QUALITY, QUALITY_REPLY, CHECKSUM, SYNC, SYNC_REPLY, BYE = 1, 2, 3, 4, 5, 6, 7
 
 
 class ProtocolError(ValueError):
     """A datagram that is not one of ours, or not a well-formed one."""
+
+
+class ForeignVersion(ProtocolError):
+    """One of our packets, from a game that speaks another protocol version."""
+
+    def __init__(self, version: int) -> None:
+        super().__init__(f"protocol version {version}, this game speaks {VERSION}")
+        self.version = version
 
 
 @dataclass(frozen=True)
@@ -51,6 +81,7 @@ class Inputs:
 class Quality:
     frame_advantage: int
     timestamp_ms: int
+    number: int = 0  # reports are numbered: a gap is a lost packet (the loss figure)
 
 
 @dataclass(frozen=True)
@@ -64,34 +95,98 @@ class Checksum:
     value: int
 
 
-Message = Inputs | Quality | QualityReply | Checksum
+@dataclass(frozen=True)
+class Sync:
+    nonce: int
+    role: int  # HOST (plays p1, its seed and rules win) or GUEST (p2)
+    delay: int  # this side's input delay, ticks
+    seed: int
+    config: MatchConfig
+    data_digest: bytes  # 8 bytes: every fighter's files and what loading derived
+    encoding_digest: bytes  # 8 bytes: the checksum of a fresh match's state
+    version: str
+    fighter: str
+    label: str
 
 
-def encode(message: Message) -> bytes:
+@dataclass(frozen=True)
+class SyncReply:
+    nonce: int
+
+
+@dataclass(frozen=True)
+class Bye:
+    pass
+
+
+Message = Inputs | Quality | QualityReply | Checksum | Sync | SyncReply | Bye
+
+
+def encode(message: Message, token: int = 0) -> bytes:
+    """The datagram of `message` in the session `token` (0: none agreed yet)."""
+    kind, body = _body(message)
+    data = _HEADER.pack(MAGIC, VERSION, kind, token) + body
+    return data + _CRC.pack(zlib.crc32(data))
+
+
+def _body(message: Message) -> tuple[int, bytes]:
     if isinstance(message, Inputs):
         count = len(message.buttons)
         if not 1 <= count <= MAX_INPUTS:
             raise ValueError(f"{count} inputs in one packet (1 to {MAX_INPUTS})")
         body = _INPUTS.pack(message.first_tick, message.ack, count) + bytes(message.buttons)
-        return _HEADER.pack(MAGIC, VERSION, INPUTS) + body
+        return INPUTS, body
     if isinstance(message, Quality):
-        body = _QUALITY.pack(message.frame_advantage, message.timestamp_ms & 0xFFFFFFFF)
-        return _HEADER.pack(MAGIC, VERSION, QUALITY) + body
+        body = _QUALITY.pack(
+            message.frame_advantage, message.timestamp_ms & 0xFFFFFFFF, message.number & 0xFFFFFFFF
+        )
+        return QUALITY, body
     if isinstance(message, QualityReply):
         body = _QUALITY_REPLY.pack(message.timestamp_ms & 0xFFFFFFFF)
-        return _HEADER.pack(MAGIC, VERSION, QUALITY_REPLY) + body
-    return _HEADER.pack(MAGIC, VERSION, CHECKSUM) + _CHECKSUM.pack(message.tick, message.value)
+        return QUALITY_REPLY, body
+    if isinstance(message, Checksum):
+        body = _CHECKSUM.pack(message.tick, message.value)
+        return CHECKSUM, body
+    if isinstance(message, Sync):
+        c = message.config
+        body = _SYNC.pack(
+            message.nonce,
+            message.role,
+            message.delay,
+            message.seed,
+            c.round_seconds,
+            c.rounds_to_win,
+            c.kids,
+            c.ring_half_size_m,
+            message.data_digest,
+            message.encoding_digest,
+        )
+        for text in (message.version, message.fighter, message.label):
+            raw = text.encode("ascii")
+            if not 1 <= len(raw) <= MAX_TEXT:
+                raise ValueError(f"{text!r}: 1 to {MAX_TEXT} characters")
+            body += bytes([len(raw)]) + raw
+        return SYNC, body
+    if isinstance(message, SyncReply):
+        return SYNC_REPLY, _SYNC_REPLY.pack(message.nonce)
+    return BYE, b""
 
 
-def decode(data: bytes) -> Message:
-    if len(data) < _HEADER.size:
+def decode(data: bytes) -> tuple[int, Message]:
+    """(session token, message) of a datagram; ProtocolError for anything else."""
+    if len(data) < _HEADER.size + _CRC.size:
         raise ProtocolError(f"{len(data)} bytes: shorter than a header")
-    magic, version, kind = _HEADER.unpack_from(data)
+    magic, version, kind, token = _HEADER.unpack_from(data)
     if magic != MAGIC:
         raise ProtocolError("not a Chibi Shock packet")
     if version != VERSION:
-        raise ProtocolError(f"protocol version {version}, this game speaks {VERSION}")
-    body = data[_HEADER.size :]
+        raise ForeignVersion(version)
+    if _CRC.unpack_from(data, len(data) - _CRC.size)[0] != zlib.crc32(data[: -_CRC.size]):
+        raise ProtocolError("damaged: the CRC does not match")
+    return token, _message(kind, data[_HEADER.size : -_CRC.size])
+
+
+def _message(kind: int, body: bytes) -> Message:
     if kind == INPUTS:
         if len(body) < _INPUTS.size:
             raise ProtocolError("inputs: truncated header")
@@ -106,8 +201,8 @@ def decode(data: bytes) -> Message:
         return Inputs(first, tuple(buttons), ack)
     if kind == QUALITY:
         _exact(body, _QUALITY, "quality")
-        advantage, stamp = _QUALITY.unpack(body)
-        return Quality(advantage, stamp)
+        advantage, stamp, number = _QUALITY.unpack(body)
+        return Quality(advantage, stamp, number)
     if kind == QUALITY_REPLY:
         _exact(body, _QUALITY_REPLY, "quality reply")
         return QualityReply(_QUALITY_REPLY.unpack(body)[0])
@@ -117,7 +212,48 @@ def decode(data: bytes) -> Message:
         if tick > MAX_TICK:
             raise ProtocolError("checksum: tick out of range")
         return Checksum(tick, value)
+    if kind == SYNC:
+        return _decode_sync(body)
+    if kind == SYNC_REPLY:
+        _exact(body, _SYNC_REPLY, "sync reply")
+        return SyncReply(_SYNC_REPLY.unpack(body)[0])
+    if kind == BYE:
+        if body:
+            raise ProtocolError(f"bye: {len(body)} bytes after the header")
+        return Bye()
     raise ProtocolError(f"unknown message type {kind}")
+
+
+def _decode_sync(body: bytes) -> Sync:
+    if len(body) < _SYNC.size:
+        raise ProtocolError("sync: truncated")
+    nonce, role, delay, seed, seconds, rounds, kids, ring, data, encoding = _SYNC.unpack_from(body)
+    if role not in (HOST, GUEST):
+        raise ProtocolError(f"sync: role {role}")
+    if delay > MAX_DELAY:
+        raise ProtocolError(f"sync: input delay {delay} (0 to {MAX_DELAY})")
+    rules = {"round_seconds": seconds, "rounds_to_win": rounds, "ring_half_size_m": ring}
+    for name, value in (*rules.items(), ("kids", kids)):
+        low, high = CONFIG_RANGES[name]
+        if not low <= value <= high:  # (False for NaN)
+            raise ProtocolError(f"sync: {name} out of range")
+    texts: list[str] = []
+    at = _SYNC.size
+    for _ in range(3):
+        size = body[at] if at < len(body) else 0
+        raw = body[at + 1 : at + 1 + size]
+        if not 1 <= size <= MAX_TEXT or len(raw) != size:
+            raise ProtocolError("sync: a truncated or oversized text")
+        if not all(0x21 <= b <= 0x7E for b in raw):
+            raise ProtocolError("sync: a text that is not printable ASCII")
+        texts.append(raw.decode("ascii"))
+        at += 1 + size
+    if at != len(body):
+        raise ProtocolError(f"sync: {len(body) - at} bytes after the texts")
+    config = MatchConfig(
+        round_seconds=seconds, rounds_to_win=rounds, ring_half_size_m=ring, kids=kids
+    )
+    return Sync(nonce, role, delay, seed, config, data, encoding, texts[0], texts[1], texts[2])
 
 
 def _exact(body: bytes, layout: struct.Struct, name: str) -> None:

@@ -1,0 +1,194 @@
+"""The handshake before an online match: a few sync round trips, each echoing a fresh
+random nonce (GGPO's five), that also carry what the two sides must agree on.
+
+Each side sends `Sync` (its nonce, version, digests, fighter, who plays it; the host its
+seed and rules too) every 200 ms until the peer echoes that nonce, then at once the next
+with a new nonce; it answers every `Sync` it gets with `SyncReply`. It is through when
+five of its own have been echoed and it has the peer's. Whatever differs that must not
+(the game version, the fighter data, the state encoding, both sides hosting) ends it
+with one line saying what, on both sides: each checks the other's `Sync` itself.
+
+Once through, `setup()` says what the match is: the host plays p1 and its seed and
+rules win; each side plays the fighter it picked.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
+
+from game import __version__
+from game.net import protocol as p
+from game.net.transport import Transport
+from game.replay import derived_digest
+from game.sim.encoding import digest
+from game.sim.fighters import FighterDef
+from game.sim.state import MatchConfig, checksum, new_game
+
+ROUND_TRIPS = 5
+RESEND_MS = 200.0
+
+
+def data_digest(roster: Mapping[str, FighterDef]) -> bytes:
+    """8 bytes over every fighter: its files' digest and what loading derived from them."""
+    rows = tuple(
+        (name, roster[name].digest, derived_digest(roster[name])) for name in sorted(roster)
+    )
+    return bytes.fromhex(digest(rows))[:8]
+
+
+def encoding_digest(roster: Mapping[str, FighterDef]) -> bytes:
+    """8 bytes: the checksum of a fresh match's state (the encoding and its numbers)."""
+    first = min(roster)
+    return bytes.fromhex(checksum(new_game(roster, (first, first), seed=0)))
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What the two sides agreed to play."""
+
+    seed: int
+    config: MatchConfig
+    fighters: tuple[str, str]
+    labels: tuple[str, str]  # who plays p1, p2 (as replays record it)
+    delays: tuple[int, int]  # each side's input delay
+    local: int  # the player this side plays
+    token: int  # the session token every packet of the match carries
+
+
+class Handshake:
+    """Run `poll()` once a frame until `done` or `failure`."""
+
+    def __init__(
+        self,
+        transport: Transport,
+        clock: Callable[[], float],
+        roster: Mapping[str, FighterDef],
+        *,
+        role: int,
+        fighter: str,
+        label: str,
+        delay: int,
+        seed: int = 0,
+        config: MatchConfig | None = None,
+        rng: random.Random | None = None,
+    ) -> None:
+        if fighter not in roster:
+            raise ValueError(f"no fighter {fighter!r}")
+        self.transport = transport
+        self.clock = clock
+        self.roster = roster
+        self._rng = rng or random.SystemRandom()
+        self.mine = p.Sync(
+            nonce=0,
+            role=role,
+            delay=delay,
+            seed=seed,
+            config=config or MatchConfig(),
+            data_digest=data_digest(roster),
+            encoding_digest=encoding_digest(roster),
+            version=__version__,
+            fighter=fighter,
+            label=_text(label),
+        )
+        self.theirs: p.Sync | None = None
+        self.echoed = 0
+        self.failure: str | None = None
+        self.dropped = 0
+        self._nonce = self._new_nonce()
+        self._sent_at: float | None = None
+        # The session token: the host draws it, the guest takes it from the host's
+        # packets; every packet of the match carries it.
+        self.token = self._rng.getrandbits(32) | 1 if role == p.HOST else 0
+
+    @property
+    def done(self) -> bool:
+        return (
+            self.failure is None
+            and self.echoed >= ROUND_TRIPS
+            and self.theirs is not None
+            and self.token != 0
+        )
+
+    def poll(self) -> None:
+        """Take what arrived, answer it, send our next `Sync` when due. Once through it
+        goes on answering the peer's (until the match's peer takes the transport)."""
+        if self.failure is not None:
+            return
+        now = self.clock()
+        resend = self._sent_at is None or now - self._sent_at >= RESEND_MS
+        for data in self.transport.receive():
+            try:
+                token, message = p.decode(data)
+            except p.ForeignVersion as exc:
+                self.failure = (
+                    f"the other side runs a different version of Chibi Shock (it speaks "
+                    f"protocol {exc.version}, this game {p.VERSION})"
+                )
+                return
+            except p.ProtocolError:
+                self.dropped += 1
+                continue
+            if self.mine.role == p.GUEST and token and isinstance(message, p.Sync | p.SyncReply):
+                self.token = token
+            if isinstance(message, p.Sync):
+                self.failure = self._mismatch(message)
+                if self.failure is not None:
+                    return
+                self.theirs = message
+                self.transport.send(p.encode(p.SyncReply(message.nonce), self.token))
+            elif isinstance(message, p.SyncReply) and message.nonce == self._nonce:
+                self.echoed += 1
+                self._nonce = self._new_nonce()
+                resend = True
+            # Anything else (the peer through already, sending inputs) waits for the match.
+        if resend and self.echoed < ROUND_TRIPS:
+            self.transport.send(p.encode(replace(self.mine, nonce=self._nonce), self.token))
+            self._sent_at = now
+
+    def _mismatch(self, theirs: p.Sync) -> str | None:
+        mine = self.mine
+        if theirs.version != mine.version:
+            return (
+                f"the other side runs a different version of Chibi Shock "
+                f"({theirs.version}; this is {mine.version})"
+            )
+        if theirs.data_digest != mine.data_digest:
+            return "the other side has different fighter data (both need the same version's assets)"
+        if theirs.encoding_digest != mine.encoding_digest:
+            return (
+                "the other side computes a different state from the same data (its "
+                "floating-point maths differ), so a match could not stay in sync"
+            )
+        if theirs.role == mine.role:
+            both = "hosting" if mine.role == p.HOST else "joining"
+            return f"both sides are {both}: one hosts, the other joins"
+        if theirs.fighter not in self.roster:
+            return f"the other side picked a fighter this game does not have ({theirs.fighter})"
+        return None
+
+    def setup(self) -> Setup:
+        """The match both sides will play (once `done`)."""
+        theirs = self.theirs
+        if not self.done or theirs is None:
+            raise RuntimeError("the handshake is not through")
+        host, guest = (self.mine, theirs) if self.mine.role == p.HOST else (theirs, self.mine)
+        return Setup(
+            seed=host.seed,
+            config=host.config,
+            fighters=(host.fighter, guest.fighter),
+            labels=(host.label, guest.label),
+            delays=(host.delay, guest.delay),
+            local=0 if self.mine.role == p.HOST else 1,
+            token=self.token,
+        )
+
+    def _new_nonce(self) -> int:
+        return self._rng.getrandbits(32)
+
+
+def _text(label: str) -> str:
+    """A label as a `Sync` carries it: printable ASCII without spaces, 1 to 32 chars."""
+    kept = "".join(c if "!" <= c <= "~" else "_" for c in label)[: p.MAX_TEXT]
+    return kept or "player"
