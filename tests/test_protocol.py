@@ -38,6 +38,7 @@ GOOD: list[p.Message] = [
     SYNC,
     p.SyncReply(17),
     p.Bye(),
+    p.Bye(p.NO_FIGHTER),
 ]
 
 
@@ -84,7 +85,8 @@ def test_each_message_round_trips(message: p.Message) -> None:
             frame(5, body_of(SYNC)[:18] + struct.pack("<d", float("nan")) + body_of(SYNC)[26:]),
             "ring_half",
         ),
-        (frame(7, b"\x00"), "bye: 1 bytes"),
+        (frame(7, b""), "bye: 0 bytes"),
+        (frame(7, b"\x06"), "unknown reason"),
     ],
 )
 def test_malformed_packets_are_refused_with_a_reason(data: bytes, words: str) -> None:

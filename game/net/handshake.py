@@ -28,6 +28,19 @@ from game.sim.state import MatchConfig, checksum, new_game
 
 ROUND_TRIPS = 5
 RESEND_MS = 200.0
+# What a side is told when the other refuses the match.
+THEY_REFUSED = {
+    p.DIFFERENT_VERSION: "the other side runs a different version of Chibi Shock",
+    p.DIFFERENT_DATA: (
+        "the other side has different fighter data (both need the same version's assets)"
+    ),
+    p.DIFFERENT_ENCODING: (
+        "the other side computes a different state from the same data (its "
+        "floating-point maths differ), so a match could not stay in sync"
+    ),
+    p.SAME_ROLE: "both sides are hosting, or both joining: one hosts, the other joins",
+    p.NO_FIGHTER: "the other side does not have the fighter picked here",
+}
 
 
 def data_digest(roster: Mapping[str, FighterDef]) -> bytes:
@@ -122,9 +135,10 @@ class Handshake:
             try:
                 token, message = p.decode(data)
             except p.ForeignVersion as exc:
-                self.failure = (
+                self._refuse(
+                    p.DIFFERENT_VERSION,
                     f"the other side runs a different version of Chibi Shock (it speaks "
-                    f"protocol {exc.version}, this game {p.VERSION})"
+                    f"protocol {exc.version}, this game {p.VERSION})",
                 )
                 return
             except p.ProtocolError:
@@ -133,11 +147,15 @@ class Handshake:
             if self.mine.role == p.GUEST and token and isinstance(message, p.Sync | p.SyncReply):
                 self.token = token
             if isinstance(message, p.Sync):
-                self.failure = self._mismatch(message)
-                if self.failure is not None:
+                refusal = self._mismatch(message)
+                if refusal is not None:
+                    self._refuse(*refusal)
                     return
                 self.theirs = message
                 self.transport.send(p.encode(p.SyncReply(message.nonce), self.token))
+            elif isinstance(message, p.Bye) and message.reason != p.LEAVING:
+                self.failure = THEY_REFUSED[message.reason]
+                return
             elif isinstance(message, p.SyncReply) and message.nonce == self._nonce:
                 self.echoed += 1
                 self._nonce = self._new_nonce()
@@ -147,26 +165,32 @@ class Handshake:
             self.transport.send(p.encode(replace(self.mine, nonce=self._nonce), self.token))
             self._sent_at = now
 
-    def _mismatch(self, theirs: p.Sync) -> str | None:
+    def _mismatch(self, theirs: p.Sync) -> tuple[int, str] | None:
+        """(reason, the line to show) if the two games cannot play each other."""
         mine = self.mine
         if theirs.version != mine.version:
-            return (
+            return p.DIFFERENT_VERSION, (
                 f"the other side runs a different version of Chibi Shock "
                 f"({theirs.version}; this is {mine.version})"
             )
         if theirs.data_digest != mine.data_digest:
-            return "the other side has different fighter data (both need the same version's assets)"
+            return p.DIFFERENT_DATA, THEY_REFUSED[p.DIFFERENT_DATA]
         if theirs.encoding_digest != mine.encoding_digest:
-            return (
-                "the other side computes a different state from the same data (its "
-                "floating-point maths differ), so a match could not stay in sync"
-            )
+            return p.DIFFERENT_ENCODING, THEY_REFUSED[p.DIFFERENT_ENCODING]
         if theirs.role == mine.role:
             both = "hosting" if mine.role == p.HOST else "joining"
-            return f"both sides are {both}: one hosts, the other joins"
+            return p.SAME_ROLE, f"both sides are {both}: one hosts, the other joins"
         if theirs.fighter not in self.roster:
-            return f"the other side picked a fighter this game does not have ({theirs.fighter})"
+            return p.NO_FIGHTER, (
+                f"the other side picked a fighter this game does not have ({theirs.fighter})"
+            )
         return None
+
+    def _refuse(self, reason: int, line: str) -> None:
+        """Fail with `line`, and tell the peer why (three copies: one may be lost)."""
+        self.failure = line
+        for _ in range(3):
+            self.transport.send(p.encode(p.Bye(reason), self.token))
 
     def setup(self) -> Setup:
         """The match both sides will play (once `done`)."""

@@ -292,9 +292,11 @@ class RollbackPeer:
         return ran
 
     def leave(self) -> None:
-        """Tell the peer this side is going (it ends the match there at once)."""
+        """Tell the peer this side is going (it ends the match there at once); this
+        side's match is over too."""
         for _ in range(3):  # it may be lost; three copies make that unlikely
             self._put(p.Bye())
+        self._disconnect(self.clock())
 
     def _may_advance(self) -> bool:
         s = self.session

@@ -20,7 +20,8 @@ can do is be counted and dropped.
   must agree on before a match (the game version, the digests of the fighter data and
   of the state encoding) and what each side brings to it (its fighter, who plays it;
   the host also the match's seed and rules, which win). `SyncReply` echoes the nonce.
-- `Bye`: this side is leaving (the match ends for the other at once, not after 5 s).
+- `Bye`: this side is leaving (the match ends for the other at once, not after 5 s),
+  or refuses the match, and why (`REFUSALS`).
 
 A packet with our magic but another protocol version raises `ForeignVersion`, so the
 handshake can say "the other side runs a different version" rather than time out.
@@ -114,9 +115,13 @@ class SyncReply:
     nonce: int
 
 
+# Why a side sends `Bye`: it leaves, or the handshake found the two games differ.
+LEAVING, DIFFERENT_VERSION, DIFFERENT_DATA, DIFFERENT_ENCODING, SAME_ROLE, NO_FIGHTER = range(6)
+
+
 @dataclass(frozen=True)
 class Bye:
-    pass
+    reason: int = LEAVING
 
 
 Message = Inputs | Quality | QualityReply | Checksum | Sync | SyncReply | Bye
@@ -169,7 +174,7 @@ def _body(message: Message) -> tuple[int, bytes]:
         return SYNC, body
     if isinstance(message, SyncReply):
         return SYNC_REPLY, _SYNC_REPLY.pack(message.nonce)
-    return BYE, b""
+    return BYE, bytes([message.reason])
 
 
 def decode(data: bytes) -> tuple[int, Message]:
@@ -218,9 +223,9 @@ def _message(kind: int, body: bytes) -> Message:
         _exact(body, _SYNC_REPLY, "sync reply")
         return SyncReply(_SYNC_REPLY.unpack(body)[0])
     if kind == BYE:
-        if body:
-            raise ProtocolError(f"bye: {len(body)} bytes after the header")
-        return Bye()
+        if len(body) != 1 or body[0] > NO_FIGHTER:
+            raise ProtocolError(f"bye: {len(body)} bytes, or an unknown reason")
+        return Bye(body[0])
     raise ProtocolError(f"unknown message type {kind}")
 
 

@@ -11,13 +11,14 @@ is taken on both sides, to compare tick by tick.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from game.net import protocol as p
 from game.net.fakenet import FakeNetwork
 from game.net.handshake import Handshake
 from game.net.peer import RollbackPeer, online_peer
+from game.net.transport import Transport
 from game.session import Controller
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig, checksum_of
@@ -32,6 +33,7 @@ class Side:
     sums: list[str] = field(default_factory=list)  # confirmed checksum of every tick
     frame_seconds: list[float] = field(default_factory=list)  # the cost of each frame()
     next_ms: float = 0.0
+    most_predicted: int = 0  # the most ticks it ever ran past the peer's last input
 
     def take_sums(self) -> None:
         session = self.peer.session
@@ -71,7 +73,7 @@ def handshake(
     delay: int = 2,
 ) -> tuple[Handshake, Handshake]:
     """Both handshakes run to the end over the network (a frame each, 60 Hz)."""
-    shakes = tuple(
+    shakes = [
         Handshake(
             network.endpoint(side),
             lambda: network.now_ms,
@@ -84,14 +86,21 @@ def handshake(
             config=config,
         )
         for side in (0, 1)
-    )
+    ]
+    return run_handshakes(network, shakes[0], shakes[1])
+
+
+def run_handshakes(
+    network: FakeNetwork, host: Handshake, guest: Handshake
+) -> tuple[Handshake, Handshake]:
+    shakes = (host, guest)
     while not all(h.done or h.failure for h in shakes):
         if network.now_ms > HANDSHAKE_LIMIT_MS:
             raise TimeoutError("the handshake did not finish in 30 s of network time")
         for shake in shakes:
             shake.poll()
         network.advance(1000.0 / 60.0)
-    return shakes[0], shakes[1]
+    return host, guest
 
 
 def rehearse(
@@ -107,10 +116,14 @@ def rehearse(
     skew: tuple[float, float] = (1.0, 1.0),
     cut_at_ms: float | None = None,
     limit_ms: float = 600_000.0,
+    wrap: Callable[[int, Transport], Transport] | None = None,
+    on_frame: Callable[[int, RollbackPeer], None] | None = None,
 ) -> Rehearsal:
     """Handshake, then play `ticks` ticks (or to the match's end) on both sides. With
     `cut_at_ms`, every packet is lost from then on (a pulled cable): the run goes on
-    until both sides see the peer disconnected."""
+    until both sides see the peer disconnected. `wrap(side, transport)` puts something
+    between a side's peer and the network (a test throwing junk at it); `on_frame(side,
+    peer)` runs after each of a side's frames (a test's hand in the match)."""
     shakes = handshake(network, roster, fighters, seed=seed, config=config, delay=delay)
     for shake in shakes:
         if shake.failure:
@@ -123,7 +136,7 @@ def rehearse(
                 shakes[s].setup(),
                 roster,
                 controllers[s],
-                network.endpoint(s),
+                wrap(s, network.endpoint(s)) if wrap else network.endpoint(s),
                 clock,
                 limit=ticks,
                 views=False,
@@ -148,7 +161,10 @@ def rehearse(
         start = perf()
         side.peer.frame()
         side.frame_seconds.append(perf() - start)
+        if on_frame is not None:
+            on_frame(side_index, side.peer)
         side.take_sums()
+        side.most_predicted = max(side.most_predicted, side.peer.predicted)
         side.next_ms += side.peer.frame_ms() * skew[side_index]
     return Rehearsal(network, (sides[0], sides[1]), handshake_ms)
 

@@ -1,0 +1,251 @@
+"""Online play over the fake network: two rollback peers, each on its own clock, play
+CPU-driven matches through every damage preset and must agree on the checksum of every
+confirmed tick; the link watch, leaving, desyncs, the handshake's refusals, time sync,
+and junk thrown at a live session."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+import struct
+import zlib
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import pytest
+
+from game.controllers import CpuController
+from game.net import protocol as p
+from game.net.fakenet import PRESETS, FakeNetwork
+from game.net.handshake import Handshake
+from game.net.peer import (
+    DISCONNECTED_MS,
+    INTERRUPTED_MS,
+    MAX_PREDICTION,
+    MAX_SLOWDOWN,
+    TICK_MS,
+    RollbackPeer,
+)
+from game.net.rehearsal import Rehearsal, handshake, rehearse, run_handshakes
+from game.net.transport import Transport
+from game.runner import MatchStats
+from game.sim.components import Health
+from game.sim.fighters import FighterDef
+from game.sim.state import MatchConfig
+
+Roster = Mapping[str, FighterDef]
+TICKS = 1800
+FIGHTERS = ("kiko", "tetsu")
+# A frame is late by at most one (lengthened) frame.
+ONE_FRAME = TICK_MS * (1.0 + MAX_SLOWDOWN)
+
+
+def _cpus(a: str = "4", b: str = "6") -> list[CpuController]:
+    return [CpuController(a), CpuController(b)]
+
+
+def _play(roster: Roster, preset: str, seed: int, **kw: object) -> Rehearsal:
+    net = FakeNetwork.preset(preset, seed)
+    return rehearse(net, roster, FIGHTERS, _cpus(), ticks=TICKS, seed=seed, **kw)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("preset", sorted(PRESETS))
+def test_both_sides_agree_on_every_confirmed_tick(roster: Roster, preset: str, seed: int) -> None:
+    run = _play(roster, preset, seed)
+    a, b = run.sides
+    for side in run.sides:
+        assert side.peer.status == "done" and side.peer.session.tick == TICKS
+        assert len(side.sums) == TICKS + 1  # ticks 0..1800, every one confirmed
+        assert side.peer.stats.longest_rollback <= MAX_PREDICTION
+        assert side.most_predicted <= MAX_PREDICTION
+        assert side.peer.stats.dropped == side.peer.stats.refused == 0
+    assert a.sums == b.sums, f"first difference at tick {run.first_difference()}"
+    assert sum(MatchStats.of(a.peer.session.events.all_events()).hits) >= 4  # a real fight
+    if preset != "lan":  # the damage made the sides predict wrong, and roll back
+        assert min(len(s.peer.stats.rollbacks) for s in run.sides) > 20
+
+
+def test_a_pulled_cable_interrupts_then_disconnects_on_time(roster: Roster) -> None:
+    cut = 10_000.0
+    run = _play(roster, "lan", 1, cut_at_ms=cut)
+    for side in run.sides:
+        peer = side.peer
+        heard = peer.last_heard_ms
+        assert heard <= cut
+        assert peer.interrupted_at_ms is not None and peer.disconnected_at_ms is not None
+        assert 0 <= peer.interrupted_at_ms - (heard + INTERRUPTED_MS) < ONE_FRAME
+        assert 0 <= peer.disconnected_at_ms - (heard + DISCONNECTED_MS) < ONE_FRAME
+        assert peer.status == "disconnected"
+        assert peer.predicted <= MAX_PREDICTION  # it waited, it did not run on alone
+        assert 500 < peer.session.tick < 700  # 10 s in, and it stopped there
+
+
+def test_leaving_ends_the_match_for_the_other_side_at_once(roster: Roster) -> None:
+    def leave_at_5_s(side: int, peer: RollbackPeer) -> None:
+        if side == 0 and peer.clock() >= 5000 and peer.status == "running":
+            peer.leave()
+
+    run = _play(roster, "poor", 4, on_frame=leave_at_5_s)
+    left, other = run.sides[0].peer, run.sides[1].peer
+    assert left.status == other.status == "disconnected"
+    assert other.peer_left and not left.peer_left
+    assert left.disconnected_at_ms is not None and other.disconnected_at_ms is not None
+    # One trip across the network (100 +- 50 ms) and a frame, not the 5 s timeout.
+    assert other.disconnected_at_ms - left.disconnected_at_ms < 150 + ONE_FRAME
+    # Confirmed ticks agree up to where the match ended.
+    n = min(len(run.sides[0].sums), len(run.sides[1].sums))
+    assert n > 200 and run.sides[0].sums[:n] == run.sides[1].sums[:n]
+
+
+def test_a_desync_stops_both_sides_at_the_first_checked_tick_after_it(roster: Roster) -> None:
+    def corrupt(side: int, peer: RollbackPeer) -> None:
+        session = peer.session
+        if side == 1 and session.tick == 300:  # a bug on one machine: health off by one
+            health = session.state.world.component(session.state.fighters[0], Health)
+            health.hp -= 1
+
+    run = _play(roster, "lan", 5, on_frame=corrupt)
+    for side in run.sides:
+        peer = side.peer
+        assert peer.status == "desync" and peer.desync is not None
+        assert peer.desync.tick == 360  # the first checksum taken after tick 300
+        assert peer.desync.local != peer.desync.remote
+        assert peer.session.tick < 360 + 30  # it stopped there
+
+
+def _shake(
+    roster: Roster, change: Callable[[Handshake], None], wrap: Callable[[Transport], Transport]
+) -> tuple[Handshake, Handshake]:
+    net = FakeNetwork.preset("lan", 1)
+    host = Handshake(net.endpoint(0), lambda: net.now_ms, roster, **_SIDE, role=p.HOST)
+    guest = Handshake(wrap(net.endpoint(1)), lambda: net.now_ms, roster, **_SIDE, role=p.GUEST)
+    change(guest)
+    return run_handshakes(net, host, guest)
+
+
+_SIDE: dict[str, Any] = {"fighter": "kiko", "label": "human", "delay": 2}
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "words"),
+    [
+        ("version", "9.9.9", "the other side runs a different version of Chibi Shock"),
+        ("data_digest", b"\x00" * 8, "the other side has different fighter data"),
+        ("encoding_digest", b"\x00" * 8, "computes a different state from the same data"),
+        ("role", p.HOST, "both sides are hosting"),
+        ("fighter", "nobody", "picked a fighter this game does not have (nobody)"),
+    ],
+)
+def test_a_handshake_with_a_different_game_says_what_differs_on_both_sides(
+    roster: Roster, field: str, value: object, words: str
+) -> None:
+    def change(guest: Handshake) -> None:
+        guest.mine = dataclasses.replace(guest.mine, **{field: value})
+
+    host, guest = _shake(roster, change, lambda t: t)
+    assert not host.done and not guest.done
+    assert host.failure is not None and words in host.failure
+    assert guest.failure is not None  # told why, not left to time out
+    assert "\n" not in host.failure + guest.failure
+
+
+def test_another_protocol_version_is_named_not_timed_out(roster: Roster) -> None:
+    class Newer:
+        """The guest's packets as a game one protocol version on would send them."""
+
+        def __init__(self, inner: Transport) -> None:
+            self.inner = inner
+
+        def send(self, data: bytes) -> None:
+            self.inner.send(_reframe(data[:2] + bytes([p.VERSION + 1]) + data[3:]))
+
+        def receive(self) -> list[bytes]:
+            return self.inner.receive()
+
+    host, _guest = _shake(roster, lambda g: None, Newer)
+    assert host.failure == (
+        f"the other side runs a different version of Chibi Shock (it speaks protocol "
+        f"{p.VERSION + 1}, this game {p.VERSION})"
+    )
+
+
+def test_the_host_settings_win_and_each_side_plays_its_pick(roster: Roster) -> None:
+    net = FakeNetwork.preset("poor", 2)
+    config = MatchConfig(round_seconds=20, rounds_to_win=3)
+    host, guest = handshake(net, roster, FIGHTERS, seed=99, config=config)
+    for shake, local in ((host, 0), (guest, 1)):
+        setup = shake.setup()
+        assert setup.seed == 99 and setup.config == config and setup.fighters == FIGHTERS
+        assert setup.local == local and setup.labels == ("host", "guest")
+    assert host.setup().token == guest.setup().token != 0
+
+
+def test_the_side_that_runs_fast_slows_down_smoothly(roster: Roster) -> None:
+    # Side 1's clock runs 5 % fast: without time sync it would hit the prediction wall
+    # (wait a whole frame) about one frame in twenty.
+    run = _play(roster, "lan", 6, skew=(1.0, 0.95))
+    fast = run.sides[1].peer
+    assert fast.stats.waits < TICKS * 0.005
+    assert TICK_MS < fast.frame_ms() <= TICK_MS * (1 + MAX_SLOWDOWN)
+    assert run.sides[0].sums == run.sides[1].sums
+
+
+class Junk:
+    """A side's transport with junk mixed into what arrives: random bytes, real packets
+    damaged, real packets with another session's token, hostile well-formed inputs."""
+
+    def __init__(self, inner: Transport, rng: random.Random) -> None:
+        self.inner, self.rng, self.thrown = inner, rng, 0
+        self.seen: list[bytes] = []
+
+    def send(self, data: bytes) -> None:
+        self.inner.send(data)
+
+    def receive(self) -> list[bytes]:
+        got = self.inner.receive()
+        self.seen = (self.seen + got)[-50:]
+        junk = [self._junk() for _ in range(self.rng.randrange(4))]
+        self.thrown += len(junk)
+        mixed = got + junk
+        self.rng.shuffle(mixed)  # (reordering among one poll's packets is harmless)
+        return mixed
+
+    def _junk(self) -> bytes:
+        rng = self.rng
+        kind = rng.randrange(4)
+        if kind == 0 or not self.seen:
+            return rng.randbytes(rng.randrange(120))
+        real = bytearray(rng.choice(self.seen))
+        if kind == 1:  # damaged on the way
+            real[rng.randrange(len(real))] ^= 1 << rng.randrange(8)
+            return bytes(real)
+        if kind == 2:  # another match's (a wrong token, a CRC that fits)
+            real[4:8] = struct.pack("<I", rng.getrandbits(32) | 1 << 31)
+            return _reframe(bytes(real))
+        # A hostile peer: its own token, but inputs for ticks far ahead, or a gap.
+        token = struct.unpack_from("<I", real, 4)[0]
+        first = rng.choice([10**6, 2**31 - 100])
+        return p.encode(p.Inputs(first, (rng.randrange(256),), -1), token)
+
+
+def _reframe(data: bytes) -> bytes:
+    body = data[:-4]
+    return body + struct.pack("<I", zlib.crc32(body))
+
+
+def test_junk_thrown_at_a_live_session_changes_nothing(roster: Roster) -> None:
+    clean = _play(roster, "poor", 7)
+    rng = random.Random(7)
+    junked: dict[int, Junk] = {}
+
+    def wrap(side: int, transport: Transport) -> Transport:
+        junked[side] = Junk(transport, rng)
+        return junked[side]
+
+    dirty = _play(roster, "poor", 7, wrap=wrap)
+    assert dirty.sides[0].sums == clean.sides[0].sums  # tick for tick, the same match
+    for side, j in junked.items():
+        stats = dirty.sides[side].peer.stats
+        assert j.thrown > 1000
+        assert stats.dropped + stats.refused == j.thrown
