@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 from game import __version__
 from game.bench import bench_sim
+from game.cli_netplay import add_netplay_parser
 from game.controllers import CpuController
 from game.replay import (
     Replay,
@@ -227,6 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--fighters", default=DEFAULT_FIGHTERS, help="p1,p2 fighter ids")
     _add_window_args(demo, size=False)  # --size above serves both
     demo.set_defaults(func=cmd_demo)
+    add_netplay_parser(sub)
     return parser
 
 

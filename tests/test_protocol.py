@@ -21,6 +21,7 @@ SYNC = p.Sync(
     delay=2,
     seed=2**64 - 1,
     config=MatchConfig(round_seconds=45, rounds_to_win=3, kids=2),
+    limit=600,
     data_digest=b"12345678",
     encoding_digest=b"abcdefgh",
     version="0.1.0",

@@ -36,7 +36,7 @@ PRESETS = {
 
 
 @dataclass
-class _Link:
+class Link:
     """One direction: its damage, its own random stream, and whether it is in a burst."""
 
     damage: Damage
@@ -73,8 +73,8 @@ class FakeNetwork:
 
     def __post_init__(self) -> None:
         self._links = (
-            _Link(self.damage[0], random.Random(self.seed * 2 + 1)),
-            _Link(self.damage[1], random.Random(self.seed * 2 + 2)),
+            Link(self.damage[0], random.Random(self.seed * 2 + 1)),
+            Link(self.damage[1], random.Random(self.seed * 2 + 2)),
         )
         self._inbox: tuple[list[bytes], list[bytes]] = ([], [])
 

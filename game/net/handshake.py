@@ -68,6 +68,7 @@ class Setup:
     delays: tuple[int, int]  # each side's input delay
     local: int  # the player this side plays
     token: int  # the session token every packet of the match carries
+    limit: int | None = None  # the tick the match stops at (None: when it is over)
 
 
 class Handshake:
@@ -85,8 +86,10 @@ class Handshake:
         delay: int,
         seed: int = 0,
         config: MatchConfig | None = None,
+        limit: int | None = None,
         rng: random.Random | None = None,
     ) -> None:
+        """`seed`, `config` and `limit` (stop at this tick) count only for the host."""
         if fighter not in roster:
             raise ValueError(f"no fighter {fighter!r}")
         self.transport = transport
@@ -99,6 +102,7 @@ class Handshake:
             delay=delay,
             seed=seed,
             config=config or MatchConfig(),
+            limit=limit or 0,
             data_digest=data_digest(roster),
             encoding_digest=encoding_digest(roster),
             version=__version__,
@@ -206,6 +210,7 @@ class Handshake:
             delays=(host.delay, guest.delay),
             local=0 if self.mine.role == p.HOST else 1,
             token=self.token,
+            limit=host.limit or None,
         )
 
     def _new_nonce(self) -> int:

@@ -45,7 +45,7 @@ from game.net.transport import Transport
 from game.session import Controller, MatchSession
 from game.sim.constants import TICK_HZ
 from game.sim.fighters import FighterDef
-from game.sim.state import GameState, checksum_of
+from game.sim.state import GameState, Snapshot, checksum_of
 
 TICK_MS = 1000.0 / TICK_HZ
 MAX_PREDICTION = 8  # ticks run past the peer's last input before the game waits
@@ -170,6 +170,7 @@ class Desync:
     tick: int
     local: int
     remote: int
+    snapshot: Snapshot  # this side's state at `tick`
 
 
 class RollbackPeer:
@@ -224,7 +225,8 @@ class RollbackPeer:
         self._quality_at = -QUALITY_EVERY_MS
         self._quality_number = 0
         self._next_sum = CHECKSUM_EVERY
-        self._local_sums: dict[int, int] = {}
+        # tick -> (checksum, the snapshot it is of: a desync's dump)
+        self._local_sums: dict[int, tuple[int, Snapshot]] = {}
         self._remote_sums: dict[int, int] = {}
         self._last_sum: p.Checksum | None = None
         self._rollback_from: int | None = None
@@ -441,7 +443,7 @@ class RollbackPeer:
             if snapshot is None:  # (cannot happen: confirmed is at most 8 ticks back)
                 continue
             value = int(checksum_of(snapshot), 16)
-            self._local_sums[tick] = value
+            self._local_sums[tick] = (value, snapshot)
             while len(self._local_sums) > SUMS_KEPT:
                 del self._local_sums[min(self._local_sums)]
             self._last_sum = p.Checksum(tick, value)
@@ -451,8 +453,8 @@ class RollbackPeer:
     def _compare_sums(self) -> None:
         for tick, value in sorted(self._remote_sums.items()):
             local = self._local_sums.get(tick)
-            if local is not None and local != value and self.desync is None:
-                self.desync = Desync(tick, local, value)
+            if local is not None and local[0] != value and self.desync is None:
+                self.desync = Desync(tick, local[0], value, local[1])
                 self.status = DESYNC
 
     # -- sending ---------------------------------------------------------------------
@@ -489,7 +491,8 @@ def online_peer(
     limit: int | None = None,
     views: bool = True,
 ) -> RollbackPeer:
-    """The match a handshake agreed on, with `controller` playing this side."""
+    """The match a handshake agreed on, with `controller` playing this side (`limit`,
+    for a test: stop at this tick, whatever the handshake said)."""
     local = setup.local
     controllers: list[Controller] = [controller, controller]
     session = MatchSession(
@@ -503,6 +506,6 @@ def online_peer(
         delay=setup.delays[local],
         remote_delay=setup.delays[1 - local],
         remote_label=setup.labels[1 - local],
-        limit=limit,
+        limit=setup.limit if limit is None else limit,
         token=setup.token,
     )

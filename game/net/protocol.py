@@ -48,10 +48,11 @@ _INPUTS = struct.Struct("<IiB")  # first tick, ack, count; then count bytes of b
 _QUALITY = struct.Struct("<bII")  # frame advantage, timestamp (ms), report number
 _QUALITY_REPLY = struct.Struct("<I")
 _CHECKSUM = struct.Struct("<IQ")
-# nonce, role, input delay, seed, round seconds, rounds to win, kids, ring half size, the fighter
-# data digest, the state encoding digest; then three short strings (version, fighter,
-# label), each a length byte and that many printable ASCII bytes.
-_SYNC = struct.Struct("<IBBQHBBd8s8s")
+# nonce, role, input delay, seed, round seconds, rounds to win, kids, ring half size, the
+# tick limit (0: none), the fighter data digest, the state encoding digest; then three
+# short strings (version, fighter, label), each a length byte and that many printable
+# ASCII bytes.
+_SYNC = struct.Struct("<IBBQHBBdI8s8s")
 _SYNC_REPLY = struct.Struct("<I")
 MAX_TEXT = 32
 HOST, GUEST = 0, 1
@@ -103,6 +104,7 @@ class Sync:
     delay: int  # this side's input delay, ticks
     seed: int
     config: MatchConfig
+    limit: int  # the match stops at this tick (0: when it is over); the host's wins
     data_digest: bytes  # 8 bytes: every fighter's files and what loading derived
     encoding_digest: bytes  # 8 bytes: the checksum of a fresh match's state
     version: str
@@ -163,6 +165,7 @@ def _body(message: Message) -> tuple[int, bytes]:
             c.rounds_to_win,
             c.kids,
             c.ring_half_size_m,
+            message.limit,
             message.data_digest,
             message.encoding_digest,
         )
@@ -232,7 +235,9 @@ def _message(kind: int, body: bytes) -> Message:
 def _decode_sync(body: bytes) -> Sync:
     if len(body) < _SYNC.size:
         raise ProtocolError("sync: truncated")
-    nonce, role, delay, seed, seconds, rounds, kids, ring, data, encoding = _SYNC.unpack_from(body)
+    nonce, role, delay, seed, seconds, rounds, kids, ring, limit, data, encoding = (
+        _SYNC.unpack_from(body)
+    )
     if role not in (HOST, GUEST):
         raise ProtocolError(f"sync: role {role}")
     if delay > MAX_DELAY:
@@ -258,7 +263,11 @@ def _decode_sync(body: bytes) -> Sync:
     config = MatchConfig(
         round_seconds=seconds, rounds_to_win=rounds, ring_half_size_m=ring, kids=kids
     )
-    return Sync(nonce, role, delay, seed, config, data, encoding, texts[0], texts[1], texts[2])
+    if limit > MAX_TICK:
+        raise ProtocolError("sync: tick limit out of range")
+    return Sync(
+        nonce, role, delay, seed, config, limit, data, encoding, texts[0], texts[1], texts[2]
+    )
 
 
 def _exact(body: bytes, layout: struct.Struct, name: str) -> None:

@@ -1,0 +1,294 @@
+"""`python -m game netplay ...`: online play over UDP, and the sync test.
+
+- `netplay host [--port 7500]` waits for one opponent, `netplay join HOST:PORT` connects
+  to a host. In the window by default; with `--headless` no window: the side is played
+  by `--input` (a CPU level or a pattern) and the run ends with one JSON object, the
+  final *confirmed* checksum in it (two such runs print the same one).
+- `netplay synctest --ticks N --distance D`: every tick roll back D ticks and
+  re-simulate; exit status 1 at the first tick that comes out differently.
+
+Errors are one line, as everywhere on the command line; a lost link, a refused match or
+a desync end the run with its own line and exit status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from game.net import protocol as p
+from game.net.fakenet import PRESETS, Damage
+from game.net.peer import DEFAULT_DELAY, DESYNC, DISCONNECTED, online_peer
+from game.net.udp import DEFAULT_PORT, NetError, UdpTransport, open_socket, resolve, show
+from game.runner import SIDE_VALUES
+from game.sim.state import MatchConfig
+
+if TYPE_CHECKING:
+    from game.net.peer import RollbackPeer
+    from game.session import Controller
+
+DEFAULT_FIGHTER = "bonbon"
+DEFAULT_SYNCTEST_TICKS = 600
+
+
+def add_netplay_parser(sub: Any) -> None:
+    net = sub.add_parser("netplay", help="play online (host, join) or run the sync test")
+    modes = net.add_subparsers(dest="mode", metavar="MODE", required=True)
+    host = modes.add_parser("host", help="wait for one opponent on a UDP port")
+    host.add_argument("--port", type=int, default=DEFAULT_PORT, help="the UDP port to listen on")
+    host.add_argument("--seed", type=int, default=0, help="the match's RNG seed (the host's wins)")
+    host.add_argument("--round-seconds", type=int, default=MatchConfig().round_seconds)
+    host.add_argument("--rounds-to-win", type=int, default=MatchConfig().rounds_to_win)
+    host.add_argument(
+        "--wait",
+        type=float,
+        metavar="SECONDS",
+        help="give up if no one has joined after this long (default: wait)",
+    )
+    join = modes.add_parser("join", help="connect to a host")
+    join.add_argument("address", help="the host's HOST:PORT (the port defaults to 7500)")
+    join.add_argument("--port", type=int, default=0, help="the local UDP port (default: any)")
+    join.add_argument(
+        "--wait", type=float, metavar="SECONDS", default=10.0, help="how long to try (10)"
+    )
+    for mode in (host, join):
+        mode.add_argument("--fighter", default=DEFAULT_FIGHTER, help="the fighter you play")
+        mode.add_argument(
+            "--delay",
+            type=int,
+            default=DEFAULT_DELAY,
+            help=f"input delay in ticks, 0 to {p.MAX_DELAY} (default {DEFAULT_DELAY}): more "
+            "delay, fewer rollbacks",
+        )
+        mode.add_argument(
+            "--headless", action="store_true", help="no window: --input plays, JSON at the end"
+        )
+        mode.add_argument(
+            "--input", default="cpu", help=f"who plays this side with --headless: {SIDE_VALUES}"
+        )
+        mode.add_argument(
+            "--ticks", type=int, help="stop after N ticks (the host's count wins; scripted runs)"
+        )
+        mode.add_argument("--record", help="write a replay of the match to FILE")
+        mode.set_defaults(func=cmd_netplay)
+    proxy = modes.add_parser(
+        "proxy", help="forward UDP to a host with a damaged network's latency, jitter and loss"
+    )
+    proxy.add_argument("--listen", type=int, default=DEFAULT_PORT + 100, help="the port to join")
+    proxy.add_argument("--to", default=f"127.0.0.1:{DEFAULT_PORT}", help="the host's HOST:PORT")
+    proxy.add_argument("--preset", default="poor", choices=sorted(PRESETS))
+    proxy.add_argument("--seed", type=int, default=0)
+    proxy.add_argument("--seconds", type=float, help="stop after this long (default: Ctrl+C)")
+    proxy.set_defaults(func=cmd_proxy)
+    sync = modes.add_parser("synctest", help="roll back D ticks every tick and compare checksums")
+    sync.add_argument("--ticks", type=int, default=DEFAULT_SYNCTEST_TICKS)
+    sync.add_argument("--distance", type=int, default=8, help="ticks rolled back, 1 to 8")
+    sync.add_argument("--seed", type=int, default=0)
+    sync.add_argument("--fighters", default="bonbon,tetsu", help="p1,p2 fighter ids")
+    sync.add_argument("--p1", default="cpu:6", help=f"who plays p1: {SIDE_VALUES}")
+    sync.add_argument("--p2", default="cpu:4", help=f"who plays p2: {SIDE_VALUES}")
+    sync.set_defaults(func=cmd_synctest)
+
+
+def cmd_proxy(args: argparse.Namespace) -> int:
+    from game.cli import CliError
+    from game.net.proxy import DamageProxy
+
+    try:
+        proxy = DamageProxy.open(args.listen, resolve(args.to), args.preset, args.seed)
+    except NetError as exc:
+        raise CliError(str(exc)) from None
+    print(
+        f"chibi-shock: proxy on UDP port {proxy.port} -> {args.to} ({args.preset}: "
+        f"{_describe(PRESETS[args.preset])})",
+        file=sys.stderr,
+        flush=True,
+    )
+    try:
+        proxy.run(args.seconds)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        proxy.close()
+    return 0
+
+
+def _describe(d: Damage) -> str:
+    text = f"{d.latency_ms:g} ms +- {d.jitter_ms:g}, {d.loss:.0%} loss"
+    if d.burst > 1:
+        text += f" in bursts of {d.burst:g}"
+    if d.duplicate:
+        text += f", {d.duplicate:.0%} duplicated"
+    return text
+
+
+def cmd_synctest(args: argparse.Namespace) -> int:
+    from game.cli import CliError, _controller, _fighter_pair, _load_roster, _positive, _seed
+    from game.net.synctest import MAX_DISTANCE, MIN_DISTANCE, sync_test
+    from game.sim.state import MAX_MATCH_TICKS
+
+    if not MIN_DISTANCE <= args.distance <= MAX_DISTANCE:
+        raise CliError(f"--distance: {MIN_DISTANCE} to {MAX_DISTANCE} ticks, got {args.distance}")
+    roster = _load_roster()
+    result = sync_test(
+        roster,
+        _fighter_pair(args.fighters, roster),
+        [_controller(args.p1, "--p1"), _controller(args.p2, "--p2")],
+        ticks=_positive(args.ticks, "--ticks", MAX_MATCH_TICKS),
+        distance=args.distance,
+        seed=_seed(args.seed),
+    )
+    print(json.dumps(result.to_json()))
+    if result.mismatch_tick is not None:
+        print(
+            f"chibi-shock: DESYNC at tick {result.mismatch_tick}: re-simulating it gave "
+            "another state",
+            file=sys.stderr,
+        )
+        return 1
+    if result.effects_replayed:
+        print(
+            f"chibi-shock: {result.effects_replayed} effects fired again by re-simulation",
+            file=sys.stderr,
+        )
+        return 1
+    return 0
+
+
+def cmd_netplay(args: argparse.Namespace) -> int:
+    from game.cli import CliError, _controller, _load_roster, _output, _positive, _rule, _seed
+    from game.sim.state import MAX_MATCH_TICKS
+
+    roster = _load_roster()
+    if args.fighter not in roster:
+        known = ", ".join(roster)
+        raise CliError(f"--fighter: no fighter {args.fighter[:40]!r} (known: {known})")
+    if not 0 <= args.delay <= p.MAX_DELAY:
+        raise CliError(f"--delay: 0 to {p.MAX_DELAY} ticks, got {args.delay}")
+    ticks = None if args.ticks is None else _positive(args.ticks, "--ticks", MAX_MATCH_TICKS)
+    record = None if args.record is None else _output(Path(args.record), "--record")
+    hosting = args.mode == "host"
+    seed, config = 0, MatchConfig()
+    if hosting:
+        seed = _seed(args.seed)
+        config = MatchConfig(
+            round_seconds=_rule(args.round_seconds, "--round-seconds", "round_seconds"),
+            rounds_to_win=_rule(args.rounds_to_win, "--rounds-to-win", "rounds_to_win"),
+        )
+    if not args.headless:
+        raise CliError(
+            "netplay in the window comes with the ONLINE title entry; for now run it with "
+            "--headless"
+        )
+    controller = _controller(args.input, "--input")
+    try:
+        transport = _open(args, hosting)
+    except NetError as exc:
+        raise CliError(str(exc)) from None
+    try:
+        return _run_headless(
+            args, roster, controller, transport, hosting, seed, config, ticks, record
+        )
+    except NetError as exc:
+        raise CliError(str(exc)) from None
+    finally:
+        transport.close()
+
+
+def _open(args: argparse.Namespace, hosting: bool) -> UdpTransport:
+    if hosting:
+        return UdpTransport(open_socket(args.port), accept=_is_guest)
+    peer = resolve(args.address)
+    return UdpTransport(open_socket(args.port), peer=peer)
+
+
+def _is_guest(data: bytes) -> bool:
+    """A host takes as its opponent the first address that sends a guest's Sync."""
+    try:
+        _token, message = p.decode(data)
+    except p.ProtocolError:
+        return False
+    return isinstance(message, p.Sync) and message.role == p.GUEST
+
+
+def _run_headless(
+    args: argparse.Namespace,
+    roster: Any,
+    controller: Controller,
+    transport: UdpTransport,
+    hosting: bool,
+    seed: int,
+    config: MatchConfig,
+    ticks: int | None,
+    record: Path | None,
+) -> int:
+    from game.app.replays import replays_dir
+    from game.net.handshake import Handshake
+    from game.net.online import (
+        HandshakeFailed,
+        Pacer,
+        monotonic_ms,
+        play_out,
+        shake_hands,
+        summary,
+        write_desync_dumps,
+    )
+    from game.replay import save_replay
+
+    shake = Handshake(
+        transport,
+        monotonic_ms,
+        roster,
+        role=p.HOST if hosting else p.GUEST,
+        fighter=args.fighter,
+        label=controller.label,
+        delay=args.delay,
+        seed=seed,
+        config=config,
+        limit=ticks,
+    )
+    if hosting:
+        port = transport.sock.getsockname()[1]
+        print(
+            f"chibi-shock: hosting on UDP port {port}, waiting for an opponent",
+            file=sys.stderr,
+            flush=True,
+        )
+    wait_ms = None if args.wait is None else max(0.0, args.wait) * 1000.0
+    try:
+        shake_hands(shake, wait_ms=wait_ms, peer=lambda: transport.peer)
+    except HandshakeFailed as exc:
+        raise NetError(str(exc)) from None
+    peer: RollbackPeer = online_peer(
+        shake.setup(), roster, controller, transport, monotonic_ms, views=False
+    )
+    pacer = Pacer(peer)
+    try:
+        play_out(peer, pacer)
+    except BaseException:
+        peer.leave()  # Ctrl+C, a kill: the other side hears at once
+        raise
+    result = summary(peer, transport.peer)
+    result["dropped"] = int(str(result["dropped"])) + transport.foreign + transport.oversized
+    if peer.status == DESYNC and peer.desync is not None:
+        dumps = write_desync_dumps(peer, replays_dir().parent / "desyncs", roster)
+        result["dumps"] = [str(d) for d in dumps]
+        print(json.dumps(result))
+        where = ", ".join(str(d) for d in dumps)
+        print(f"chibi-shock: DESYNC at tick {peer.desync.tick}; dump in {where}", file=sys.stderr)
+        return 1
+    if peer.status == DISCONNECTED:
+        print(json.dumps(result))
+        why = "left" if peer.peer_left else "disconnected"
+        print(f"chibi-shock: the opponent {why} ({show(transport.peer)})", file=sys.stderr)
+        return 1
+    if record is not None:
+        try:
+            save_replay(record, peer.session.to_replay())
+        except OSError as exc:
+            raise NetError(f"{record}: cannot write: {exc.strerror}") from None
+    print(json.dumps(result))
+    return 0

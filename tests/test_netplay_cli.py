@@ -1,0 +1,123 @@
+"""Online play as two processes: `netplay host` and `netplay join`, headless, over
+127.0.0.1 through the UDP damage proxy (the `poor` preset), finish with the same
+confirmed checksum; the sync test; the command line's one-line refusals."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+
+from game.net.proxy import DamageProxy
+
+ROOT = Path(__file__).resolve().parent.parent
+TICKS = 600  # 10 s at 60 Hz
+
+
+def _game(*args: str) -> subprocess.Popen[str]:
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    return subprocess.Popen(
+        [sys.executable, "-m", "game", *args],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+
+
+def _port_of(process: subprocess.Popen[str]) -> int:
+    assert process.stderr is not None
+    line = process.stderr.readline()
+    assert "hosting on UDP port" in line, line
+    return int(line.split("port ")[1].split(",")[0])
+
+
+def test_two_processes_through_a_poor_network_finish_with_the_same_checksum(
+    tmp_path: Path,
+) -> None:
+    host = _game(
+        "netplay", "host", "--headless", "--port", "0", "--input", "cpu:6",
+        "--fighter", "kiko", "--ticks", str(TICKS), "--seed", "3", "--wait", "60",
+        "--record", str(tmp_path / "host.replay.json"),
+    )  # fmt: skip
+    port = _port_of(host)
+    proxy = DamageProxy.open(0, ("127.0.0.1", port), "poor", seed=5)
+    ports = (proxy.port, proxy.upstream.getsockname()[1])  # the guest's way in, the host's
+    stop = threading.Event()
+
+    def forward() -> None:
+        while not stop.is_set():
+            proxy.step(0.001)
+
+    thread = threading.Thread(target=forward, daemon=True)
+    thread.start()
+    try:
+        guest = _game(
+            "netplay", "join", f"127.0.0.1:{proxy.port}", "--headless", "--input", "cpu:4",
+            "--fighter", "tetsu", "--record", str(tmp_path / "guest.replay.json"),
+        )  # fmt: skip
+        guest_out, guest_err = guest.communicate(timeout=60)
+        host_out, host_err = host.communicate(timeout=30)
+    finally:
+        stop.set()
+        thread.join()
+        proxy.close()
+        host.kill()
+    assert guest.returncode == 0 and host.returncode == 0, guest_err + host_err
+    a, b = json.loads(host_out), json.loads(guest_out)
+    assert a["status"] == b["status"] == "done"
+    assert a["ticks"] == b["ticks"] == TICKS  # the host's --ticks counts for both
+    assert a["checksum"] == b["checksum"]
+    assert (a["player"], b["player"]) == ("p1", "p2")
+    assert (b["peer"], a["peer"]) == (f"127.0.0.1:{ports[0]}", f"127.0.0.1:{ports[1]}")
+    assert max(a["rollbacks"]["longest"], b["rollbacks"]["longest"]) <= 8
+    assert a["rollbacks"]["count"] + b["rollbacks"]["count"] > 0  # the damage told
+    assert 100 < b["ping_ms"] < 400  # 2 x (100 +- 50) ms
+    # Both saved the same replay, and it plays back to that checksum.
+    host_replay = (tmp_path / "host.replay.json").read_text()
+    assert host_replay == (tmp_path / "guest.replay.json").read_text()
+    assert json.loads(host_replay)["checksum"] == a["checksum"]
+    assert json.loads(host_replay)["players"] == ["cpu:6", "cpu:4"]
+    check = subprocess.run(
+        [sys.executable, "-m", "game", "replay", str(tmp_path / "host.replay.json"), "--headless"],
+        cwd=ROOT, capture_output=True, text=True, timeout=60, check=False,
+    )  # fmt: skip
+    assert check.returncode == 0, check.stderr
+
+
+def test_the_sync_test_rolls_back_every_tick_and_finds_nothing_different() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "game", "netplay", "synctest", "--ticks", "300", "--distance", "5"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120, check=False,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["rollbacks"] == 300 - 5 + 1 and result["mismatch_tick"] is None
+    assert result["effects_replayed"] == 0
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["join", "nowhere:", "--headless"], "is not an address like"),
+        (["join", "127.0.0.1:1", "--headless", "--delay", "9"], "--delay: 0 to 4 ticks"),
+        (["host", "--headless", "--fighter", "nobody"], "--fighter: no fighter 'nobody'"),
+        (["host", "--headless", "--port", "70000"], "--port: 70000 is not a port"),
+        (["synctest", "--distance", "9"], "--distance: 1 to 8 ticks"),
+        (["join", "127.0.0.1:9", "--headless", "--wait", "0.5"], "no answer from 127.0.0.1:9"),
+    ],
+)
+def test_bad_netplay_arguments_are_one_line(args: list[str], words: str) -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "game", "netplay", *args],
+        cwd=ROOT, capture_output=True, text=True, timeout=60, check=False,
+    )  # fmt: skip
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], done.stderr
