@@ -159,6 +159,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--audio", action="store_true", help="time the mixer: one 20 ms buffer, 16 voices"
     )
     bench.add_argument(
+        "--netplay",
+        action="store_true",
+        help="time online frames and rollbacks over the fake network's poor preset",
+    )
+    bench.add_argument(
         "--latency",
         action="store_true",
         help="key down to the frame showing the move, in the game window",
@@ -409,8 +414,10 @@ def cmd_shock_trace(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    if not (args.sim or args.render or args.latency or args.audio):
-        raise CliError("bench: say what to measure: --sim, --render, --audio and/or --latency")
+    if not (args.sim or args.render or args.latency or args.audio or args.netplay):
+        raise CliError(
+            "bench: say what to measure: --sim, --render, --audio, --netplay and/or --latency"
+        )
     roster = _load_roster()
     result: dict[str, Any] = {}
     if args.sim:
@@ -426,6 +433,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         from game.audio.offline import bench_mixer
 
         result.update(bench_mixer(roster))
+    if args.netplay:
+        from game.net.bench import bench_netplay
+
+        result.update(bench_netplay(roster))
     if args.json:
         print(json.dumps(result))
         return 0
@@ -466,6 +477,27 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"mixer:      p50 {buffer['p50']:.3f} ms, p99 {buffer['p99']:.3f} ms, worst "
             f"{buffer['max']:.3f} ms per {result['buffer_frames']}-frame (20 ms) buffer, "
             f"{result['voices']} voices"
+        )
+    if args.netplay:
+        length, cost, frame = (
+            result["rollback_ticks"] or {"p50": 0, "p99": 0, "max": 0},
+            result["rollback_cost_ms"] or {"p50": 0, "p99": 0, "max": 0},
+            result["netplay_frame_ms"],
+        )
+        print(
+            f"netplay:    {result['rollbacks_per_second']:.2f} rollbacks a second a side under "
+            f"{result['netplay_preset']} ({result['netplay_seconds']:.0f} s of play); "
+            f"length p50 {length['p50']:.0f}, p99 {length['p99']:.0f}, worst "
+            f"{length['max']:.0f} ticks"
+        )
+        print(
+            f"rollback:   p50 {cost['p50']:.3f} ms, p99 {cost['p99']:.3f} ms, worst "
+            f"{cost['max']:.3f} ms (load + N x (save + step) + views)"
+        )
+        print(
+            f"net frame:  p50 {frame['p50']:.3f} ms, p99 {frame['p99']:.3f} ms, worst "
+            f"{frame['max']:.3f} ms ({result['netplay_frames']} frames: packets, rollback, "
+            f"tick, sends; {result['netplay_waits']} waited)"
         )
     if args.render:
         fps = 1000.0 / result["frame_ms"]

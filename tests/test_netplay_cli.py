@@ -121,3 +121,16 @@ def test_bad_netplay_arguments_are_one_line(args: list[str], words: str) -> None
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0], done.stderr
+
+
+def test_the_netplay_benchmark_reports_rollbacks_and_frame_costs() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "game", "bench", "--netplay", "--json"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300, check=False,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["netplay_preset"] == "poor" and result["rollbacks_per_second"] > 0
+    assert result["rollback_ticks"]["max"] <= 8
+    for key in ("rollback_cost_ms", "netplay_frame_ms"):
+        assert 0 < result[key]["p50"] <= result[key]["p99"] <= result[key]["max"]

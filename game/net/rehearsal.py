@@ -118,12 +118,14 @@ def rehearse(
     limit_ms: float = 600_000.0,
     wrap: Callable[[int, Transport], Transport] | None = None,
     on_frame: Callable[[int, RollbackPeer], None] | None = None,
+    views: bool = False,
 ) -> Rehearsal:
     """Handshake, then play `ticks` ticks (or to the match's end) on both sides. With
     `cut_at_ms`, every packet is lost from then on (a pulled cable): the run goes on
     until both sides see the peer disconnected. `wrap(side, transport)` puts something
     between a side's peer and the network (a test throwing junk at it); `on_frame(side,
-    peer)` runs after each of a side's frames (a test's hand in the match)."""
+    peer)` runs after each of a side's frames (a test's hand in the match). `views`:
+    extract the views a window draws (a benchmark pays what the game pays)."""
     shakes = handshake(network, roster, fighters, seed=seed, config=config, delay=delay)
     for shake in shakes:
         if shake.failure:
@@ -139,7 +141,7 @@ def rehearse(
                 wrap(s, network.endpoint(s)) if wrap else network.endpoint(s),
                 clock,
                 limit=ticks,
-                views=False,
+                views=views,
             ),
             next_ms=network.now_ms,
         )
