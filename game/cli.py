@@ -715,6 +715,7 @@ def _window(
     from game.app.replays import ReplayStore, replays_dir
     from game.app.sound_settings import load_volumes, sound_path
     from game.app.window import GameWindow, RunOptions, WindowError
+    from game.cli_netplay import net_hooks
     from game.render.gl import RenderError
 
     roster = _load_roster()
@@ -731,13 +732,21 @@ def _window(
         quit_after_s=args.quit_after,
         capture=args.capture,
     )
-    flow = Flow(roster, store=ReplayStore(replays_dir()), volumes=volumes, sound_file=sound_path())
+    flow = Flow(
+        roster,
+        store=ReplayStore(replays_dir()),
+        volumes=volumes,
+        sound_file=sound_path(),
+        net=net_hooks(),
+    )
     if start == "play":
         flow.start_match(
             play_sides(args.p1, args.p2, args.cpu_level, args.fighters, roster, args.kids)
         )
     elif start == "attract":
         flow.start_attract()
+    elif start == "online":
+        _start_online(flow, args, roster)
     elif replay is not None:
         flow.start_replay(replay)
     try:
@@ -752,4 +761,24 @@ def _window(
     except RenderError as exc:
         raise CliError(str(exc)) from None
     finally:
+        flow.leave_online()  # the other side hears at once that this one has gone
         window.close()
+
+
+def _start_online(flow: Any, args: argparse.Namespace, roster: dict[str, FighterDef]) -> None:
+    """`netplay host` / `netplay join` in the window: straight to the fighter pick."""
+    from game.net import protocol
+
+    if args.mode == "host":
+        if not 0 < args.port <= 65535:
+            raise CliError(f"--port: {args.port} is not a port (1 to 65535)")
+        flow.host_port = args.port
+        flow.match_seed = _seed(args.seed)
+        flow.online_rules = MatchConfig(
+            round_seconds=_rule(args.round_seconds, "--round-seconds", "round_seconds"),
+            rounds_to_win=_rule(args.rounds_to_win, "--rounds-to-win", "rounds_to_win"),
+        )
+        flow.start_online(protocol.HOST, str(args.port), fighter=list(roster).index(args.fighter))
+    else:
+        flow.address = args.address
+        flow.start_online(protocol.GUEST, args.address, fighter=list(roster).index(args.fighter))

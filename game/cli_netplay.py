@@ -27,6 +27,7 @@ from game.runner import SIDE_VALUES
 from game.sim.state import MatchConfig
 
 if TYPE_CHECKING:
+    from game.app.online import NetHooks
     from game.net.peer import RollbackPeer
     from game.session import Controller
 
@@ -179,10 +180,12 @@ def cmd_netplay(args: argparse.Namespace) -> int:
             rounds_to_win=_rule(args.rounds_to_win, "--rounds-to-win", "rounds_to_win"),
         )
     if not args.headless:
-        raise CliError(
-            "netplay in the window comes with the ONLINE title entry; for now run it with "
-            "--headless"
-        )
+        from game.cli import _window
+
+        for flag in ("ticks", "record"):
+            if getattr(args, flag) is not None:
+                raise CliError(f"--{flag} is for scripted runs: it needs --headless")
+        return _window(args, "online")
     controller = _controller(args.input, "--input")
     try:
         transport = _open(args, hosting)
@@ -196,6 +199,26 @@ def cmd_netplay(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     finally:
         transport.close()
+
+
+def net_hooks() -> NetHooks:
+    """How the window's flow reaches the network: real UDP sockets, the monotonic
+    clock, desync dumps in the data folder."""
+    from game.app.online import NetHooks
+    from game.app.replays import replays_dir
+    from game.net.online import monotonic_ms
+
+    def close(transport: object) -> None:
+        if isinstance(transport, UdpTransport):
+            transport.close()
+
+    return NetHooks(
+        host=lambda port: UdpTransport(open_socket(port), accept=_is_guest),
+        join=lambda address: UdpTransport(open_socket(0), peer=resolve(address)),
+        clock=monotonic_ms,
+        desync_folder=replays_dir().parent / "desyncs",
+        close=close,
+    )
 
 
 def _open(args: argparse.Namespace, hosting: bool) -> UdpTransport:

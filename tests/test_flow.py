@@ -187,13 +187,13 @@ def test_pause_restart_round_and_quit(roster: dict[str, FighterDef]) -> None:
 
 def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
     flow = Flow(roster)
-    for _ in range(4):
+    for _ in range(5):
         press(flow, DOWN)
     press(flow, PUNCH)
     assert flow.screen == "controls"
     press(flow, KICK)
     assert flow.screen == "title"
-    assert flow.cursor == 4  # back on CONTROLS, where it was
+    assert flow.cursor == 5  # back on CONTROLS, where it was
     press(flow, DOWN)
     press(flow, DOWN)
     press(flow, PUNCH)
@@ -205,7 +205,7 @@ def test_the_sound_screen_sets_and_saves_the_volumes(
 ) -> None:
     saved = tmp_path / "sound.toml"
     flow = Flow(roster, sound_file=saved)
-    for _ in range(5):
+    for _ in range(6):
         press(flow, DOWN)
     press(flow, PUNCH)  # SOUND
     assert flow.screen == "sound" and flow.cursor == 0
@@ -218,7 +218,7 @@ def test_the_sound_screen_sets_and_saves_the_volumes(
     assert flow.volumes.of("master") == 90 and flow.volumes.of("music") == 0
     assert not saved.exists()  # written when leaving, once
     press(flow, KICK)
-    assert flow.screen == "title" and flow.cursor == 5  # back on SOUND
+    assert flow.screen == "title" and flow.cursor == 6  # back on SOUND
     volumes, warnings = load_volumes(saved)
     assert warnings == [] and volumes == flow.volumes
     # From the pause menu too, back to the pause menu; nothing changed, nothing written.
@@ -331,7 +331,7 @@ def test_a_human_match_is_saved_and_replays_to_the_same_checksum(
     press(flow, DOWN)
     press(flow, DOWN)
     press(flow, PUNCH)  # TITLE
-    for _ in range(3):
+    for _ in range(4):
         press(flow, DOWN)
     press(flow, PUNCH)  # REPLAYS
     assert flow.screen == "replays" and flow.replay_files == saved
@@ -351,7 +351,7 @@ def test_a_broken_saved_replay_says_so_and_the_list_stays(
     store.folder.mkdir(parents=True)
     (store.folder / "2026-01-01_0000-00_a-vs-b_draw.replay.json").write_text("{", "utf-8")
     flow = Flow(roster, store=store)
-    for _ in range(3):
+    for _ in range(4):
         press(flow, DOWN)
     press(flow, PUNCH)  # REPLAYS
     assert flow.screen == "replays" and len(flow.replay_files) == 1
@@ -364,7 +364,7 @@ def test_a_broken_saved_replay_says_so_and_the_list_stays(
 
 def test_no_saved_replays_yet(roster: dict[str, FighterDef], tmp_path: object) -> None:
     flow = Flow(roster, store=_store(tmp_path))
-    for _ in range(3):
+    for _ in range(4):
         press(flow, DOWN)
     press(flow, PUNCH)
     assert flow.screen == "replays" and flow.message == "NO SAVED REPLAYS YET"

@@ -18,6 +18,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from game.app import online
 from game.app.devices import (
     NEUTRAL_PAD,
     NO_PRESS,
@@ -27,9 +28,21 @@ from game.app.devices import (
     newly_pressed,
     to_buttons,
 )
+from game.app.menus import (
+    MENU_AFTER_MATCH_TICKS,
+    PAUSE_ITEMS,
+    RESULT_ITEMS,
+    RESULTS_AFTER_TICKS,
+    TITLE_ITEMS,
+    device_of,
+    first_press,
+    move_cursor,
+)
+from game.app.online import DEFAULT_ADDRESS, NetHooks, OnlineLink
 from game.app.replays import ReplayStore
 from game.app.sound_settings import CHANNELS, Volumes, save_volumes
 from game.controllers import CpuController, HeldController
+from game.net.udp import DEFAULT_PORT
 from game.replay import Replay, ReplayError, check_fighters
 from game.session import Controller, MatchSession, replay_session
 from game.sim import rng
@@ -41,18 +54,10 @@ from game.sim.state import GameState, MatchConfig
 
 ATTRACT_AFTER_TICKS = 20 * TICK_HZ
 UNJOINED = -2  # a person's side no device has claimed yet (2P versus, before P2 joins)
-RESULTS_AFTER_TICKS = 2 * TICK_HZ  # the match-over banner shows this long first
-TITLE_ITEMS = ("1P VS CPU", "2P VERSUS", "WATCH", "REPLAYS", "CONTROLS", "SOUND", "QUIT")
-PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "SOUND", "QUIT TO TITLE")
 # The SOUND screen: a volume a line (left / right: VOLUME_STEP percent), then BACK.
 SOUND_ITEMS = (*(c.upper() for c in CHANNELS), "BACK")
 VOLUME_STEP = 10
-RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
 REPLAYS_SHOWN = 8  # lines of the replay list on screen at once
-# A menu that follows the match (results) answers only once every control has been let go
-# and this many ticks have passed: a punch still held, or mashed, as the match ends must
-# not pick REMATCH.
-MENU_AFTER_MATCH_TICKS = 20
 # The CPU levels as the select screen names them: 1 to 8, the named ones with their names.
 # Kids mode is on by default for a person against a CPU at this level or under.
 KIDS_LEVELS = 2
@@ -120,6 +125,13 @@ class Flow:
     # Ticks (and a release of every control) before the results menu answers.
     menu_lock_ticks: int = 0
     menu_locked: bool = False
+    # Online play: how the flow reaches the network (None: it cannot), the link of the
+    # session on now, the address JOIN types and the port HOST listens on.
+    net: NetHooks | None = None
+    online: OnlineLink | None = None
+    address: str = DEFAULT_ADDRESS
+    host_port: int = DEFAULT_PORT
+    online_rules: MatchConfig = field(default_factory=MatchConfig)  # a host's; they win
     _hands: list[HeldController] = field(default_factory=list)
     _before: list[Pad] = field(default_factory=list)
 
@@ -156,9 +168,26 @@ class Flow:
             self.notice_ticks -= 1
             if not self.notice_ticks:
                 self.notice = ""
+        if self.screen in online.ONLINE_SCREENS:
+            online.ONLINE_SCREENS[self.screen](self, live, presses)
+            return []
         handler = getattr(self, f"_tick_{self.screen}")
         events: list[Event] = handler(live, presses, pads, anything)
         return events
+
+    # -- online play (game.app.online) ----------------------------------------------------
+
+    def start_online(self, role: int, where: str = "", *, fighter: int = 0) -> None:
+        online.start_online(self, role, where, fighter=fighter)
+
+    def leave_online(self) -> None:
+        online.leave_online(self)
+
+    def type_text(self, text: str) -> None:
+        online.type_text(self, text)
+
+    def key_named(self, name: str) -> None:
+        online.key_named(self, name)
 
     def announce(self, text: str, seconds: float = 3.0) -> None:
         """Show `text` at the bottom of every screen for a while."""
@@ -207,25 +236,27 @@ class Flow:
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
         self.idle_ticks = 0 if anything else self.idle_ticks + 1
-        press = _first(presses)
-        self.cursor = _move(self.cursor, press, len(TITLE_ITEMS))
+        press = first_press(presses)
+        self.cursor = move_cursor(self.cursor, press, len(TITLE_ITEMS))
         if press.confirm or press.start:
             choice = TITLE_ITEMS[self.cursor]
             if choice == "1P VS CPU":
                 self._to_select(
                     [
-                        Side(cpu=False, device=self._device_of(presses)),
+                        Side(cpu=False, device=device_of(presses)),
                         Side(cpu=True, device=-1, fighter=1),
                     ]
                 )
             elif choice == "2P VERSUS":
                 # Player 2 joins in the select screen from any other device.
-                chooser = self._device_of(presses)
+                chooser = device_of(presses)
                 self._to_select(
                     [Side(cpu=False, device=chooser), Side(cpu=False, device=UNJOINED, fighter=1)]
                 )
             elif choice == "WATCH":
                 self._to_select([Side(cpu=True, device=-1), Side(cpu=True, device=-1, fighter=1)])
+            elif choice == "ONLINE":
+                self.screen, self.cursor, self.message = "online", 0, ""
             elif choice == "REPLAYS":
                 self._to_replays()
             elif choice == "CONTROLS":
@@ -254,13 +285,6 @@ class Flow:
                 side.device = i
                 return
 
-    def _device_of(self, presses: list[MenuPress]) -> int:
-        """The device that pressed something this tick (player 1's device in 1P mode)."""
-        for i, p in enumerate(presses):
-            if p.any():
-                return i
-        return 0
-
     def _tick_select(
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
@@ -281,15 +305,15 @@ class Flow:
                 continue
             press = presses[side.device] if 0 <= side.device < len(presses) else NO_PRESS
             if solo and not side.ready and not press.any():
-                press = _first(presses)
+                press = first_press(presses)
                 if press.confirm or press.start:
-                    side.device = self._device_of(presses)
+                    side.device = device_of(presses)
             if side.ready:
                 if press.back and not any(c.ready for c in cpus):
                     side.ready = False
                 continue
             if press.back and not any(s.ready for s in self.sides):
-                self._to_title()
+                self.to_title()
                 return []
             side.fighter = (side.fighter + press.right - press.left) % count
             if press.up or press.down:
@@ -301,7 +325,7 @@ class Flow:
             press = (
                 presses[humans[0].device]
                 if humans and 0 <= humans[0].device < len(presses)
-                else _first(presses)
+                else first_press(presses)
             )
             if pending is not None:
                 if press.back:
@@ -311,7 +335,7 @@ class Flow:
                     elif humans:
                         humans[-1].ready = False
                     else:
-                        self._to_title()
+                        self.to_title()
                         return []
                 else:
                     pending.fighter = (pending.fighter + press.right - press.left) % count
@@ -328,6 +352,8 @@ class Flow:
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
         assert self.match is not None
+        if self.online is not None:
+            return online.tick_online_match(self, live, presses)
         # A person's pad pulled out mid-match: their input goes neutral and the game pauses.
         for side_index, side in enumerate(self.sides):
             if side.cpu:
@@ -394,8 +420,8 @@ class Flow:
         waiting = any(not s.cpu and s.device in self.unplugged for s in self.sides)
         if not waiting and self.message:
             self.message = ""
-        press = _first(presses)
-        self.cursor = _move(self.cursor, press, len(PAUSE_ITEMS))
+        press = first_press(presses)
+        self.cursor = move_cursor(self.cursor, press, len(PAUSE_ITEMS))
         if waiting:
             return []
         # Start, kick (back) or RESUME carry on with the match.
@@ -413,14 +439,17 @@ class Flow:
             elif choice == "SOUND":
                 self._to_sound("pause")
             else:
-                self._to_title()
+                self.to_title()
         return []
 
     def _tick_results(
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
-        press = _first(presses)
-        self.cursor = _move(self.cursor, press, len(RESULT_ITEMS))
+        press = first_press(presses)
+        if self.online is not None:
+            online.tick_online_results(self, press)
+            return []
+        self.cursor = move_cursor(self.cursor, press, len(RESULT_ITEMS))
         if press.confirm or press.start:
             choice = RESULT_ITEMS[self.cursor]
             if choice == "REMATCH":
@@ -428,19 +457,19 @@ class Flow:
                     side.ready = True
                 self.start_match(self.sides)
             elif choice == "SAVE REPLAY":
-                self._save_replay()
+                self.save_replay()
             elif choice == "CHARACTER SELECT":
                 for side in self.sides:
                     side.ready = False
                 self.screen = "select"
             else:
-                self._to_title()
+                self.to_title()
         return []
 
     def _tick_controls(
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
-        press = _first(presses)
+        press = first_press(presses)
         if press.back or press.confirm or press.start:
             # Back where CONTROLS was chosen, the cursor still on it.
             self.screen = self.previous_screen or "title"
@@ -450,8 +479,8 @@ class Flow:
     def _tick_sound(
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
-        press = _first(presses)
-        self.cursor = _move(self.cursor, press, len(SOUND_ITEMS))
+        press = first_press(presses)
+        self.cursor = move_cursor(self.cursor, press, len(SOUND_ITEMS))
         on_back = SOUND_ITEMS[self.cursor] == "BACK"
         if not on_back and (press.left or press.right):
             channel = CHANNELS[self.cursor]
@@ -497,7 +526,7 @@ class Flow:
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
         if anything:
-            self._to_title()
+            self.to_title()
             return []
         events = self._step_match(live)
         assert self.match is not None
@@ -507,7 +536,7 @@ class Flow:
                 self.start_attract()
         return events
 
-    def _save_replay(self) -> None:
+    def save_replay(self) -> None:
         """SAVE REPLAY: the match just played, into the store, named for who won."""
         if self.session is None or self.store is None:
             self.message = "REPLAYS ARE OFF"
@@ -535,13 +564,13 @@ class Flow:
         self, live: list[Pad], presses: list[MenuPress], pads: Sequence[Pad | None], anything: bool
     ) -> list[Event]:
         """The saved replays, newest first: up/down to choose, punch to watch, kick back."""
-        press = _first(presses)
+        press = first_press(presses)
         if press.back:
-            self._to_title()
+            self.to_title()
             return []
         if not self.replay_files:
             return []
-        self.cursor = _move(self.cursor, press, len(self.replay_files))
+        self.cursor = move_cursor(self.cursor, press, len(self.replay_files))
         if press.confirm or press.start:
             path = self.replay_files[self.cursor]
             assert self.store is not None
@@ -591,27 +620,12 @@ class Flow:
         elif self.screen == "replay" and self.over_ticks >= RESULTS_AFTER_TICKS:
             self.quit = True  # the recording is over: back to the shell that asked for it
         else:
-            self._to_title()
+            self.to_title()
 
-    def _to_title(self) -> None:
+    def to_title(self) -> None:
+        online.leave_online(self)
         self.screen = "title"
         self.cursor = 0
         self.idle_ticks = 0
         self.session = None
         self.message = ""
-
-
-def _first(presses: list[MenuPress]) -> MenuPress:
-    """Menus answer to any device: the first that pressed something this tick."""
-    for p in presses:
-        if p.any():
-            return p
-    return NO_PRESS
-
-
-def _move(cursor: int, press: MenuPress, count: int) -> int:
-    if press.up:
-        return (cursor - 1) % count
-    if press.down:
-        return (cursor + 1) % count
-    return cursor

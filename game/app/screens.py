@@ -11,17 +11,23 @@ import math
 from game.app.controls import ACTIONS, Bindings
 from game.app.flow import (
     LEVEL_NAMES,
-    PAUSE_ITEMS,
     REPLAYS_SHOWN,
-    RESULT_ITEMS,
     SOUND_ITEMS,
-    TITLE_ITEMS,
     UNJOINED,
     Flow,
 )
+from game.app.menus import (
+    ONLINE_ITEMS,
+    ONLINE_PAUSE_ITEMS,
+    PAUSE_ITEMS,
+    RESULT_ITEMS,
+    TITLE_ITEMS,
+)
 from game.app.replays import title_of
 from game.looks import look_of
-from game.render.hud import GOLD, WHITE
+from game.net.peer import DISCONNECTED_MS
+from game.net.udp import local_address
+from game.render.hud import GOLD, RED, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import CameraRig, Presentation, camera_target
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
@@ -30,7 +36,7 @@ from game.sim.view import REASON_TEXT, MatchView, extract
 
 ASPECT = 16 / 9
 # Screens drawn over a match (the rest show the two fighters standing in the ring).
-SCENE_SCREENS = ("match", "attract", "replay", "pause", "results")
+SCENE_SCREENS = ("match", "attract", "replay", "pause", "results", "online_pause")
 WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
@@ -88,7 +94,7 @@ def draw_screen(
         camera = Presentation(camera=title_camera(backdrop)) if flow.screen == "title" else None
         renderer.draw(backdrop, (w, h), camera, WORLD_ONLY, origin=(x, y))
     blink = (frames // 30) % 2 == 0
-    if flow.screen != "match" or flow.notice:
+    if flow.screen != "match" or flow.notice or flow.online is not None:
         menus.draw(
             menu_key(flow, bindings, blink, view),
             lambda batch: draw_menu(batch, flow, bindings, w, h, blink, view),
@@ -148,7 +154,35 @@ def menu_key(
         results,
         tuple(flow.replay_files) if flow.screen == "replays" else (),
         flow.volumes if flow.screen == "sound" else None,
+        online_key(flow) if flow.online is not None or flow.screen == "address" else None,
     )
+
+
+def online_key(flow: Flow) -> tuple[object, ...]:
+    """What the online screens and the network HUD show, as `menu_key` compares it."""
+    link = flow.online
+    if link is None:
+        return (flow.address,)
+    peer = link.peer
+    figures: tuple[object, ...] = ()
+    if peer is not None:
+        stats = peer.stats
+        now = peer.clock()
+        figures = (
+            round(stats.ping_ms),
+            stats.recent_rollback_ticks(now),
+            peer.interrupted and math.ceil((DISCONNECTED_MS - peer.silent_ms()) / 1000),
+            link.panel
+            and (
+                round(stats.jitter_ms),
+                round(stats.loss * 100),
+                round(peer.frame_advantage, 1),
+                len(stats.rollbacks),
+                stats.longest_rollback,
+                stats.waits,
+            ),
+        )
+    return (flow.address, link.fighter, link.failure, link.where, link.rematch, figures)
 
 
 def draw_menu(
@@ -175,7 +209,7 @@ def draw_menu(
             shadow=(0.3, 0.05, 0.0, 0.9),
         )
         batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
-        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 296 * u, u, spacing=52.0)
+        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 290 * u, u, spacing=46.0)
         batch.text(
             title_hint(bindings),
             width / 2,
@@ -186,6 +220,26 @@ def draw_menu(
         )
     elif screen == "select":
         _select(batch, flow, width, height, u)
+    elif screen == "online":
+        _online_menu(batch, flow, width, u)
+    elif screen == "address":
+        _address(batch, flow, width, u, blink)
+    elif screen == "online_select":
+        _online_select(batch, flow, width, u)
+    elif screen == "connecting":
+        _connecting(batch, flow, width, u, blink)
+    elif screen == "online_pause":
+        batch.box(0, 0, width, height, DIM)
+        batch.text("MENU", width / 2, 150 * u, 96 * u, GOLD, align="center")
+        _items(batch, ONLINE_PAUSE_ITEMS, flow.cursor, width / 2, 300 * u, u)
+        batch.text(
+            "the match goes on: the other side is still playing",
+            width / 2,
+            460 * u,
+            28 * u,
+            GREY,
+            align="center",
+        )
     elif screen in ("pause", "results", "controls", "sound"):
         batch.box(0, 0, width, height, DIM)
         if screen == "pause":
@@ -205,7 +259,9 @@ def draw_menu(
             else:
                 _items(batch, PAUSE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         elif screen == "results":
-            rounds = _results(batch, view, width, u)
+            over = view is not None and view.winner is not None
+            cut_short = flow.online is not None and not over and flow.message
+            rounds = _results(batch, view, width, u, title=flow.message if cut_short else None)
             _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
             if flow.message:  # SAVE REPLAY: where it went, or why not
                 batch.text(flow.message, width / 2, 655 * u, 24 * u, GREY, align="center")
@@ -224,6 +280,122 @@ def draw_menu(
         batch.text("DEMO", width / 2, 100 * u, 36 * u, GOLD, align="center")
         if blink:
             batch.text("PRESS START", width / 2, 676 * u, 30 * u, WHITE, align="center")
+    if screen in ("match", "online_pause") and flow.online is not None:
+        _net_hud(batch, flow, width, u)
+
+
+def _online_menu(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
+    batch.box(0, 0, width, 720 * u, DIM)
+    batch.text("ONLINE", width / 2, 70 * u, 96 * u, GOLD, align="center")
+    _items(batch, ONLINE_ITEMS, flow.cursor, width / 2, 260 * u, u)
+    lines = (
+        f"HOST: wait for a friend on UDP port {flow.host_port}",
+        "(over the internet, forward that port to this machine on your router)",
+        "JOIN: type the host's address and port",
+    )
+    for row, line in enumerate(lines):
+        batch.text(line, width / 2, (480 + 36 * row) * u, 26 * u, GREY, align="center")
+    if flow.message:
+        batch.text(flow.message, width / 2, 620 * u, 26 * u, RED, align="center")
+
+
+def _address(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bool) -> None:
+    batch.box(0, 0, width, 720 * u, DIM)
+    batch.text("JOIN", width / 2, 70 * u, 96 * u, GOLD, align="center")
+    batch.text("THE HOST'S ADDRESS", width / 2, 250 * u, 32 * u, GREY, align="center")
+    batch.box(width * 0.2, 300 * u, width * 0.6, 70 * u, (0.0, 0.0, 0.0, 0.7))
+    shown = flow.address + ("_" if blink else " ")
+    batch.text(shown, width / 2, 312 * u, 44 * u, WHITE, align="center")
+    batch.text(
+        "type it (like 192.168.1.20:7500)   ENTER: join   BACKSPACE: rub out   ESC: back",
+        width / 2,
+        420 * u,
+        26 * u,
+        GREY,
+        align="center",
+    )
+
+
+def _online_select(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
+    link = flow.online
+    assert link is not None
+    fighter = flow.roster[flow.fighter_ids[link.fighter]]
+    batch.text("CHOOSE YOUR FIGHTER", width / 2, 40 * u, 56 * u, GOLD, align="center")
+    doing = (
+        f"HOSTING ON UDP PORT {link.where.split()[-1]}"
+        if link.role == 0
+        else (f"JOINING {link.where}")
+    )
+    batch.text(doing, width / 2, 110 * u, 30 * u, GREY, align="center")
+    batch.text(f"< {fighter.name.upper()} >", width / 2, 520 * u, 52 * u, WHITE, align="center")
+    description = look_of(fighter.id).description or f"{fighter.material.name} head"
+    for row, line in enumerate(_wrap(batch, description, 22 * u, width * 0.6)):
+        batch.text(line, width / 2, (578 + 26 * row) * u, 22 * u, GREY, align="center")
+    batch.text(
+        "LEFT / RIGHT: choose   PUNCH: ready   KICK: back", width / 2, 668 * u, 24 * u, GREY,
+        align="center",
+    )  # fmt: skip
+    if flow.message:
+        batch.text(flow.message, width / 2, 160 * u, 28 * u, RED, align="center")
+
+
+def _connecting(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bool) -> None:
+    link = flow.online
+    assert link is not None
+    batch.box(0, 0, width, 720 * u, DIM)
+    if link.failure:
+        batch.text("NO MATCH", width / 2, 150 * u, 80 * u, GOLD, align="center")
+        for row, line in enumerate(_wrap(batch, link.failure, 30 * u, width * 0.85)):
+            batch.text(line, width / 2, (300 + 40 * row) * u, 30 * u, RED, align="center")
+        batch.text("KICK: back", width / 2, 620 * u, 28 * u, GREY, align="center")
+        return
+    if link.rematch:
+        heading = "WAITING FOR THE OTHER SIDE"
+    elif link.role == 0:
+        heading = "WAITING FOR AN OPPONENT"
+    else:
+        heading = "CONNECTING"
+    batch.text(
+        heading + (" ..." if blink else ""), width / 2, 200 * u, 56 * u, GOLD, align="center"
+    )
+    where = (
+        f"on {link.where}: tell them your address ({local_address()})"
+        if link.role == 0
+        else f"to {link.where}"
+    )
+    batch.text(where, width / 2, 300 * u, 30 * u, WHITE, align="center")
+    batch.text("KICK: cancel", width / 2, 620 * u, 28 * u, GREY, align="center")
+
+
+def _net_hud(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
+    """Online: the ping and the rollback ticks of the last second, small, bottom right;
+    F1 a panel with the rest; CONNECTION INTERRUPTED and its countdown."""
+    link = flow.online
+    if link is None or link.peer is None:
+        return
+    peer = link.peer
+    stats = peer.stats
+    now = peer.clock()
+    line = f"PING {stats.ping_ms:.0f} ms   ROLLBACK {stats.recent_rollback_ticks(now)}"
+    batch.text(line, width - 16 * u, 690 * u, 20 * u, GREY, align="right")
+    if link.panel:
+        rows = (
+            f"PING       {stats.ping_ms:.0f} ms",
+            f"JITTER     {stats.jitter_ms:.0f} ms",
+            f"LOSS       {stats.loss * 100:.0f} %",
+            f"AHEAD      {peer.frame_advantage:+.1f} frames",
+            f"ROLLBACKS  {len(stats.rollbacks)} ({stats.longest_rollback} ticks at most)",
+            f"WAITED     {stats.waits} frames",
+            f"DELAY      {peer.delay} ticks",
+        )
+        batch.box(12 * u, 440 * u, 380 * u, (22 + 28 * len(rows)) * u, (0.0, 0.0, 0.0, 0.6))
+        for row, text in enumerate(rows):
+            batch.text(text, 24 * u, (452 + 28 * row) * u, 22 * u, WHITE)
+    if peer.interrupted:
+        left = max(0, math.ceil((DISCONNECTED_MS - peer.silent_ms()) / 1000))
+        batch.box(0, 300 * u, width, 110 * u, (0.0, 0.0, 0.0, 0.6))
+        batch.text("CONNECTION INTERRUPTED", width / 2, 312 * u, 52 * u, RED, align="center")
+        batch.text(f"{left}", width / 2, 370 * u, 32 * u, WHITE, align="center")
 
 
 def title_hint(bindings: Bindings) -> str:
@@ -238,9 +410,12 @@ def title_hint(bindings: Bindings) -> str:
     return f"{keys('punch')} / ENTER: choose   {keys('kick')}: back   {keys('up', 'down')}: move"
 
 
-def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) -> int:
-    """Who won the match and each round, and how; returns the number of round lines."""
-    title, lines = "DRAW GAME", []
+def _results(
+    batch: OverlayBatch, view: MatchView | None, width: int, u: float, title: str | None = None
+) -> int:
+    """Who won the match and each round, and how (or `title`: why it ended before its
+    end); returns the number of round lines."""
+    heading, lines = "DRAW GAME", []
     if view is not None:
         mirror = view.fighters[0].name == view.fighters[1].name
 
@@ -250,12 +425,15 @@ def _results(batch: OverlayBatch, view: MatchView | None, width: int, u: float) 
             return f"{name} {result.upper()}" if mirror and result in PLAYER_NAMES else name
 
         if view.winner not in (None, DRAW):
-            title = f"{who(view.winner)} WINS"
+            heading = f"{who(view.winner)} WINS"
         lines = [
             f"ROUND {r.round}: {who(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
             for r in view.results
         ]
-    batch.text(title, width / 2, 110 * u, 96 * u, GOLD, align="center")
+    if title is not None:
+        batch.text(title, width / 2, 130 * u, 56 * u, RED, align="center")
+    else:
+        batch.text(heading, width / 2, 110 * u, 96 * u, GOLD, align="center")
     for i, line in enumerate(lines):
         batch.text(line, width / 2, (235 + 40 * i) * u, 30 * u, WHITE, align="center")
     return len(lines)

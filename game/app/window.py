@@ -35,12 +35,21 @@ from game.render.offscreen import save_png
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import Presentation
 from game.render.renderer import Renderer
+from game.sim.constants import TICK_SECONDS
 from game.sim.fighters import FighterDef
 from game.sim.view import MatchView
 
 log = logging.getLogger(__name__)
 
 FRAME_CAP_HZ = 60
+# Keys the flow hears by name (the JOIN address field, F1's network panel).
+NAMED_KEYS = {
+    glfw.KEY_BACKSPACE: "backspace",
+    glfw.KEY_ENTER: "enter",
+    glfw.KEY_KP_ENTER: "enter",
+    glfw.KEY_ESCAPE: "escape",
+    glfw.KEY_F1: "f1",
+}
 GAMEPAD_SLOTS = 16  # glfw.JOYSTICK_1 .. JOYSTICK_16; device index = 2 + jid
 
 
@@ -91,6 +100,8 @@ class GameWindow:
         glfw.make_context_current(window)
         glfw.swap_interval(1)
         glfw.set_key_callback(window, self._on_key)
+        glfw.set_char_callback(window, self._on_char)
+        self._typed: list[str] = []  # characters and named keys for the address field
         # A tap shorter than a tick (down and up between two polls) still counts once:
         # with sticky keys, glfw reports PRESS until the key has been read.
         glfw.set_input_mode(window, glfw.STICKY_KEYS, glfw.TRUE)
@@ -122,10 +133,25 @@ class GameWindow:
         if action != glfw.PRESS:
             return
         self._key_went_down = True  # any key, bound or not: ends the attract mode
+        named = NAMED_KEYS.get(key)
+        if named is not None:
+            self._typed.append(named)
         if key == glfw.KEY_F11 or (key == glfw.KEY_ENTER and mods & glfw.MOD_ALT):
             self.toggle_fullscreen()
         elif key == glfw.KEY_M:
             self.mixer.muted = not self.mixer.muted
+
+    def _on_char(self, window: object, codepoint: int) -> None:
+        self._typed.append(chr(codepoint))
+
+    def _hand_typing(self, flow: Flow) -> None:
+        """What was typed since the last tick, to the flow (the JOIN address)."""
+        for item in self._typed:
+            if item in NAMED_KEYS.values():
+                flow.key_named(item)
+            else:
+                flow.type_text(item)
+        self._typed.clear()
 
     def toggle_fullscreen(self) -> None:
         monitor = glfw.get_window_monitor(self.window)
@@ -188,10 +214,15 @@ class GameWindow:
             now = clock()
             due = step.advance(now - last)
             last = now
+            peer = flow.online.peer if flow.online is not None else None
+            # Online, a tick lasts what the peer asks (time sync lengthens it a little
+            # while this side runs ahead).
+            step.tick_seconds = peer.frame_ms() / 1000.0 if peer is not None else TICK_SECONDS
             if due == 0:
                 glfw.poll_events()
             for _ in range(due):
                 glfw.poll_events()
+                self._hand_typing(flow)
                 pads = self.read_pads()
                 tick_before = flow.session.tick if flow.session is not None else -1
                 glance = Glance.of(flow)
@@ -231,7 +262,9 @@ class GameWindow:
             if final:
                 break
             spare = frame_budget - (clock() - now)
-            if spare > 0:
+            if spare > 0 and peer is not None:
+                _poll_while(peer.poll, spare)  # the ping is the network's, not the frame's
+            elif spare > 0:
                 time.sleep(spare)
         return 0
 
@@ -283,6 +316,17 @@ class GameWindow:
         self.ctx.release()
         glfw.destroy_window(self.window)
         glfw.terminate()
+
+
+def _poll_while(poll: Callable[[], None], seconds: float) -> None:
+    """Sleep `seconds` in 1 ms slices, calling `poll` between them."""
+    end = time.perf_counter() + seconds
+    while True:
+        poll()
+        left = end - time.perf_counter()
+        if left <= 0:
+            return
+        time.sleep(min(0.001, left))
 
 
 def _gamepad_state(jid: int) -> GamepadState | None:

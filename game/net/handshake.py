@@ -30,6 +30,7 @@ ROUND_TRIPS = 5
 RESEND_MS = 200.0
 # What a side is told when the other refuses the match.
 THEY_REFUSED = {
+    p.LEAVING: "the other side left",
     p.DIFFERENT_VERSION: "the other side runs a different version of Chibi Shock",
     p.DIFFERENT_DATA: (
         "the other side has different fighter data (both need the same version's assets)"
@@ -157,7 +158,10 @@ class Handshake:
                     return
                 self.theirs = message
                 self.transport.send(p.encode(p.SyncReply(message.nonce), self.token))
-            elif isinstance(message, p.Bye) and message.reason != p.LEAVING:
+            elif isinstance(message, p.Bye) and (
+                message.reason != p.LEAVING or token == self.token
+            ):
+                # Refused, or (a Bye of this handshake's, not the last match's) gone.
                 self.failure = THEY_REFUSED[message.reason]
                 return
             elif isinstance(message, p.SyncReply) and message.nonce == self._nonce:

@@ -340,8 +340,9 @@ class RollbackPeer:
                     self.stats.ping.append(float(rtt))
             elif isinstance(message, p.Checksum):
                 self._take_sum(message)
-            elif isinstance(message, p.Sync):
+            elif isinstance(message, p.Sync) and not self.remote.received:
                 # The peer is still in its handshake (it missed our replies): answer.
+                # (Once its inputs come, a Sync is the next match's: not ours to answer.)
                 self._put(p.SyncReply(message.nonce))
             elif isinstance(message, p.Bye):
                 self.peer_left = True

@@ -99,3 +99,16 @@ def resolve(text: str, default_port: int = DEFAULT_PORT) -> Address:
 
 def show(address: Address | None) -> str:
     return "?" if address is None else f"{address[0]}:{address[1]}"
+
+
+def local_address() -> str:
+    """This machine's address on its network, as a friend on the LAN would type it
+    (the address the route out goes from; no packet is sent); 127.0.0.1 without one."""
+    probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        probe.connect(("192.0.2.1", 9))  # TEST-NET-1: a route is looked up, nothing sent
+        return str(probe.getsockname()[0])
+    except OSError:
+        return "127.0.0.1"
+    finally:
+        probe.close()

@@ -1,0 +1,366 @@
+"""The ONLINE screens of the flow: host or join, the address typed in, the fighter,
+the handshake, the match over the link, its results and the rematch.
+
+    title -> online (HOST | JOIN | BACK) -> [address] -> online_select -> connecting
+          -> match (the peer's frames) -> results (REMATCH | SAVE REPLAY |
+             CHARACTER SELECT | TITLE) -> connecting ... (a rematch: a new handshake)
+
+Each side picks its fighter on its own machine; the host's seed and rules win. The flow
+reaches the network only through `NetHooks` (the window's caller opens real sockets, a
+test hands in the fake network), and reads time only through its clock. A match online
+is never paused: START opens a menu over it (RESUME / LEAVE MATCH) while it runs on.
+
+The link's state shows on screen: the ping and the rollback ticks of the last second
+in a corner, F1 a panel with more; after 750 ms without a packet "CONNECTION
+INTERRUPTED" and a countdown; after 5000 ms (or at once when the other side leaves)
+the results screen says "OPPONENT DISCONNECTED".
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from game.app.devices import NEUTRAL_PAD, MenuPress, Pad, to_buttons
+from game.app.menus import (
+    MENU_AFTER_MATCH_TICKS,
+    ONLINE_ITEMS,
+    ONLINE_PAUSE_ITEMS,
+    RESULT_ITEMS,
+    RESULTS_AFTER_TICKS,
+    device_of,
+    first_press,
+    move_cursor,
+)
+from game.controllers import HeldController
+from game.net import protocol as p
+from game.net.handshake import Handshake
+from game.net.online import write_desync_dumps
+from game.net.peer import DEFAULT_DELAY, DESYNC, DISCONNECTED, RollbackPeer
+from game.net.peer import online_peer as make_peer
+from game.net.transport import Transport
+from game.net.udp import DEFAULT_PORT, NetError
+from game.sim.events import Event
+
+if TYPE_CHECKING:
+    from game.app.flow import Flow
+
+log = logging.getLogger(__name__)
+
+ADDRESS_CHARS = frozenset("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ.:-[]")
+MAX_ADDRESS = 64
+DEFAULT_ADDRESS = f"127.0.0.1:{DEFAULT_PORT}"
+JOIN_WAIT_MS = 10_000.0  # a guest's handshake gives up after this without an answer
+REMATCH_WAIT_MS = 30_000.0  # waiting for the other side to choose REMATCH too
+
+
+@dataclass
+class NetHooks:
+    """How the flow reaches the network."""
+
+    host: Callable[[int], Transport]  # a transport listening on this UDP port
+    join: Callable[[str], Transport]  # a transport to the host at "HOST:PORT"
+    clock: Callable[[], float]  # milliseconds, monotonic
+    desync_folder: Path | None = None  # where a desync's dumps go
+    close: Callable[[Transport], None] = lambda transport: None
+
+
+@dataclass
+class OnlineLink:
+    """One online session: the transport, and the handshake or the match on it."""
+
+    role: int  # p.HOST or p.GUEST
+    where: str  # "UDP port 7500" or the host's address, as the screens say it
+    transport: Transport | None = None
+    fighter: int = 0  # the pick, an index into the roster
+    device: int = 0  # the device the local player plays on
+    delay: int = DEFAULT_DELAY
+    shake: Handshake | None = None
+    peer: RollbackPeer | None = None
+    hand: HeldController = field(default_factory=HeldController)
+    waiting_since_ms: float = 0.0
+    rematch: bool = False
+    panel: bool = False  # F1: the network panel
+    failure: str = ""
+    dumps: list[Path] = field(default_factory=list)
+
+
+def start_online(flow: Flow, role: int, where: str = "", *, fighter: int = 0) -> None:
+    """Straight to picking a fighter to host with (`where`: the port, as text) or to
+    join `where` with: the command line's `netplay host` / `netplay join`."""
+    leave_online(flow)
+    port_or_address = where or (str(DEFAULT_PORT) if role == p.HOST else DEFAULT_ADDRESS)
+    flow.online = OnlineLink(role=role, where=port_or_address, fighter=fighter)
+    flow.screen = "online_select"
+    flow.message = ""
+
+
+def leave_online(flow: Flow) -> None:
+    """Tell the other side (if a match or a handshake is on) and close the link."""
+    link = flow.online
+    if link is None:
+        return
+    if link.peer is not None and link.peer.status not in (DISCONNECTED, DESYNC):
+        link.peer.leave()
+    elif link.transport is not None and link.shake is not None:
+        for _ in range(3):
+            link.transport.send(p.encode(p.Bye(), link.shake.token))
+    if link.transport is not None and flow.net is not None:
+        flow.net.close(link.transport)
+    flow.online = None
+
+
+def type_text(flow: Flow, text: str) -> None:
+    """Characters typed on the keyboard (the window's char callback)."""
+    if flow.screen != "address":
+        return
+    kept = "".join(c for c in text if c in ADDRESS_CHARS)
+    flow.address = (flow.address + kept)[:MAX_ADDRESS]
+
+
+def key_named(flow: Flow, name: str) -> None:
+    """A key the address field answers to: "backspace", "enter", "escape"."""
+    if flow.screen == "address":
+        if name == "backspace":
+            flow.address = flow.address[:-1]
+        elif name == "enter" and flow.address:
+            start_online(flow, p.GUEST, flow.address, fighter=_online_fighter(flow))
+        elif name == "escape":
+            flow.screen, flow.cursor = "online", 1
+    elif name == "f1" and flow.online is not None:
+        flow.online.panel = not flow.online.panel
+
+
+def _online_fighter(flow: Flow) -> int:
+    return flow.online.fighter if flow.online is not None else 0
+
+
+# -- the screens ------------------------------------------------------------------
+
+
+def tick_online(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
+    press = first_press(presses)
+    flow.cursor = move_cursor(flow.cursor, press, len(ONLINE_ITEMS))
+    if press.back:
+        flow.to_title()
+    elif press.confirm or press.start:
+        choice = ONLINE_ITEMS[flow.cursor]
+        if choice == "HOST":
+            start_online(flow, p.HOST, str(flow.host_port))
+        elif choice == "JOIN":
+            flow.screen = "address"
+            flow.message = ""
+        else:
+            flow.to_title()
+
+
+def tick_address(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
+    # Typed on the keyboard (type_text, key_named); a gamepad's confirm or back, too.
+    for device, press in enumerate(presses):
+        if device < 2:
+            continue  # the keyboard's halves: their keys are letters being typed
+        if press.confirm and flow.address:
+            start_online(flow, p.GUEST, flow.address)
+        elif press.back:
+            flow.screen, flow.cursor = "online", 1
+
+
+def tick_online_select(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
+    link = flow.online
+    assert link is not None
+    press = first_press(presses)
+    count = len(flow.roster)
+    link.fighter = (link.fighter + press.right - press.left) % count
+    if press.back:
+        leave_online(flow)
+        flow.screen, flow.cursor = "online", 0
+    elif press.confirm or press.start:
+        link.device = device_of(presses)
+        _connect(flow)
+
+
+def _connect(flow: Flow) -> None:
+    """Open the link (if not open yet) and start a handshake on it."""
+    link = flow.online
+    assert link is not None
+    if flow.net is None:
+        flow.message = "ONLINE PLAY IS OFF IN THIS RUN"
+        return
+    if link.transport is None:
+        try:
+            if link.role == p.HOST:
+                link.transport = flow.net.host(int(link.where))
+                link.where = f"UDP port {link.where}"
+            else:
+                link.transport = flow.net.join(link.where)
+        except (NetError, ValueError, OSError) as exc:
+            flow.message = _screen_text(str(exc))
+            return
+    ids = flow.fighter_ids
+    link.shake = Handshake(
+        link.transport,
+        flow.net.clock,
+        flow.roster,
+        role=link.role,
+        fighter=ids[link.fighter],
+        label="human",
+        delay=link.delay,
+        seed=flow.match_seed,
+        config=flow.online_rules,
+    )
+    flow.match_seed += 1
+    link.peer = None
+    link.failure = ""
+    link.waiting_since_ms = flow.net.clock()
+    flow.message = ""
+    flow.screen = "connecting"
+
+
+def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
+    link = flow.online
+    assert link is not None and link.shake is not None and flow.net is not None
+    press = first_press(presses)
+    if press.back:
+        leave_online(flow)
+        flow.screen, flow.cursor = "online", 0
+        flow.message = ""
+        return
+    if link.failure:
+        return  # the reason stays on screen until KICK
+    shake = link.shake
+    shake.poll()
+    waited = flow.net.clock() - link.waiting_since_ms
+    if shake.failure is not None:
+        link.failure = _screen_text(shake.failure)
+    elif shake.theirs is None and link.role == p.GUEST and waited > JOIN_WAIT_MS:
+        link.failure = _screen_text(
+            f"no answer from {link.where} in {JOIN_WAIT_MS / 1000:.0f} s: is the other side "
+            "hosting, and its UDP port open?"
+        )
+    elif shake.theirs is None and link.rematch and waited > REMATCH_WAIT_MS:
+        link.failure = "THE OTHER SIDE DID NOT COME BACK FOR A REMATCH"
+    elif shake.done:
+        _start_online_match(flow)
+    return
+
+
+def _start_online_match(flow: Flow) -> None:
+    link = flow.online
+    assert link is not None and link.shake is not None and flow.net is not None
+    assert link.transport is not None
+    setup = link.shake.setup()
+    link.hand = HeldController()
+    link.peer = make_peer(setup, flow.roster, link.hand, link.transport, flow.net.clock)
+    flow.session = link.peer.session
+    flow.sides = []
+    flow.over_ticks = 0
+    flow.saved_to = None
+    flow.message = ""
+    flow.screen = "match"
+
+
+def _step_online(flow: Flow, live: list[Pad]) -> None:
+    """One frame of the online match: the local device into the hand, the peer's
+    frame (it runs the tick, or waits for the other side)."""
+    link = flow.online
+    assert link is not None and link.peer is not None
+    peer = link.peer
+    pad = live[link.device] if 0 <= link.device < len(live) else NEUTRAL_PAD
+    link.hand.held = to_buttons(pad, peer.local) if flow.screen == "match" else 0
+    peer.frame()
+    if peer.status == DESYNC and not link.dumps and peer.desync is not None:
+        if flow.net is not None and flow.net.desync_folder is not None:
+            try:
+                link.dumps = write_desync_dumps(peer, flow.net.desync_folder, flow.roster)
+            except OSError as exc:
+                log.warning("cannot write the desync dump: %s", exc)
+        where = f": DUMP IN {link.dumps[0]}" if link.dumps else ""
+        _online_over(flow, f"DESYNC AT TICK {peer.desync.tick}{where}")
+    elif peer.status == DISCONNECTED and flow.screen in ("match", "online_pause"):
+        _online_over(flow, "OPPONENT LEFT" if peer.peer_left else "OPPONENT DISCONNECTED")
+
+
+def _online_over(flow: Flow, message: str) -> None:
+    flow.screen = "results"
+    flow.cursor = len(RESULT_ITEMS) - 1  # on TITLE: a rematch is not possible
+    flow.message = message
+    flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
+
+
+def tick_online_match(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> list[Event]:
+    link = flow.online
+    assert link is not None and link.peer is not None and flow.session is not None
+    if 0 <= link.device < len(presses) and presses[link.device].start:
+        flow.screen, flow.cursor = "online_pause", 0
+    _step_online(flow, live)
+    if flow.screen == "match" and flow.session.over and link.peer.status == "done":
+        flow.over_ticks += 1
+        if flow.over_ticks >= RESULTS_AFTER_TICKS:
+            flow.screen = "results"
+            flow.cursor = 0
+            flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
+    return []
+
+
+def tick_online_pause(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
+    """START online: a menu over the match, which runs on (the other side plays)."""
+    press = first_press(presses)
+    flow.cursor = move_cursor(flow.cursor, press, len(ONLINE_PAUSE_ITEMS))
+    if press.start or press.back or (press.confirm and flow.cursor == 0):
+        flow.screen = "match"
+    elif press.confirm:
+        leave_online(flow)
+        flow.to_title()
+        return
+    _step_online(flow, live)
+    return
+
+
+def tick_online_results(flow: Flow, press: MenuPress) -> None:
+    link = flow.online
+    assert link is not None
+    if link.peer is not None and link.peer.status not in (DISCONNECTED, DESYNC):
+        link.peer.frame()  # acks for the other side; hears it leave
+        if link.peer.status == DISCONNECTED and not flow.message:
+            flow.message = "OPPONENT LEFT" if link.peer.peer_left else "OPPONENT DISCONNECTED"
+    flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
+    if not (press.confirm or press.start):
+        return
+    choice = RESULT_ITEMS[flow.cursor]
+    gone = link.peer is None or link.peer.status in (DISCONNECTED, DESYNC)
+    if choice in ("REMATCH", "CHARACTER SELECT") and gone:
+        flow.message = flow.message or "THE OTHER SIDE HAS GONE"
+    elif choice == "REMATCH":
+        link.rematch = True
+        _connect(flow)
+    elif choice == "SAVE REPLAY":
+        if link.peer is None or link.peer.status != "done":
+            flow.message = "THE MATCH DID NOT FINISH: NO REPLAY TO SAVE"
+        else:
+            flow.save_replay()
+    elif choice == "CHARACTER SELECT":
+        link.rematch = True
+        flow.screen = "online_select"
+    else:
+        leave_online(flow)
+        flow.to_title()
+
+
+# The flow's screens this module runs: flow.tick(pads) hands them the live pads and
+# the menu presses of the tick.
+ONLINE_SCREENS: dict[str, Callable[[Flow, list[Pad], list[MenuPress]], None]] = {
+    "online": tick_online,
+    "address": tick_address,
+    "online_select": tick_online_select,
+    "connecting": tick_connecting,
+    "online_pause": tick_online_pause,
+}
+
+
+def _screen_text(text: str) -> str:
+    """An error line as the menus show it (capitals, one line, not past the screen)."""
+    line = " ".join(text.split()).upper()
+    return line if len(line) <= 96 else line[:93] + "..."

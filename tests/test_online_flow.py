@@ -1,0 +1,210 @@
+"""The ONLINE screens, two flows on one fake network: host and join from the title,
+the address typed, each side's pick, the match over the link, F1's panel, a pulled
+cable (CONNECTION INTERRUPTED, then OPPONENT DISCONNECTED), leaving from the menu, the
+results and a rematch."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import pytest
+
+from game.app.devices import Pad
+from game.app.flow import Flow
+from game.app.online import NetHooks
+from game.net.fakenet import FakeNetwork
+from game.net.transport import Transport
+from game.sim.fighters import FighterDef
+from game.sim.state import MatchConfig, checksum_of
+
+NONE = Pad()
+PUNCH = Pad(punch=True)
+KICK = Pad(kick=True)
+START = Pad(start=True)
+DOWN = Pad(down=True)
+RIGHT = Pad(right=True)
+FRAME_MS = 1000.0 / 60.0
+
+
+def _hooks(net: FakeNetwork, side: int, opened: list[str]) -> NetHooks:
+    def host(port: int) -> Transport:
+        opened.append(f"host:{port}")
+        return net.endpoint(side)
+
+    def join(address: str) -> Transport:
+        opened.append(f"join:{address}")
+        return net.endpoint(side)
+
+    return NetHooks(host=host, join=join, clock=lambda: net.now_ms)
+
+
+class Pair:
+    """Two flows, host (0) and guest (1), ticked in turn on one network."""
+
+    def __init__(self, roster: Mapping[str, FighterDef], preset: str = "lan") -> None:
+        self.net = FakeNetwork.preset(preset, 1)
+        self.opened: list[str] = []
+        rules = MatchConfig(round_seconds=3, rounds_to_win=1)
+        self.flows = [
+            Flow(roster, net=_hooks(self.net, side, self.opened), online_rules=rules)
+            for side in (0, 1)
+        ]
+
+    def tick(self, pads: tuple[Pad, Pad] = (NONE, NONE)) -> None:
+        for flow, pad in zip(self.flows, pads, strict=True):
+            flow.tick([pad, NONE])
+        self.net.advance(FRAME_MS)
+
+    def press(self, side: int, pad: Pad) -> None:
+        pads = [NONE, NONE]
+        pads[side] = pad
+        self.tick((pads[0], pads[1]))
+        self.tick()
+
+    def until(self, done: object, ticks: int = 2000) -> None:
+        for _ in range(ticks):
+            if callable(done) and done():
+                return
+            self.tick()
+        raise AssertionError(f"not reached in {ticks} ticks: {[f.screen for f in self.flows]}")
+
+    def connect(self) -> None:
+        host, guest = self.flows
+        for _ in range(3):
+            self.press(0, DOWN)
+        self.press(0, PUNCH)  # ONLINE
+        assert host.screen == "online"
+        self.press(0, PUNCH)  # HOST
+        assert host.screen == "online_select"
+        self.press(0, RIGHT)  # the host plays the second fighter
+        self.press(0, PUNCH)
+        assert host.screen == "connecting"
+        for _ in range(3):
+            self.press(1, DOWN)
+        self.press(1, PUNCH)  # ONLINE
+        self.press(1, DOWN)
+        self.press(1, PUNCH)  # JOIN
+        assert guest.screen == "address"
+        for _ in range(4):
+            guest.key_named("backspace")
+        guest.type_text("7500 oops!")  # what is not an address character is not typed
+        assert guest.address == "127.0.0.1:7500oops"
+        for _ in range(4):
+            guest.key_named("backspace")
+        guest.key_named("enter")
+        assert guest.screen == "online_select"
+        self.press(1, PUNCH)
+        self.until(lambda: host.screen == guest.screen == "match")
+        assert self.opened == ["host:7500", "join:127.0.0.1:7500"]
+
+
+def _agree(pair: Pair) -> int:
+    """The last tick both sides have confirmed; asserts they agree on its state."""
+    a, b = (f.online.peer.session for f in pair.flows)  # type: ignore[union-attr]
+    tick = min(a.confirmed_tick, b.confirmed_tick) + 1
+    assert checksum_of(a.snapshot_at(tick)) == checksum_of(b.snapshot_at(tick))  # type: ignore[arg-type]
+    return tick
+
+
+def test_host_and_join_from_the_title_and_play_a_match(roster: Mapping[str, FighterDef]) -> None:
+    pair = Pair(roster, "poor")
+    pair.connect()
+    host, guest = pair.flows
+    ids = list(roster)
+    assert host.session is not None and guest.session is not None
+    assert host.session.fighters == guest.session.fighters == (ids[1], ids[0])
+    for tick in range(300):  # the host punches, the guest walks in
+        pair.tick((PUNCH if tick % 20 < 3 else NONE, Pad(left=True)))
+    assert _agree(pair) > 250
+    assert host.online is not None and host.online.peer is not None
+    assert len(host.online.peer.stats.rollbacks) > 0  # 100 ms away: it had to roll back
+    host.key_named("f1")
+    assert host.online.panel
+
+
+def test_a_pulled_cable_shows_interrupted_then_disconnected(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    pair = Pair(roster)
+    pair.connect()
+    for _ in range(60):
+        pair.tick()
+    pair.net.cut()
+    seen_interrupted = False
+    for _ in range(int(6000 / FRAME_MS)):
+        pair.tick()
+        peer = pair.flows[0].online.peer  # type: ignore[union-attr]
+        seen_interrupted |= peer is not None and peer.interrupted
+        if pair.flows[0].screen == "results":
+            break
+    assert seen_interrupted
+    for flow in pair.flows:
+        assert flow.screen == "results" and flow.message == "OPPONENT DISCONNECTED"
+    for _ in range(30):  # the results menu answers once the controls are let go
+        pair.tick()
+    pair.press(0, PUNCH)  # TITLE (the cursor is put there: no rematch without the other)
+    assert pair.flows[0].screen == "title" and pair.flows[0].online is None
+
+
+def test_leaving_from_the_menu_tells_the_other_side_at_once(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    pair = Pair(roster)
+    pair.connect()
+    pair.press(0, START)
+    host, guest = pair.flows
+    assert host.screen == "online_pause"
+    assert guest.screen == "match"  # nothing stops for the other side
+    pair.press(0, DOWN)
+    pair.press(0, PUNCH)  # LEAVE MATCH
+    assert host.screen == "title" and host.online is None
+    pair.until(lambda: guest.screen == "results", ticks=10)
+    assert guest.message == "OPPONENT LEFT"
+
+
+def test_the_match_ends_in_results_and_both_can_rematch(roster: Mapping[str, FighterDef]) -> None:
+    pair = Pair(roster)
+    pair.connect()
+    host, guest = pair.flows
+    pair.until(lambda: host.screen == guest.screen == "results", ticks=3000)
+    first = host.session
+    assert first is not None and first.over
+    assert _agree(pair) == first.tick
+    for _ in range(30):  # the results menu answers once the controls are let go
+        pair.tick()
+    pair.press(0, PUNCH)  # REMATCH: the host waits for the guest
+    assert host.screen == "connecting" and host.online is not None and host.online.rematch
+    for _ in range(30):
+        pair.tick()
+    assert host.screen == "connecting"
+    pair.press(1, PUNCH)  # REMATCH
+    pair.until(lambda: host.screen == guest.screen == "match")
+    assert host.session is not first and host.session is not None
+    assert host.session.tick < 30
+
+
+@pytest.mark.parametrize("answer", ["nothing", "refusal"])
+def test_joining_nobody_or_a_different_game_says_why(
+    roster: Mapping[str, FighterDef], answer: str
+) -> None:
+    net = FakeNetwork.preset("lan", 1)
+    opened: list[str] = []
+    guest = Flow(roster, net=_hooks(net, 1, opened))
+    guest.start_online(1, "10.0.0.9:7500")
+    guest.tick([PUNCH, NONE])
+    guest.tick([NONE, NONE])
+    assert guest.screen == "connecting"
+    if answer == "refusal":
+        from game.net import protocol as p
+
+        net.endpoint(0).send(p.encode(p.Bye(p.DIFFERENT_DATA), 77))
+    for _ in range(int(11_000 / FRAME_MS)):
+        guest.tick([NONE, NONE])
+        net.advance(FRAME_MS)
+        if guest.online is not None and guest.online.failure:
+            break
+    assert guest.online is not None
+    words = "NO ANSWER FROM 10.0.0.9:7500" if answer == "nothing" else "DIFFERENT FIGHTER DATA"
+    assert words in guest.online.failure
+    guest.tick([KICK, NONE])
+    assert guest.screen == "online" and guest.online is None
