@@ -116,7 +116,9 @@ def title_camera(view: MatchView) -> CameraRig:
 def preview(flow: Flow, turn_ticks: int) -> MatchView:
     """Two fighters standing in the ring, turning slowly: the title and select backdrop."""
     ids = flow.fighter_ids
-    if flow.sides:
+    if flow.online is not None:  # the pick, and its mirror in second colours
+        pair = (ids[flow.online.fighter], ids[flow.online.fighter])
+    elif flow.sides:
         pair = (ids[flow.sides[0].fighter], ids[flow.sides[1].fighter])
     else:
         pair = (ids[0], ids[1 % len(ids)])
@@ -128,7 +130,7 @@ def preview(flow: Flow, turn_ticks: int) -> MatchView:
     for i, fighter in enumerate(view.fighters):
         loop = flow.roster[fighter.fighter_id].poses[fighter.pose].loop_frames or 1
         fighter = fighter._replace(frame=1 + turn_ticks % loop)
-        if flow.screen == "select":
+        if flow.screen in ("select", "online_select"):
             angle = turn_ticks * 0.02 + (math.pi if i else 0.0)
             fighter = fighter._replace(facing=(math.cos(angle), math.sin(angle)))
         shown.append(fighter)
@@ -263,7 +265,7 @@ def draw_menu(
             cut_short = flow.online is not None and not over and flow.message
             rounds = _results(batch, view, width, u, title=flow.message if cut_short else None)
             _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
-            if flow.message:  # SAVE REPLAY: where it went, or why not
+            if flow.message and not cut_short:  # SAVE REPLAY: where it went, or why not
                 batch.text(flow.message, width / 2, 655 * u, 24 * u, GREY, align="center")
         elif screen == "sound":
             _sound(batch, flow, width, u)
