@@ -55,6 +55,14 @@ def add_netplay_parser(sub: Any) -> None:
     join.add_argument(
         "--wait", type=float, metavar="SECONDS", default=10.0, help="how long to try (10)"
     )
+    watch = modes.add_parser("watch", help="watch a match a host plays (a spectator)")
+    watch.add_argument("address", help="the host's HOST:PORT (the port defaults to 7500)")
+    watch.add_argument("--port", type=int, default=0, help="the local UDP port (default: any)")
+    watch.add_argument(
+        "--headless", action="store_true", help="no window: JSON at the end of the match"
+    )
+    watch.add_argument("--record", help="write a replay of the match to FILE")
+    watch.set_defaults(func=cmd_watch)
     for mode in (host, join):
         mode.add_argument("--fighter", default=DEFAULT_FIGHTER, help="the fighter you play")
         mode.add_argument(
@@ -259,6 +267,7 @@ def _run_headless(
         summary,
         write_desync_dumps,
     )
+    from game.net.spectate import SpectatorHub
     from game.replay import save_replay
 
     shake = Handshake(
@@ -280,17 +289,23 @@ def _run_headless(
             file=sys.stderr,
             flush=True,
         )
+    hub = SpectatorHub(transport.send_to, monotonic_ms, roster) if hosting else None
+    if hub is not None:
+        transport.others = hub.take
     wait_ms = None if args.wait is None else max(0.0, args.wait) * 1000.0
     try:
         shake_hands(shake, wait_ms=wait_ms, peer=lambda: transport.peer)
     except HandshakeFailed as exc:
         raise NetError(str(exc)) from None
+    setup = shake.setup()
     peer: RollbackPeer = online_peer(
-        shake.setup(), roster, controller, transport, monotonic_ms, views=False
+        setup, roster, controller, transport, monotonic_ms, views=False
     )
-    pacer = Pacer(peer)
+    if hub is not None:
+        hub.start(peer.session, setup)
+    pacer = Pacer(peer, after_frame=hub.serve if hub is not None else lambda: None)
     try:
-        play_out(peer, pacer)
+        play_out(peer, pacer, served=lambda: hub is None or hub.caught_up)
     except BaseException:
         peer.leave()  # Ctrl+C, a kill: the other side hears at once
         raise
@@ -314,4 +329,70 @@ def _run_headless(
         except OSError as exc:
             raise NetError(f"{record}: cannot write: {exc.strerror}") from None
     print(json.dumps(result))
+    return 0
+
+
+def cmd_watch(args: argparse.Namespace) -> int:
+    """`netplay watch HOST:PORT`: the match as the host's confirmed inputs arrive."""
+    from game.cli import CliError, _load_roster, _output
+
+    record = None if args.record is None else _output(Path(args.record), "--record")
+    if not args.headless:
+        if record is not None:
+            raise CliError("--record is for scripted runs: it needs --headless")
+        from game.cli import _window
+
+        return _window(args, "watch")
+    roster = _load_roster()
+    try:
+        transport = UdpTransport(open_socket(args.port), peer=resolve(args.address))
+    except NetError as exc:
+        raise CliError(str(exc)) from None
+    try:
+        return _watch_headless(transport, roster, record)
+    except NetError as exc:
+        raise CliError(str(exc)) from None
+    finally:
+        transport.close()
+
+
+def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -> int:
+    import time
+
+    from game.net.online import monotonic_ms
+    from game.net.peer import TICK_MS
+    from game.net.spectate import DONE, Spectator
+    from game.replay import save_replay
+    from game.sim.state import checksum, result_rows
+
+    spectator = Spectator(transport, monotonic_ms, roster, views=False)
+    due = monotonic_ms()
+    while spectator.status not in ("done", "gone", "refused"):
+        spectator.frame()
+        due += TICK_MS
+        time.sleep(max(0.0, (due - monotonic_ms()) / 1000.0))
+    session = spectator.session
+    if spectator.status != DONE or session is None:
+        raise NetError(f"watching {show(transport.peer)}: {spectator.failure}")
+    for _ in range(3):  # the host may stop serving: tell it we are through
+        transport.send(p.encode(p.Bye(), spectator.token))
+    if record is not None:
+        try:
+            save_replay(record, session.to_replay())
+        except OSError as exc:
+            raise NetError(f"{record}: cannot write: {exc.strerror}") from None
+    print(
+        json.dumps(
+            {
+                "status": spectator.status,
+                "ticks": session.tick,
+                "checksum": checksum(session.state),
+                "winner": session.state.match.winner,
+                "rounds": result_rows(session.state),
+                "host": show(transport.peer),
+                "waits": spectator.waits,
+                "dropped": spectator.dropped + transport.foreign,
+            }
+        )
+    )
     return 0

@@ -193,6 +193,10 @@ class MatchSession:
     def inputs(self) -> tuple[TickInput, ...]:
         return tuple(self._inputs)
 
+    def input_range(self, start: int, stop: int) -> tuple[TickInput, ...]:
+        """The logged inputs of ticks start..stop-1 (a slice: no copy of the whole log)."""
+        return tuple(self._inputs[start:stop])
+
     @property
     def logged(self) -> int:
         """Ticks in the input log (more than `tick` after a rollback stopped short)."""

@@ -41,6 +41,7 @@ def _port_of(process: subprocess.Popen[str]) -> int:
 def test_two_processes_through_a_poor_network_finish_with_the_same_checksum(
     tmp_path: Path,
 ) -> None:
+    """A host and a guest through the proxy, and a spectator straight to the host."""
     host = _game(
         "netplay", "host", "--headless", "--port", "0", "--input", "cpu:6",
         "--fighter", "kiko", "--ticks", str(TICKS), "--seed", "3", "--wait", "60",
@@ -62,14 +63,21 @@ def test_two_processes_through_a_poor_network_finish_with_the_same_checksum(
             "netplay", "join", f"127.0.0.1:{proxy.port}", "--headless", "--input", "cpu:4",
             "--fighter", "tetsu", "--record", str(tmp_path / "guest.replay.json"),
         )  # fmt: skip
+        watcher = _game(
+            "netplay", "watch", f"127.0.0.1:{port}", "--headless",
+            "--record", str(tmp_path / "watcher.replay.json"),
+        )  # fmt: skip
         guest_out, guest_err = guest.communicate(timeout=60)
         host_out, host_err = host.communicate(timeout=30)
+        watcher_out, watcher_err = watcher.communicate(timeout=30)
     finally:
         stop.set()
         thread.join()
         proxy.close()
         host.kill()
-    assert guest.returncode == 0 and host.returncode == 0, guest_err + host_err
+    assert guest.returncode == host.returncode == watcher.returncode == 0, (
+        guest_err + host_err + watcher_err
+    )
     a, b = json.loads(host_out), json.loads(guest_out)
     assert a["status"] == b["status"] == "done"
     assert a["ticks"] == b["ticks"] == TICKS  # the host's --ticks counts for both
@@ -82,6 +90,9 @@ def test_two_processes_through_a_poor_network_finish_with_the_same_checksum(
     # Both saved the same replay, and it plays back to that checksum.
     host_replay = (tmp_path / "host.replay.json").read_text()
     assert host_replay == (tmp_path / "guest.replay.json").read_text()
+    assert host_replay == (tmp_path / "watcher.replay.json").read_text()
+    w = json.loads(watcher_out)
+    assert (w["status"], w["ticks"], w["checksum"]) == ("done", TICKS, a["checksum"])
     assert json.loads(host_replay)["checksum"] == a["checksum"]
     assert json.loads(host_replay)["players"] == ["cpu:6", "cpu:4"]
     check = subprocess.run(

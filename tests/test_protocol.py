@@ -40,6 +40,10 @@ GOOD: list[p.Message] = [
     p.SyncReply(17),
     p.Bye(),
     p.Bye(p.NO_FIGHTER),
+    p.Watch(5, b"12345678", b"abcdefgh", "0.1.0"),
+    p.WatchSetup(5, 2**63, MatchConfig(rounds_to_win=5), 0, 0xFEED, ("a", "b"), ("human", "cpu:4")),
+    p.Confirmed(1_000_000, ((0, ALL_BUTTONS), (ALL_BUTTONS, 0)) * 32),
+    p.WatchAck(-1),
 ]
 
 
@@ -66,7 +70,10 @@ def test_each_message_round_trips(message: p.Message) -> None:
         (b"", "shorter than a header"),
         (b"XX" + bytes(12), "not a Chibi Shock packet"),
         (frame(1, b"", version=2), "protocol version 2"),
-        (frame(9, b""), "unknown message type 9"),
+        (frame(12, b""), "unknown message type 12"),
+        (frame(10, b"\x00\x00\x00\x00\x02\x00\x00\x00"), "3 bytes for a count of 2"),
+        (frame(11, b"\xfe\xff\xff\xff"), "watch ack: tick out of range"),
+        (frame(8, body_of(GOOD[-4]) + b"!"), "bytes after the texts"),
         (p.encode(GOOD[0])[:-1] + b"\x00", "the CRC does not match"),
         (frame(1, b"\x00\x00"), "truncated"),
         (frame(1, body_of(GOOD[1])[:-1]), "63 bytes for a count of 64"),

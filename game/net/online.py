@@ -64,6 +64,7 @@ class Pacer:
     peer: RollbackPeer
     clock: Callable[[], float] = monotonic_ms
     sleep: Callable[[float], None] = time.sleep
+    after_frame: Callable[[], None] = lambda: None  # (a host serves its spectators)
 
     def __post_init__(self) -> None:
         self.due_ms = self.clock()
@@ -79,17 +80,24 @@ class Pacer:
         if now - self.due_ms > LATE_MS:
             self.due_ms = now
         ran = self.peer.frame()
+        self.after_frame()
         self.due_ms += self.peer.frame_ms()
         return ran
 
 
-def play_out(peer: RollbackPeer, pacer: Pacer, *, linger_ms: float = 5000.0) -> None:
-    """Run frames until the match has ended for this side and the peer has every input
-    it needs (or `linger_ms` after it ended without the peer saying so)."""
+def play_out(
+    peer: RollbackPeer,
+    pacer: Pacer,
+    *,
+    linger_ms: float = 5000.0,
+    served: Callable[[], bool] = lambda: True,
+) -> None:
+    """Run frames until the match has ended for this side and the peer (and, `served`,
+    every spectator) has every input it needs, or `linger_ms` after it ended."""
     ended_at: float | None = None
     while True:
         pacer.run_frame()
-        if peer.status in (DISCONNECTED, DESYNC) or peer.finished:
+        if peer.status in (DISCONNECTED, DESYNC) or (peer.finished and served()):
             return
         if peer.status == "done":
             ended_at = ended_at if ended_at is not None else pacer.clock()

@@ -20,6 +20,10 @@ can do is be counted and dropped.
   must agree on before a match (the game version, the digests of the fighter data and
   of the state encoding) and what each side brings to it (its fighter, who plays it;
   the host also the match's seed and rules, which win). `SyncReply` echoes the nonce.
+- `Watch`: a spectator asks the host to watch (with its version and digests);
+  `WatchSetup` answers with the match (seed, rules, fighters, who plays them), then
+  `Confirmed` carries confirmed input pairs only (a spectator never predicts), up to 64
+  ticks from the spectator's last `WatchAck`, so loss is covered as for the players.
 - `Bye`: this side is leaving (the match ends for the other at once, not after 5 s),
   or refuses the match, and why (`REFUSALS`).
 
@@ -58,6 +62,13 @@ MAX_TEXT = 32
 HOST, GUEST = 0, 1
 
 INPUTS, QUALITY, QUALITY_REPLY, CHECKSUM, SYNC, SYNC_REPLY, BYE = 1, 2, 3, 4, 5, 6, 7
+WATCH, WATCH_SETUP, CONFIRMED, WATCH_ACK = 8, 9, 10, 11
+_WATCH = struct.Struct("<I8s8s")  # nonce, data digest, encoding digest; then the version
+# nonce, seed, round seconds, rounds to win, kids, ring half size, tick limit, the match's
+# session token; then four texts: the fighters and who plays them.
+_WATCH_SETUP = struct.Struct("<IQHBBdII")
+_CONFIRMED = struct.Struct("<IB")  # first tick, count; then count pairs of button bytes
+_WATCH_ACK = struct.Struct("<i")
 
 
 class ProtocolError(ValueError):
@@ -126,7 +137,49 @@ class Bye:
     reason: int = LEAVING
 
 
-Message = Inputs | Quality | QualityReply | Checksum | Sync | SyncReply | Bye
+@dataclass(frozen=True)
+class Watch:
+    nonce: int
+    data_digest: bytes
+    encoding_digest: bytes
+    version: str
+
+
+@dataclass(frozen=True)
+class WatchSetup:
+    nonce: int  # the Watch's, echoed
+    seed: int
+    config: MatchConfig
+    limit: int  # 0: none
+    token: int  # the match's: a spectator's packets carry it from now on
+    fighters: tuple[str, str]
+    labels: tuple[str, str]
+
+
+@dataclass(frozen=True)
+class Confirmed:
+    first_tick: int
+    pairs: tuple[tuple[int, int], ...]
+
+
+@dataclass(frozen=True)
+class WatchAck:
+    tick: int  # the last confirmed tick the spectator has (-1: none)
+
+
+Message = (
+    Inputs
+    | Quality
+    | QualityReply
+    | Checksum
+    | Sync
+    | SyncReply
+    | Bye
+    | Watch
+    | WatchSetup
+    | Confirmed
+    | WatchAck
+)
 
 
 def encode(message: Message, token: int = 0) -> bytes:
@@ -169,15 +222,73 @@ def _body(message: Message) -> tuple[int, bytes]:
             message.data_digest,
             message.encoding_digest,
         )
-        for text in (message.version, message.fighter, message.label):
-            raw = text.encode("ascii")
-            if not 1 <= len(raw) <= MAX_TEXT:
-                raise ValueError(f"{text!r}: 1 to {MAX_TEXT} characters")
-            body += bytes([len(raw)]) + raw
-        return SYNC, body
+        return SYNC, body + _pack_texts(message.version, message.fighter, message.label)
     if isinstance(message, SyncReply):
         return SYNC_REPLY, _SYNC_REPLY.pack(message.nonce)
+    if isinstance(message, Watch):
+        body = _WATCH.pack(message.nonce, message.data_digest, message.encoding_digest)
+        return WATCH, body + _pack_texts(message.version)
+    if isinstance(message, WatchSetup):
+        c = message.config
+        body = _WATCH_SETUP.pack(
+            message.nonce,
+            message.seed,
+            c.round_seconds,
+            c.rounds_to_win,
+            c.kids,
+            c.ring_half_size_m,
+            message.limit,
+            message.token,
+        )
+        return WATCH_SETUP, body + _pack_texts(*message.fighters, *message.labels)
+    if isinstance(message, Confirmed):
+        count = len(message.pairs)
+        if not 1 <= count <= MAX_INPUTS:
+            raise ValueError(f"{count} input pairs in one packet (1 to {MAX_INPUTS})")
+        flat = bytes(b for pair in message.pairs for b in pair)
+        return CONFIRMED, _CONFIRMED.pack(message.first_tick, count) + flat
+    if isinstance(message, WatchAck):
+        return WATCH_ACK, _WATCH_ACK.pack(message.tick)
     return BYE, bytes([message.reason])
+
+
+def _pack_texts(*texts: str) -> bytes:
+    """Short texts, each a length byte and 1 to MAX_TEXT printable ASCII bytes."""
+    out = b""
+    for text in texts:
+        raw = text.encode("ascii")
+        if not 1 <= len(raw) <= MAX_TEXT:
+            raise ValueError(f"{text!r}: 1 to {MAX_TEXT} characters")
+        out += bytes([len(raw)]) + raw
+    return out
+
+
+def _unpack_texts(body: bytes, at: int, count: int, name: str) -> list[str]:
+    """`count` texts from `at` to the very end of `body`."""
+    texts: list[str] = []
+    for _ in range(count):
+        size = body[at] if at < len(body) else 0
+        raw = body[at + 1 : at + 1 + size]
+        if not 1 <= size <= MAX_TEXT or len(raw) != size:
+            raise ProtocolError(f"{name}: a truncated or oversized text")
+        if not all(0x21 <= b <= 0x7E for b in raw):
+            raise ProtocolError(f"{name}: a text that is not printable ASCII")
+        texts.append(raw.decode("ascii"))
+        at += 1 + size
+    if at != len(body):
+        raise ProtocolError(f"{name}: {len(body) - at} bytes after the texts")
+    return texts
+
+
+def _rules(name: str, seconds: int, rounds: int, kids: int, ring: float) -> MatchConfig:
+    values = {"round_seconds": seconds, "rounds_to_win": rounds, "ring_half_size_m": ring}
+    for field_name, value in (*values.items(), ("kids", kids)):
+        low, high = CONFIG_RANGES[field_name]
+        if not low <= value <= high:  # (False for NaN)
+            raise ProtocolError(f"{name}: {field_name} out of range")
+    return MatchConfig(
+        round_seconds=seconds, rounds_to_win=rounds, ring_half_size_m=ring, kids=kids
+    )
 
 
 def decode(data: bytes) -> tuple[int, Message]:
@@ -229,6 +340,39 @@ def _message(kind: int, body: bytes) -> Message:
         if len(body) != 1 or body[0] > NO_FIGHTER:
             raise ProtocolError(f"bye: {len(body)} bytes, or an unknown reason")
         return Bye(body[0])
+    if kind == WATCH:
+        if len(body) < _WATCH.size:
+            raise ProtocolError("watch: truncated")
+        nonce, data, encoding = _WATCH.unpack_from(body)
+        (version,) = _unpack_texts(body, _WATCH.size, 1, "watch")
+        return Watch(nonce, data, encoding, version)
+    if kind == WATCH_SETUP:
+        if len(body) < _WATCH_SETUP.size:
+            raise ProtocolError("watch setup: truncated")
+        nonce, seed, seconds, rounds, kids, ring, limit, token = _WATCH_SETUP.unpack_from(body)
+        config = _rules("watch setup", seconds, rounds, kids, ring)
+        if limit > MAX_TICK:
+            raise ProtocolError("watch setup: tick limit out of range")
+        a, b, la, lb = _unpack_texts(body, _WATCH_SETUP.size, 4, "watch setup")
+        return WatchSetup(nonce, seed, config, limit, token, (a, b), (la, lb))
+    if kind == CONFIRMED:
+        if len(body) < _CONFIRMED.size:
+            raise ProtocolError("confirmed: truncated header")
+        first, count = _CONFIRMED.unpack_from(body)
+        flat = body[_CONFIRMED.size :]
+        if not 1 <= count <= MAX_INPUTS or len(flat) != 2 * count:
+            raise ProtocolError(f"confirmed: {len(flat)} bytes for a count of {count}")
+        if first + count > MAX_TICK:
+            raise ProtocolError("confirmed: tick out of range")
+        if any(b & ~ALL_BUTTONS for b in flat):
+            raise ProtocolError("confirmed: unknown buttons")
+        return Confirmed(first, tuple(zip(flat[::2], flat[1::2], strict=True)))
+    if kind == WATCH_ACK:
+        _exact(body, _WATCH_ACK, "watch ack")
+        (tick,) = _WATCH_ACK.unpack(body)
+        if tick < -1:
+            raise ProtocolError("watch ack: tick out of range")
+        return WatchAck(tick)
     raise ProtocolError(f"unknown message type {kind}")
 
 
@@ -242,27 +386,8 @@ def _decode_sync(body: bytes) -> Sync:
         raise ProtocolError(f"sync: role {role}")
     if delay > MAX_DELAY:
         raise ProtocolError(f"sync: input delay {delay} (0 to {MAX_DELAY})")
-    rules = {"round_seconds": seconds, "rounds_to_win": rounds, "ring_half_size_m": ring}
-    for name, value in (*rules.items(), ("kids", kids)):
-        low, high = CONFIG_RANGES[name]
-        if not low <= value <= high:  # (False for NaN)
-            raise ProtocolError(f"sync: {name} out of range")
-    texts: list[str] = []
-    at = _SYNC.size
-    for _ in range(3):
-        size = body[at] if at < len(body) else 0
-        raw = body[at + 1 : at + 1 + size]
-        if not 1 <= size <= MAX_TEXT or len(raw) != size:
-            raise ProtocolError("sync: a truncated or oversized text")
-        if not all(0x21 <= b <= 0x7E for b in raw):
-            raise ProtocolError("sync: a text that is not printable ASCII")
-        texts.append(raw.decode("ascii"))
-        at += 1 + size
-    if at != len(body):
-        raise ProtocolError(f"sync: {len(body) - at} bytes after the texts")
-    config = MatchConfig(
-        round_seconds=seconds, rounds_to_win=rounds, ring_half_size_m=ring, kids=kids
-    )
+    config = _rules("sync", seconds, rounds, kids, ring)
+    texts = _unpack_texts(body, _SYNC.size, 3, "sync")
     if limit > MAX_TICK:
         raise ProtocolError("sync: tick limit out of range")
     return Sync(

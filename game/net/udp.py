@@ -29,6 +29,9 @@ class UdpTransport:
     sock: socket.socket
     peer: Address | None = None
     accept: Callable[[bytes], bool] = lambda data: False
+    # What comes from other addresses goes here if set (a host's spectators), else is
+    # counted and dropped.
+    others: Callable[[bytes, Address], None] | None = None
     foreign: int = 0  # from another address (or not accepted while waiting)
     oversized: int = 0
     send_errors: int = 0
@@ -41,6 +44,13 @@ class UdpTransport:
             self.sock.sendto(data, self.peer)
         except OSError:
             self.send_errors += 1  # unreachable for now: the link watch will say so
+
+    def send_to(self, data: bytes, address: Address) -> None:
+        """A datagram to someone else than the peer (a spectator)."""
+        try:
+            self.sock.sendto(data, address)
+        except OSError:
+            self.send_errors += 1
 
     def receive(self) -> list[bytes]:
         got: list[bytes] = []
@@ -58,7 +68,10 @@ class UdpTransport:
             if self.peer is None and self.accept(data):
                 self.peer = address
             if address != self.peer:
-                self.foreign += 1
+                if self.others is not None:
+                    self.others(data, address)
+                else:
+                    self.foreign += 1
                 continue
             got.append(data)
         return got
