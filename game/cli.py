@@ -737,7 +737,7 @@ def _window(
         store=ReplayStore(replays_dir()),
         volumes=volumes,
         sound_file=sound_path(),
-        net=net_hooks(),
+        net=net_hooks(roster),
     )
     if start == "play":
         flow.start_match(
@@ -747,6 +747,9 @@ def _window(
         flow.start_attract()
     elif start == "online":
         _start_online(flow, args, roster)
+    elif start == "watch":
+        flow.address = args.address
+        flow.start_watching(args.address)
     elif replay is not None:
         flow.start_replay(replay)
     try:

@@ -27,9 +27,12 @@ from game.runner import SIDE_VALUES
 from game.sim.state import MatchConfig
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
     from game.app.online import NetHooks
     from game.net.peer import RollbackPeer
     from game.session import Controller
+    from game.sim.fighters import FighterDef
 
 DEFAULT_FIGHTER = "bonbon"
 DEFAULT_SYNCTEST_TICKS = 600
@@ -209,9 +212,9 @@ def cmd_netplay(args: argparse.Namespace) -> int:
         transport.close()
 
 
-def net_hooks() -> NetHooks:
-    """How the window's flow reaches the network: real UDP sockets, the monotonic
-    clock, desync dumps in the data folder."""
+def net_hooks(roster: Mapping[str, FighterDef]) -> NetHooks:
+    """How the window's flow reaches the network: real UDP sockets (a host's serving
+    its spectators too), the monotonic clock, desync dumps in the data folder."""
     from game.app.online import NetHooks
     from game.app.replays import replays_dir
     from game.net.online import monotonic_ms
@@ -220,7 +223,17 @@ def net_hooks() -> NetHooks:
         if isinstance(transport, UdpTransport):
             transport.close()
 
+    from game.net.spectate import SpectatorHub
+
+    def spectators(transport: object) -> SpectatorHub | None:
+        if not isinstance(transport, UdpTransport):
+            return None
+        hub = SpectatorHub(transport.send_to, monotonic_ms, roster)
+        transport.others = hub.take
+        return hub
+
     return NetHooks(
+        spectators=spectators,
         host=lambda port: UdpTransport(open_socket(port), accept=_is_guest),
         join=lambda address: UdpTransport(open_socket(0), peer=resolve(address)),
         clock=monotonic_ms,

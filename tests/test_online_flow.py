@@ -93,7 +93,10 @@ class Pair:
             guest.key_named("backspace")
         guest.key_named("enter")
         assert guest.screen == "online_select"
+        self.tick()  # (the ENTER is not taken for the next screen's confirm)
+        self.tick()
         self.press(1, PUNCH)
+        assert guest.screen == "connecting"
         self.until(lambda: host.screen == guest.screen == "match")
         assert self.opened == ["host:7500", "join:127.0.0.1:7500"]
 
@@ -208,3 +211,65 @@ def test_joining_nobody_or_a_different_game_says_why(
     assert words in guest.online.failure
     guest.tick([KICK, NONE])
     assert guest.screen == "online" and guest.online is None
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def test_watching_from_the_online_menu_over_real_udp(roster: Mapping[str, FighterDef]) -> None:
+    """Host, guest and a spectator: three flows on real sockets over 127.0.0.1."""
+    import time
+
+    from game.cli_netplay import net_hooks
+
+    port = _free_port()
+    rules = MatchConfig(round_seconds=2, rounds_to_win=1)
+    host, guest, watcher = (
+        Flow(roster, net=net_hooks(roster), online_rules=rules, host_port=port) for _ in range(3)
+    )
+    flows = (host, guest, watcher)
+
+    def run(ticks: int, done: object = None) -> None:
+        for _ in range(ticks):
+            for flow in flows:
+                flow.tick([NONE, NONE])
+            time.sleep(0.001)
+            if callable(done) and done():
+                return
+
+    try:
+        host.start_online(0, str(port))
+        host.tick([PUNCH, NONE])
+        guest.start_online(1, f"127.0.0.1:{port}")
+        guest.tick([PUNCH, NONE])
+        run(3000, lambda: host.screen == guest.screen == "match")
+        assert host.screen == guest.screen == "match"
+        run(30)
+        for _ in range(3):
+            watcher.tick([DOWN, NONE])
+            watcher.tick([NONE, NONE])
+        watcher.tick([PUNCH, NONE])  # ONLINE
+        watcher.tick([NONE, NONE])
+        for _ in range(2):
+            watcher.tick([DOWN, NONE])
+            watcher.tick([NONE, NONE])
+        watcher.tick([PUNCH, NONE])  # WATCH
+        assert watcher.screen == "address" and watcher.address_for == "watch"
+        watcher.address = f"127.0.0.1:{port}"
+        watcher.key_named("enter")
+        run(3000, lambda: watcher.screen == "results" and host.screen == "results")
+        assert watcher.screen == "results" and host.screen == "results"
+        seen, played = watcher.session, host.session
+        assert seen is not None and played is not None and seen.over and played.over
+        assert seen.tick == played.tick and seen.inputs == played.inputs
+        assert checksum_of(seen.snapshot_at(seen.tick)) == checksum_of(  # type: ignore[arg-type]
+            played.snapshot_at(played.tick)  # type: ignore[arg-type]
+        )
+    finally:
+        for flow in flows:
+            flow.leave_online()

@@ -130,6 +130,7 @@ class Flow:
     net: NetHooks | None = None
     online: OnlineLink | None = None
     address: str = DEFAULT_ADDRESS
+    address_for: str = "join"  # what ENTER on the address does: "join" or "watch"
     host_port: int = DEFAULT_PORT
     online_rules: MatchConfig = field(default_factory=MatchConfig)  # a host's; they win
     _hands: list[HeldController] = field(default_factory=list)
@@ -182,6 +183,9 @@ class Flow:
 
     def leave_online(self) -> None:
         online.leave_online(self)
+
+    def start_watching(self, address: str) -> None:
+        online.start_watching(self, address)
 
     def type_text(self, text: str) -> None:
         online.type_text(self, text)

@@ -18,7 +18,7 @@ TITLE_ITEMS = (
 )
 PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "SOUND", "QUIT TO TITLE")
 RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
-ONLINE_ITEMS = ("HOST", "JOIN", "BACK")
+ONLINE_ITEMS = ("HOST", "JOIN", "WATCH", "BACK")
 # START in an online match: a menu over it; the match runs on (the other side plays).
 ONLINE_PAUSE_ITEMS = ("RESUME", "LEAVE MATCH")
 RESULTS_AFTER_TICKS = 2 * TICK_HZ  # the match-over banner shows this long first

@@ -41,6 +41,7 @@ from game.net.handshake import Handshake
 from game.net.online import write_desync_dumps
 from game.net.peer import DEFAULT_DELAY, DESYNC, DISCONNECTED, RollbackPeer
 from game.net.peer import online_peer as make_peer
+from game.net.spectate import DONE, GONE, REFUSED, Spectator, SpectatorHub
 from game.net.transport import Transport
 from game.net.udp import DEFAULT_PORT, NetError
 from game.sim.events import Event
@@ -53,6 +54,7 @@ log = logging.getLogger(__name__)
 ADDRESS_CHARS = frozenset("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ.:-[]")
 MAX_ADDRESS = 64
 DEFAULT_ADDRESS = f"127.0.0.1:{DEFAULT_PORT}"
+WATCHER = 2  # an OnlineLink's role when it only watches
 JOIN_WAIT_MS = 10_000.0  # a guest's handshake gives up after this without an answer
 REMATCH_WAIT_MS = 30_000.0  # waiting for the other side to choose REMATCH too
 
@@ -66,13 +68,16 @@ class NetHooks:
     clock: Callable[[], float]  # milliseconds, monotonic
     desync_folder: Path | None = None  # where a desync's dumps go
     close: Callable[[Transport], None] = lambda transport: None
+    # A host's spectators, served beside the match on the host's transport (None: the
+    # transport cannot take them).
+    spectators: Callable[[Transport], SpectatorHub | None] = lambda transport: None
 
 
 @dataclass
 class OnlineLink:
     """One online session: the transport, and the handshake or the match on it."""
 
-    role: int  # p.HOST or p.GUEST
+    role: int  # p.HOST, p.GUEST or WATCHER
     where: str  # "UDP port 7500" or the host's address, as the screens say it
     transport: Transport | None = None
     fighter: int = 0  # the pick, an index into the roster
@@ -86,6 +91,8 @@ class OnlineLink:
     panel: bool = False  # F1: the network panel
     failure: str = ""
     dumps: list[Path] = field(default_factory=list)
+    hub: SpectatorHub | None = None  # a host's spectators
+    spectator: Spectator | None = None  # watching, not playing
 
 
 def start_online(flow: Flow, role: int, where: str = "", *, fighter: int = 0) -> None:
@@ -105,6 +112,9 @@ def leave_online(flow: Flow) -> None:
         return
     if link.peer is not None and link.peer.status not in (DISCONNECTED, DESYNC):
         link.peer.leave()
+    elif link.spectator is not None and link.transport is not None:
+        for _ in range(3):
+            link.transport.send(p.encode(p.Bye(), link.spectator.token))
     elif link.transport is not None and link.shake is not None:
         for _ in range(3):
             link.transport.send(p.encode(p.Bye(), link.shake.token))
@@ -127,15 +137,39 @@ def key_named(flow: Flow, name: str) -> None:
         if name == "backspace":
             flow.address = flow.address[:-1]
         elif name == "enter" and flow.address:
-            start_online(flow, p.GUEST, flow.address, fighter=_online_fighter(flow))
+            _address_entered(flow)
         elif name == "escape":
             flow.screen, flow.cursor = "online", 1
     elif name == "f1" and flow.online is not None:
         flow.online.panel = not flow.online.panel
 
 
-def _online_fighter(flow: Flow) -> int:
-    return flow.online.fighter if flow.online is not None else 0
+def _address_entered(flow: Flow) -> None:
+    """ENTER on the address: join it (to pick a fighter first) or watch it."""
+    if flow.address_for == "watch":
+        start_watching(flow, flow.address)
+    else:
+        start_online(flow, p.GUEST, flow.address)
+    # The ENTER (or the pad's confirm) that did it is not the next screen's.
+    flow.menu_locked, flow.menu_lock_ticks = True, 2
+
+
+def start_watching(flow: Flow, address: str) -> None:
+    """Watch the match the host at `address` plays (`netplay watch`, or WATCH)."""
+    leave_online(flow)
+    flow.online = link = OnlineLink(role=WATCHER, where=address)
+    flow.message = ""
+    if flow.net is None:
+        flow.screen, flow.message = "online", "ONLINE PLAY IS OFF IN THIS RUN"
+        return
+    try:
+        link.transport = flow.net.join(address)
+    except (NetError, ValueError, OSError) as exc:
+        flow.screen, flow.message = "online", _screen_text(str(exc))
+        flow.online = None
+        return
+    link.spectator = Spectator(link.transport, flow.net.clock, flow.roster)
+    flow.screen = "connecting"
 
 
 # -- the screens ------------------------------------------------------------------
@@ -150,8 +184,8 @@ def tick_online(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
         choice = ONLINE_ITEMS[flow.cursor]
         if choice == "HOST":
             start_online(flow, p.HOST, str(flow.host_port))
-        elif choice == "JOIN":
-            flow.screen = "address"
+        elif choice in ("JOIN", "WATCH"):
+            flow.screen, flow.address_for = "address", choice.lower()
             flow.message = ""
         else:
             flow.to_title()
@@ -163,7 +197,7 @@ def tick_address(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
         if device < 2:
             continue  # the keyboard's halves: their keys are letters being typed
         if press.confirm and flow.address:
-            start_online(flow, p.GUEST, flow.address)
+            _address_entered(flow)
         elif press.back:
             flow.screen, flow.cursor = "online", 1
 
@@ -194,6 +228,7 @@ def _connect(flow: Flow) -> None:
             if link.role == p.HOST:
                 link.transport = flow.net.host(int(link.where))
                 link.where = f"UDP port {link.where}"
+                link.hub = flow.net.spectators(link.transport)
             else:
                 link.transport = flow.net.join(link.where)
         except (NetError, ValueError, OSError) as exc:
@@ -221,7 +256,7 @@ def _connect(flow: Flow) -> None:
 
 def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
     link = flow.online
-    assert link is not None and link.shake is not None and flow.net is not None
+    assert link is not None and flow.net is not None
     press = first_press(presses)
     if press.back:
         leave_online(flow)
@@ -230,6 +265,17 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         return
     if link.failure:
         return  # the reason stays on screen until KICK
+    if link.spectator is not None:
+        spectator = link.spectator
+        spectator.frame()
+        if spectator.failure:
+            link.failure = _screen_text(f"{link.where}: {spectator.failure}")
+        elif spectator.session is not None:
+            flow.session = spectator.session
+            flow.sides, flow.over_ticks, flow.saved_to = [], 0, None
+            flow.screen = "watching"
+        return
+    assert link.shake is not None
     shake = link.shake
     shake.poll()
     waited = flow.net.clock() - link.waiting_since_ms
@@ -255,6 +301,8 @@ def _start_online_match(flow: Flow) -> None:
     link.hand = HeldController()
     link.peer = make_peer(setup, flow.roster, link.hand, link.transport, flow.net.clock)
     flow.session = link.peer.session
+    if link.hub is not None:
+        link.hub.start(link.peer.session, setup)
     flow.sides = []
     flow.over_ticks = 0
     flow.saved_to = None
@@ -271,6 +319,8 @@ def _step_online(flow: Flow, live: list[Pad]) -> None:
     pad = live[link.device] if 0 <= link.device < len(live) else NEUTRAL_PAD
     link.hand.held = to_buttons(pad, peer.local) if flow.screen == "match" else 0
     peer.frame()
+    if link.hub is not None:
+        link.hub.serve()
     if peer.status == DESYNC and not link.dumps and peer.desync is not None:
         if flow.net is not None and flow.net.desync_folder is not None:
             try:
@@ -322,6 +372,11 @@ def tick_online_pause(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> 
 def tick_online_results(flow: Flow, press: MenuPress) -> None:
     link = flow.online
     assert link is not None
+    if link.spectator is not None:
+        _spectator_results(flow, press)
+        return
+    if link.hub is not None:
+        link.hub.serve()  # spectators still catching up get the end too
     if link.peer is not None and link.peer.status not in (DISCONNECTED, DESYNC):
         link.peer.frame()  # acks for the other side; hears it leave
         if link.peer.status == DISCONNECTED and not flow.message:
@@ -349,6 +404,42 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
         flow.to_title()
 
 
+def tick_watching(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
+    """Watching: the match runs as its confirmed inputs come; KICK or START leaves."""
+    link = flow.online
+    assert link is not None and link.spectator is not None
+    press = first_press(presses)
+    if press.back or press.start:
+        flow.to_title()
+        return
+    spectator = link.spectator
+    spectator.frame()
+    if spectator.status in (GONE, REFUSED):
+        _online_over(flow, _screen_text(spectator.failure))
+    elif spectator.status == DONE:
+        flow.over_ticks += 1
+        if flow.over_ticks >= RESULTS_AFTER_TICKS:
+            flow.screen, flow.cursor = "results", len(RESULT_ITEMS) - 1
+            flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
+
+
+def _spectator_results(flow: Flow, press: MenuPress) -> None:
+    flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
+    if not (press.confirm or press.start):
+        return
+    choice = RESULT_ITEMS[flow.cursor]
+    link = flow.online
+    assert link is not None and link.spectator is not None
+    if choice == "SAVE REPLAY" and link.spectator.status == DONE:
+        flow.save_replay()
+    elif choice == "SAVE REPLAY":
+        flow.message = "THE MATCH DID NOT FINISH: NO REPLAY TO SAVE"
+    elif choice in ("REMATCH", "CHARACTER SELECT"):
+        flow.message = "ONLY THE PLAYERS CAN DO THAT: WATCH AGAIN FROM THE ONLINE MENU"
+    else:
+        flow.to_title()
+
+
 # The flow's screens this module runs: flow.tick(pads) hands them the live pads and
 # the menu presses of the tick.
 ONLINE_SCREENS: dict[str, Callable[[Flow, list[Pad], list[MenuPress]], None]] = {
@@ -357,6 +448,7 @@ ONLINE_SCREENS: dict[str, Callable[[Flow, list[Pad], list[MenuPress]], None]] = 
     "online_select": tick_online_select,
     "connecting": tick_connecting,
     "online_pause": tick_online_pause,
+    "watching": tick_watching,
 }
 
 

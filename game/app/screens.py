@@ -36,7 +36,7 @@ from game.sim.view import REASON_TEXT, MatchView, extract
 
 ASPECT = 16 / 9
 # Screens drawn over a match (the rest show the two fighters standing in the ring).
-SCENE_SCREENS = ("match", "attract", "replay", "pause", "results", "online_pause")
+SCENE_SCREENS = ("match", "attract", "replay", "pause", "results", "online_pause", "watching")
 WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
@@ -75,7 +75,7 @@ def draw_screen(
     """
     x, y, w, h = box
     if flow.screen in SCENE_SCREENS and view is not None:
-        live = flow.screen in ("match", "attract", "replay")
+        live = flow.screen in ("match", "attract", "replay", "watching")
         # Behind a menu the fight is a dimmed backdrop: no HUD banners under the menu's text.
         options = DEFAULT_OPTIONS if live else WORLD_ONLY
         renderer.draw(
@@ -164,7 +164,7 @@ def online_key(flow: Flow) -> tuple[object, ...]:
     """What the online screens and the network HUD show, as `menu_key` compares it."""
     link = flow.online
     if link is None:
-        return (flow.address,)
+        return (flow.address, flow.address_for)
     peer = link.peer
     figures: tuple[object, ...] = ()
     if peer is not None:
@@ -273,9 +273,12 @@ def draw_menu(
             _controls(batch, bindings, width, u)
     elif screen == "replays":
         _replays(batch, flow, width, u)
-    elif screen == "replay":
+    elif screen in ("replay", "watching"):
         # Small, under the timer: clear of the banners and the fighters' heads.
-        batch.text("REPLAY", width * 0.5, 100 * u, 36 * u, GOLD, align="center")
+        label = "REPLAY" if screen == "replay" else "WATCHING"
+        batch.text(label, width * 0.5, 100 * u, 36 * u, GOLD, align="center")
+        if screen == "watching":
+            batch.text("KICK: leave", width - 16 * u, 690 * u, 20 * u, GREY, align="right")
     elif screen == "attract":
         # Small, under the timer, and PRESS START at the very bottom: neither covers the
         # round banner (in the band below the fighters' feet) nor a head.
@@ -293,7 +296,7 @@ def _online_menu(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
     lines = (
         f"HOST: wait for a friend on UDP port {flow.host_port}",
         "(over the internet, forward that port to this machine on your router)",
-        "JOIN: type the host's address and port",
+        "JOIN: type the host's address and port   WATCH: the same, to watch its match",
     )
     for row, line in enumerate(lines):
         batch.text(line, width / 2, (480 + 36 * row) * u, 26 * u, GREY, align="center")
@@ -303,13 +306,14 @@ def _online_menu(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
 
 def _address(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bool) -> None:
     batch.box(0, 0, width, 720 * u, DIM)
-    batch.text("JOIN", width / 2, 70 * u, 96 * u, GOLD, align="center")
+    batch.text(flow.address_for.upper(), width / 2, 70 * u, 96 * u, GOLD, align="center")
     batch.text("THE HOST'S ADDRESS", width / 2, 250 * u, 32 * u, GREY, align="center")
     batch.box(width * 0.2, 300 * u, width * 0.6, 70 * u, (0.0, 0.0, 0.0, 0.7))
     shown = flow.address + ("_" if blink else " ")
     batch.text(shown, width / 2, 312 * u, 44 * u, WHITE, align="center")
     batch.text(
-        "type it (like 192.168.1.20:7500)   ENTER: join   BACKSPACE: rub out   ESC: back",
+        f"type it (like 192.168.1.20:7500)   ENTER: {flow.address_for}   BACKSPACE: rub out"
+        "   ESC: back",
         width / 2,
         420 * u,
         26 * u,
@@ -355,6 +359,8 @@ def _connecting(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bo
         heading = "WAITING FOR THE OTHER SIDE"
     elif link.role == 0:
         heading = "WAITING FOR AN OPPONENT"
+    elif link.spectator is not None:
+        heading = "ASKING TO WATCH"
     else:
         heading = "CONNECTING"
     batch.text(

@@ -17,10 +17,11 @@ from game.audio import music, synth
 from game.audio.mixer import Mixer
 from game.audio.synth import Clip
 
-MATCH_SCREENS = ("match", "pause", "attract", "replay", "online_pause")
+MATCH_SCREENS = ("match", "pause", "attract", "replay", "online_pause", "watching")
 # Screens further in than the title: going to one confirms, coming back from one is back.
 DEPTH = {"title": 0, "select": 1, "controls": 2, "sound": 2, "replays": 1, "results": 2}
 DEPTH.update(match=2, online=1, address=2, online_select=2, connecting=3, online_pause=3)
+DEPTH.update(watching=3)
 MUSIC_FADE_S = 0.5
 MENU_GAIN = 0.8
 MUSIC_GAIN = 0.7
