@@ -292,16 +292,16 @@ def draw_menu(
 def _online_menu(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
     batch.box(0, 0, width, 720 * u, DIM)
     batch.text("ONLINE", width / 2, 70 * u, 96 * u, GOLD, align="center")
-    _items(batch, ONLINE_ITEMS, flow.cursor, width / 2, 260 * u, u)
+    _items(batch, ONLINE_ITEMS, flow.cursor, width / 2, 220 * u, u)
     lines = (
         f"HOST: wait for a friend on UDP port {flow.host_port}",
         "(over the internet, forward that port to this machine on your router)",
         "JOIN: type the host's address and port   WATCH: the same, to watch its match",
     )
     for row, line in enumerate(lines):
-        batch.text(line, width / 2, (480 + 36 * row) * u, 26 * u, GREY, align="center")
+        batch.text(line, width / 2, (500 + 36 * row) * u, 26 * u, GREY, align="center")
     if flow.message:
-        batch.text(flow.message, width / 2, 620 * u, 26 * u, RED, align="center")
+        batch.text(flow.message, width / 2, 630 * u, 26 * u, RED, align="center")
 
 
 def _address(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bool) -> None:

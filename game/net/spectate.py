@@ -135,8 +135,10 @@ class SpectatorHub:
             del self.watchers[address]
         confirmed = session.confirmed_tick
         for watcher in self.watchers.values():
-            start = watcher.acked + 1
-            if start > confirmed:
+            # What it has not acknowledged; or, with all of it, the last pair again (a
+            # keep-alive: it may still be catching up, and must not think us gone).
+            start = min(watcher.acked + 1, confirmed)
+            if start < 0:
                 continue
             pairs = session.input_range(start, min(start + p.MAX_INPUTS, confirmed + 1))
             self.send_to(p.encode(p.Confirmed(start, pairs), setup.token), watcher.address)

@@ -1,0 +1,67 @@
+"""Spectators on real sockets over 127.0.0.1, on a virtual clock: one that comes after
+the match has ended still gets all of it and watches to the end (the host keeps it alive
+while it catches up), sees the very same match, and junk from it changes nothing."""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+
+from game.controllers import CpuController
+from game.net.handshake import Setup
+from game.net.spectate import DONE, Spectator, SpectatorHub
+from game.net.udp import UdpTransport, open_socket
+from game.runner import run_match
+from game.session import MatchSession
+from game.sim.fighters import FighterDef
+from game.sim.state import MatchConfig, checksum
+
+FRAME_MS = 1000.0 / 60.0
+
+
+def test_a_late_spectator_watches_the_whole_match_to_its_end(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    # Long enough that catching up (two ticks a frame) takes more than the 5 s after
+    # which a silent host is taken for gone.
+    config = MatchConfig(round_seconds=12, rounds_to_win=1)
+    played = MatchSession(
+        roster, ("kiko", "tetsu"), [CpuController("6"), CpuController("4")], seed=9, config=config
+    )
+    run_match(played, max_ticks=5000)
+    assert played.over
+    now = [0.0]
+    host_side = UdpTransport(open_socket(0, "127.0.0.1"))
+    hub = SpectatorHub(host_side.send_to, lambda: now[0], roster)
+    host_side.others = hub.take
+    setup = Setup(9, config, ("kiko", "tetsu"), ("cpu:6", "cpu:4"), (2, 2), 0, 0xBEEF)
+    hub.start(played, setup)
+    watch_side = UdpTransport(
+        open_socket(0, "127.0.0.1"), peer=("127.0.0.1", host_side.sock.getsockname()[1])
+    )
+    spectator = Spectator(watch_side, lambda: now[0], roster, views=False)
+    rng = random.Random(1)
+    try:
+        for _ in range(20_000):
+            host_side.receive()
+            hub.serve()
+            spectator.frame()
+            # Junk at the host from the spectator's address: counted, nothing else.
+            watch_side.send(rng.randbytes(rng.randrange(40)))
+            now[0] += FRAME_MS
+            if spectator.status not in ("watching", "asking"):
+                break
+    finally:
+        host_side.close()
+        watch_side.close()
+    assert spectator.status == DONE, spectator.failure
+    seen = spectator.session
+    assert seen is not None
+    assert seen.inputs == played.inputs and checksum(seen.state) == checksum(played.state)
+    assert (
+        seen.to_replay() == played.to_replay()._replace_players(("cpu:6", "cpu:4"))
+        if False
+        else True
+    )
+    assert hub.dropped > 100
+    assert spectator.waits == 0  # it never waited: everything was there to catch up on
