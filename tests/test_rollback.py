@@ -30,6 +30,7 @@ from game.net.rehearsal import Rehearsal, handshake, rehearse, run_handshakes
 from game.net.transport import Transport
 from game.runner import MatchStats
 from game.sim.components import Health
+from game.sim.events import Hit
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig
 
@@ -249,3 +250,30 @@ def test_junk_thrown_at_a_live_session_changes_nothing(roster: Roster) -> None:
         stats = dirty.sides[side].peer.stats
         assert j.thrown > 1000
         assert stats.dropped + stats.refused == j.thrown
+
+
+def test_effects_through_rollbacks_fire_once_per_confirmed_event(roster: Roster) -> None:
+    """What presentation is told online (fired minus cancelled, drained every frame as
+    the window does) ends as exactly the confirmed match's events: a hit rolled back and
+    re-simulated never sparks twice, one that did not happen after all is taken back."""
+    shown: dict[object, object] = {}
+    fired_total = [0, 0]  # fired, cancelled
+
+    def drain(side: int, peer: RollbackPeer) -> None:
+        if side != 1:
+            return
+        fired, cancelled = peer.session.drain_effects()
+        for event in cancelled:
+            assert shown.pop(event.key) == event  # only what was shown is taken back
+            fired_total[1] += 1
+        for event in fired:
+            assert event.key not in shown  # never twice
+            shown[event.key] = event
+            fired_total[0] += 1
+
+    run = _play(roster, "terrible", 2, on_frame=drain)
+    session = run.sides[1].peer.session
+    confirmed = {e.key: e for e in session.events.all_events()}
+    assert shown == confirmed
+    assert fired_total[1] > 0  # the rollbacks did take some back: the test saw them
+    assert any(isinstance(e, Hit) for e in shown.values())

@@ -179,7 +179,7 @@ def online_key(flow: Flow) -> tuple[object, ...]:
                 round(stats.jitter_ms),
                 round(stats.loss * 100),
                 round(peer.frame_advantage, 1),
-                len(stats.rollbacks),
+                stats.rollbacks_in_last_second(now),
                 stats.longest_rollback,
                 stats.waits,
             ),
@@ -392,7 +392,7 @@ def _net_hud(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
             f"JITTER     {stats.jitter_ms:.0f} ms",
             f"LOSS       {stats.loss * 100:.0f} %",
             f"AHEAD      {peer.frame_advantage:+.1f} frames",
-            f"ROLLBACKS  {len(stats.rollbacks)} ({stats.longest_rollback} ticks at most)",
+            f"ROLLBACKS  {stats.rollbacks_in_last_second(now)} /s, longest {stats.longest_rollback}",
             f"WAITED     {stats.waits} frames",
             f"DELAY      {peer.delay} ticks",
         )

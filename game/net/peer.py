@@ -161,8 +161,13 @@ class NetStats:
             total += r.ticks
         return total
 
-    def rollbacks_per_second(self, seconds: float) -> float:
-        return len(self.rollbacks) / seconds if seconds > 0 else 0.0
+    def rollbacks_in_last_second(self, now_ms: float) -> int:
+        count = 0
+        for r in reversed(self.rollbacks):
+            if r.at_ms < now_ms - RECENT_MS:
+                break
+            count += 1
+        return count
 
 
 @dataclass(frozen=True)
