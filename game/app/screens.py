@@ -392,7 +392,8 @@ def _net_hud(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
             f"JITTER     {stats.jitter_ms:.0f} ms",
             f"LOSS       {stats.loss * 100:.0f} %",
             f"AHEAD      {peer.frame_advantage:+.1f} frames",
-            f"ROLLBACKS  {stats.rollbacks_in_last_second(now)} /s, longest {stats.longest_rollback}",
+            f"ROLLBACKS  {stats.rollbacks_in_last_second(now)} /s",
+            f"LONGEST    {stats.longest_rollback} ticks",
             f"WAITED     {stats.waits} frames",
             f"DELAY      {peer.delay} ticks",
         )

@@ -208,16 +208,12 @@ def _body(message: Message) -> tuple[int, bytes]:
         body = _CHECKSUM.pack(message.tick, message.value)
         return CHECKSUM, body
     if isinstance(message, Sync):
-        c = message.config
         body = _SYNC.pack(
             message.nonce,
             message.role,
             message.delay,
             message.seed,
-            c.round_seconds,
-            c.rounds_to_win,
-            c.kids,
-            c.ring_half_size_m,
+            *_rule_values(message.config),
             message.limit,
             message.data_digest,
             message.encoding_digest,
@@ -229,14 +225,10 @@ def _body(message: Message) -> tuple[int, bytes]:
         body = _WATCH.pack(message.nonce, message.data_digest, message.encoding_digest)
         return WATCH, body + _pack_texts(message.version)
     if isinstance(message, WatchSetup):
-        c = message.config
         body = _WATCH_SETUP.pack(
             message.nonce,
             message.seed,
-            c.round_seconds,
-            c.rounds_to_win,
-            c.kids,
-            c.ring_half_size_m,
+            *_rule_values(message.config),
             message.limit,
             message.token,
         )
@@ -278,6 +270,11 @@ def _unpack_texts(body: bytes, at: int, count: int, name: str) -> list[str]:
     if at != len(body):
         raise ProtocolError(f"{name}: {len(body) - at} bytes after the texts")
     return texts
+
+
+def _rule_values(c: MatchConfig) -> tuple[int, int, int, float]:
+    """A match's rules in the order the layouts carry them (`_rules` reads them back)."""
+    return c.round_seconds, c.rounds_to_win, c.kids, c.ring_half_size_m
 
 
 def _rules(name: str, seconds: int, rounds: int, kids: int, ring: float) -> MatchConfig:
