@@ -103,6 +103,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except BrokenPipeError:
         return 0
+    except KeyboardInterrupt:
+        return 130  # Ctrl+C (a host tired of waiting): the shell's status, no traceback
 
 
 def build_parser() -> argparse.ArgumentParser:

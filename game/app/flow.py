@@ -4,6 +4,7 @@
                          |-> results -> (rematch | save replay | select | title)
     title -> replays (saved matches) -> replay -> replays
     title --(20 s idle)--> attract (CPU vs CPU, loops) --(any input)--> title
+    title -> online (HOST | JOIN | WATCH): the screens of game/app/online.py
 
 `Flow.tick(pads)` takes each device's controls for the tick, moves the menus and
 advances the match's `MatchSession` (a person's side is a controller holding what their
