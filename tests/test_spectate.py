@@ -7,8 +7,12 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping
 
+from hypothesis import given
+from hypothesis import strategies as st
+
 from game.controllers import CpuController
-from game.net.handshake import Setup
+from game.net import protocol as p
+from game.net.handshake import Handshake, Setup
 from game.net.spectate import DONE, Spectator, SpectatorHub
 from game.net.udp import UdpTransport, open_socket
 from game.runner import run_match
@@ -65,3 +69,46 @@ def test_a_late_spectator_watches_the_whole_match_to_its_end(
     )
     assert hub.dropped > 100
     assert spectator.waits == 0  # it never waited: everything was there to catch up on
+
+
+class _Inbox:
+    """A transport whose arrivals a test sets, and which keeps what is sent."""
+
+    def __init__(self) -> None:
+        self.arrivals: list[bytes] = []
+        self.sent: list[bytes] = []
+
+    def send(self, data: bytes) -> None:
+        self.sent.append(data)
+
+    def receive(self) -> list[bytes]:
+        got, self.arrivals = self.arrivals, []
+        return got
+
+
+@given(st.lists(st.binary(max_size=120), max_size=8), st.integers(0, 255), st.integers(0, 60))
+def test_junk_at_a_handshake_a_hub_or_a_spectator_never_raises(
+    roster: Mapping[str, FighterDef], junk: list[bytes], kind: int, token: int
+) -> None:
+    # Random bytes, and the same bytes framed as a well-formed header of every type
+    # with a CRC that fits (so the body decoders see them too).
+    framed = [_frame(kind % 12 + 1, data, token) for data in junk]
+    inbox = _Inbox()
+    shake = Handshake(inbox, lambda: 0.0, roster, role=p.HOST, fighter="kiko", label="x", delay=2)
+    inbox.arrivals = junk + framed
+    shake.poll()
+    hub = SpectatorHub(lambda data, address: None, lambda: 0.0, roster)
+    for data in junk + framed:
+        hub.take(data, ("10.0.0.1", 9))
+    spectator = Spectator(_Inbox(), lambda: 0.0, roster, views=False)
+    spectator.transport.arrivals = junk + framed  # type: ignore[attr-defined]
+    spectator.frame()
+    assert spectator.session is None  # nothing in junk is the host's answer to its nonce
+
+
+def _frame(kind: int, body: bytes, token: int) -> bytes:
+    import struct
+    import zlib
+
+    data = struct.pack("<2sBBI", b"CS", p.VERSION, kind, token) + body
+    return data + struct.pack("<I", zlib.crc32(data))
