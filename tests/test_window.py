@@ -29,6 +29,25 @@ pytestmark = pytest.mark.skipif(
 
 @pytest.fixture
 def display() -> object:
+    """A fresh Xvfb server (see `xvfb`)."""
+    server, name = xvfb()
+    yield name
+    server.terminate()
+    server.wait(timeout=10)
+
+
+@pytest.fixture
+def two_displays() -> object:
+    """Two Xvfb servers: two machines' screens, for online play."""
+    first, a = xvfb()
+    second, b = xvfb()
+    yield a, b
+    for server in (first, second):
+        server.terminate()
+        server.wait(timeout=10)
+
+
+def xvfb() -> tuple[subprocess.Popen[bytes], str]:
     """A fresh Xvfb server. It picks a free display number itself and writes it to a pipe
     once it accepts connections (-displayfd), so tests running side by side on one
     machine (or a display left behind) never collide, and no socket file is guessed at."""
@@ -53,9 +72,7 @@ def display() -> object:
         server.kill()
         server.wait(timeout=10)
         pytest.skip("Xvfb did not start")
-    yield f":{number.strip().decode()}"
-    server.terminate()
-    server.wait(timeout=10)
+    return server, f":{number.strip().decode()}"
 
 
 def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
@@ -69,9 +86,16 @@ def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
-def start_game(display: str, tmp_path: Path, quit_after: float) -> subprocess.Popen[str]:
-    """The game at 640x360 on `display`, closing after `quit_after` s and saving its last
-    frame as tmp_path/frame.png; returns once its window is up (focus under the pointer)."""
+def start_game(
+    display: str,
+    tmp_path: Path,
+    quit_after: float,
+    command: tuple[str, ...] = (),
+    frame: str = "frame.png",
+) -> subprocess.Popen[str]:
+    """The game at 640x360 on `display` (running `command`, else the title), closing
+    after `quit_after` s and saving its last frame as tmp_path/FRAME; returns once its
+    window is up (focus under the pointer)."""
     # Without WAYLAND_DISPLAY, so that glfw opens the window on Xvfb on any machine.
     env = {k: v for k, v in os.environ.items() if k != "WAYLAND_DISPLAY"}
     env.update(DISPLAY=display, XDG_CONFIG_HOME=str(tmp_path / "config"))
@@ -85,7 +109,8 @@ def start_game(display: str, tmp_path: Path, quit_after: float) -> subprocess.Po
             "--quit-after",
             str(quit_after),
             "--capture",
-            str(tmp_path / "frame.png"),
+            str(tmp_path / frame),
+            *command,
         ],
         cwd=ROOT,
         env=env,
@@ -147,3 +172,57 @@ def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> N
     finish(game)
     # The screen is 1280x720: full screen, the frame read back is that size.
     assert Image.open(tmp_path / "frame.png").size == (1280, 720)
+
+
+def test_two_windows_play_online_through_a_damaged_network(
+    two_displays: tuple[str, str], tmp_path: Path
+) -> None:
+    """Two windows, two displays: one hosts, the other joins through the damage proxy
+    (poor). Both get into the match; the guest closes first and the host is told."""
+    import socket
+    import threading
+
+    from game.net.proxy import DamageProxy
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    proxy = DamageProxy.open(0, ("127.0.0.1", port), "poor", seed=2)
+    stop = threading.Event()
+    thread = threading.Thread(target=lambda: [proxy.step(0.001) for _ in iter(stop.is_set, True)])
+    thread.start()
+    host_display, guest_display = two_displays
+    try:
+        host = start_game(
+            host_display, tmp_path, 22, ("netplay", "host", "--port", str(port)), "host.png"
+        )
+        guest = start_game(
+            guest_display,
+            tmp_path,
+            16,
+            ("netplay", "join", f"127.0.0.1:{proxy.port}", "--fighter", "tetsu"),
+            "guest.png",
+        )
+        for shown in (host_display, guest_display):
+            xdotool(shown, "key", "--delay", "100", "f")  # ready: the fighter is picked
+        time.sleep(6)
+        xdotool(guest_display, "keydown", "a")  # the guest walks in (p2, from the right)
+        time.sleep(0.6)
+        xdotool(guest_display, "keyup", "a")
+        xdotool(guest_display, "key", "f")
+        finish(guest)
+        finish(host)
+    finally:
+        stop.set()
+        thread.join()
+        proxy.close()
+    guest_frame = np.asarray(Image.open(tmp_path / "guest.png").convert("RGB"), dtype=np.int16)
+    top = guest_frame[: guest_frame.shape[0] // 8]
+    yellow = (np.abs(top - HEALTH_YELLOW).max(axis=2) < 40).mean()
+    assert yellow > 0.05, f"the guest's last frame is not of a match (yellow {yellow:.3f})"
+    # The host's last frame: the results screen, its heading in red (OPPONENT LEFT).
+    host_frame = np.asarray(Image.open(tmp_path / "host.png").convert("RGB"), dtype=np.int16)
+    heading = host_frame[30:90]
+    red = (np.abs(heading - np.array([235, 41, 46])).max(axis=2) < 50).mean()
+    assert red > 0.01, f"no red heading on the host's results (red {red:.3f})"
+    assert proxy.forwarded[0] > 100 and proxy.forwarded[1] > 100
