@@ -182,6 +182,7 @@ def online_key(flow: Flow) -> tuple[object, ...]:
                 stats.rollbacks_in_last_second(now),
                 stats.longest_rollback,
                 stats.waits,
+                stats.dropped + stats.refused,
             ),
         )
     return (flow.address, link.fighter, link.failure, link.where, link.rematch, figures)
@@ -391,11 +392,12 @@ def _net_hud(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
             f"PING       {stats.ping_ms:.0f} ms",
             f"JITTER     {stats.jitter_ms:.0f} ms",
             f"LOSS       {stats.loss * 100:.0f} %",
-            f"AHEAD      {peer.frame_advantage:+.1f} frames",
+            f"AHEAD      {round(peer.frame_advantage, 1) + 0.0:+.1f} frames",  # (no -0.0)
             f"ROLLBACKS  {stats.rollbacks_in_last_second(now)} /s",
             f"LONGEST    {stats.longest_rollback} ticks",
             f"WAITED     {stats.waits} frames",
             f"DELAY      {peer.delay} ticks",
+            f"DROPPED    {stats.dropped + stats.refused} packets",
         )
         batch.box(12 * u, 440 * u, 380 * u, (22 + 28 * len(rows)) * u, (0.0, 0.0, 0.0, 0.6))
         for row, text in enumerate(rows):
