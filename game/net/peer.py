@@ -223,7 +223,6 @@ class RollbackPeer:
         self.disconnected_at_ms: float | None = None
         self.peer_left = False
         self.peer_ack = -1  # the last of our ticks the peer has
-        self._peer_ack_at = -1  # our inputs planned when the peer last acknowledged
         self._local_advantage = 0.0
         self._remote_advantage = 0
         self._advantage: deque[float] = deque(maxlen=ADVANTAGE_FRAMES)
