@@ -6,10 +6,13 @@ and junk thrown at a live session."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import random
 import struct
 import zlib
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -18,6 +21,7 @@ from game.controllers import CpuController
 from game.net import protocol as p
 from game.net.fakenet import PRESETS, FakeNetwork
 from game.net.handshake import Handshake
+from game.net.online import write_desync_dumps
 from game.net.peer import (
     DISCONNECTED_MS,
     INTERRUPTED_MS,
@@ -99,7 +103,9 @@ def test_leaving_ends_the_match_for_the_other_side_at_once(roster: Roster) -> No
     assert n > 200 and run.sides[0].sums[:n] == run.sides[1].sums[:n]
 
 
-def test_a_desync_stops_both_sides_at_the_first_checked_tick_after_it(roster: Roster) -> None:
+def test_a_desync_stops_both_sides_at_the_first_checked_tick_after_it(
+    roster: Roster, tmp_path: Path
+) -> None:
     def corrupt(side: int, peer: RollbackPeer) -> None:
         session = peer.session
         if side == 1 and session.tick == 300:  # a bug on one machine: health off by one
@@ -113,6 +119,15 @@ def test_a_desync_stops_both_sides_at_the_first_checked_tick_after_it(roster: Ro
         assert peer.desync.tick == 360  # the first checksum taken after tick 300
         assert peer.desync.local != peer.desync.remote
         assert peer.session.tick < 360 + 30  # it stopped there
+        # The dump: the state at that tick and the inputs up to it, for debugging.
+        (path,) = write_desync_dumps(peer, tmp_path, roster)
+        dump = json.loads(path.read_text())
+        assert path.name == f"desync-360-p{peer.local + 1}.json"
+        assert dump["tick"] == 360 and dump["checksum"] == f"{peer.desync.local:016x}"
+        assert dump["peer_checksum"] == f"{peer.desync.remote:016x}"
+        assert len(dump["inputs"]) == 360 * 4
+        state = bytes.fromhex(dump["state"])
+        assert hashlib.blake2b(state, digest_size=8).hexdigest() == dump["checksum"]
 
 
 def _shake(
