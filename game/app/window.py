@@ -238,12 +238,14 @@ class GameWindow:
                     presentation, shown = Presentation(), session
                     self.sound.reset()
                 running = session is not None and session.tick != tick_before
-                if session is not None and running:
+                if session is not None:
                     # Effects and sounds come from the session's event log: fired once
-                    # per event, cancelled if a rollback took the event back.
+                    # per event, cancelled if a rollback took the event back (online, a
+                    # rollback can come on a frame that runs no tick: a stall).
                     fired, cancelled = session.drain_effects()
-                    presentation.update(session.view, fired, cancelled)
-                    self.sound.update(session.tick, session.view, fired, cancelled)
+                    if running or fired or cancelled:
+                        presentation.update(session.view, fired, cancelled)
+                        self.sound.update(session.tick, session.view, fired, cancelled)
             view = shown.view if shown is not None else None
             previous = shown.previous_view if shown is not None and running else None
             final = quit_after is not None and clock() - started >= quit_after
