@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from game.files import atomic_write
+from game.net import protocol as p
 from game.net.handshake import Handshake
 from game.net.peer import DESYNC, DISCONNECTED, RollbackPeer
 from game.net.udp import Address, show
@@ -52,9 +53,12 @@ def shake_hands(
         if shake.failure is not None:
             raise HandshakeFailed(shake.failure)
         if wait_ms is not None and clock() - start > wait_ms and shake.theirs is None:
+            waited = f"{wait_ms / 1000:g} s"
+            if shake.mine.role == p.HOST:
+                raise HandshakeFailed(f"no one joined in {waited}")
             raise HandshakeFailed(
-                f"no answer from {show(peer())} in {wait_ms / 1000:.0f} s (is the other "
-                "side hosting, and its UDP port open?)"
+                f"no answer from {show(peer())} in {waited} (is the other side hosting, "
+                "and its UDP port open?)"
             )
         sleep(POLL_S)
 
