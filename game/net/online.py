@@ -140,7 +140,7 @@ def write_desync_dumps(
     if desync is None:
         return []
     session = peer.session
-    inputs = session.inputs[: desync.tick]
+    inputs = session.input_range(0, desync.tick)
     dump = {
         "format": "chibi-shock-desync",
         "tick": desync.tick,

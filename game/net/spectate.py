@@ -79,7 +79,7 @@ class SpectatorHub:
         elif watcher is None or self.setup is None or token != self.setup.token:
             self.dropped += 1
         elif isinstance(message, p.WatchAck):
-            if message.tick < len(self._log()):
+            if self.session is not None and message.tick < self.session.logged:
                 watcher.acked = max(watcher.acked, message.tick)
                 watcher.last_heard_ms = now
             else:
@@ -119,9 +119,6 @@ class SpectatorHub:
             labels=setup.labels,
         )
         self.send_to(p.encode(answer, setup.token), address)
-
-    def _log(self) -> tuple[TickInput, ...]:
-        return self.session.inputs if self.session is not None else ()
 
     def serve(self) -> None:
         """Once a frame: what each watcher has not acknowledged of the confirmed inputs."""
