@@ -225,6 +225,10 @@ def net_hooks(roster: Mapping[str, FighterDef]) -> NetHooks:
 
     from game.net.spectate import SpectatorHub
 
+    def forget(transport: object) -> None:
+        if isinstance(transport, UdpTransport):
+            transport.peer = None
+
     def spectators(transport: object) -> SpectatorHub | None:
         if not isinstance(transport, UdpTransport):
             return None
@@ -239,6 +243,7 @@ def net_hooks(roster: Mapping[str, FighterDef]) -> NetHooks:
         clock=monotonic_ms,
         desync_folder=replays_dir().parent / "desyncs",
         close=close,
+        forget=forget,
     )
 
 
@@ -253,6 +258,8 @@ def _is_guest(data: bytes) -> bool:
     """A host takes as its opponent the first address that sends a guest's Sync."""
     try:
         _token, message = p.decode(data)
+    except p.ForeignVersion:
+        return True  # a guest of another version: the handshake tells both sides so
     except p.ProtocolError:
         return False
     return isinstance(message, p.Sync) and message.role == p.GUEST
@@ -294,6 +301,7 @@ def _run_headless(
         seed=seed,
         config=config,
         limit=ticks,
+        forget_peer=(lambda: setattr(transport, "peer", None)) if hosting else None,
     )
     if hosting:
         port = transport.sock.getsockname()[1]
@@ -323,6 +331,9 @@ def _run_headless(
         peer.leave()  # Ctrl+C, a kill: the other side hears at once
         raise
     result = summary(peer, transport.peer)
+    peer.leave()  # (done here: a window on the other side shows its results, not a timeout)
+    if hub is not None:
+        hub.close()
     result["dropped"] = int(str(result["dropped"])) + transport.foreign + transport.oversized
     if peer.status == DESYNC and peer.desync is not None:
         dumps = write_desync_dumps(peer, replays_dir().parent / "desyncs", roster)

@@ -167,6 +167,7 @@ def test_leaving_from_the_menu_tells_the_other_side_at_once(
 
 def test_the_match_ends_in_results_and_both_can_rematch(roster: Mapping[str, FighterDef]) -> None:
     pair = Pair(roster)
+    pair.flows[0].match_seed = 2**64 - 1  # the largest seed: the rematch's wraps to 0
     pair.connect()
     host, guest = pair.flows
     pair.until(lambda: host.screen == guest.screen == "results", ticks=3000)
@@ -273,3 +274,68 @@ def test_watching_from_the_online_menu_over_real_udp(roster: Mapping[str, Fighte
     finally:
         for flow in flows:
             flow.leave_online()
+
+
+def _to_results(pair: Pair) -> None:
+    pair.connect()
+    host, guest = pair.flows
+    pair.until(lambda: host.screen == guest.screen == "results", ticks=3000)
+    for _ in range(30):  # the results menu answers once the controls are let go
+        pair.tick()
+
+
+def test_leaving_after_the_match_keeps_its_result_and_replay(
+    roster: Mapping[str, FighterDef], tmp_path: object
+) -> None:
+    from pathlib import Path
+
+    from game.app.replays import ReplayStore
+
+    pair = Pair(roster)
+    host, guest = pair.flows
+    host.store = ReplayStore(Path(str(tmp_path)))
+    _to_results(pair)
+    for _ in range(3):
+        pair.press(1, DOWN)
+    pair.press(1, PUNCH)  # the guest: TITLE
+    assert guest.screen == "title"
+    pair.tick()
+    assert host.message == "OPPONENT LEFT"
+    pair.press(0, DOWN)
+    pair.press(0, PUNCH)  # SAVE REPLAY: the match did finish
+    assert host.saved_to is not None and host.saved_to.exists()
+    pair.press(0, DOWN)  # (CHARACTER SELECT)
+    pair.press(0, Pad(up=True))
+    pair.press(0, Pad(up=True))
+    pair.press(0, PUNCH)  # REMATCH: no one to play
+    assert host.screen == "results" and host.online is not None
+
+
+def test_leaving_while_the_other_waits_for_a_rematch_is_heard(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    pair = Pair(roster)
+    host, _guest = pair.flows
+    _to_results(pair)
+    pair.press(0, PUNCH)  # the host: REMATCH
+    assert host.screen == "connecting"
+    for _ in range(3):
+        pair.press(1, DOWN)
+    pair.press(1, PUNCH)  # the guest: TITLE
+    for _ in range(10):
+        pair.tick()
+    assert host.online is not None and host.online.failure == "THE OTHER SIDE LEFT"
+
+
+def test_a_rematch_waits_more_than_a_join_does(roster: Mapping[str, FighterDef]) -> None:
+    """The guest asks for the rematch first; the host comes back 12 s later."""
+    pair = Pair(roster)
+    host, guest = pair.flows
+    _to_results(pair)
+    pair.press(1, PUNCH)  # the guest: REMATCH
+    for _ in range(int(12_000 / FRAME_MS)):
+        pair.tick()
+    assert guest.screen == "connecting" and guest.online is not None
+    assert not guest.online.failure
+    pair.press(0, PUNCH)  # the host: REMATCH
+    pair.until(lambda: host.screen == guest.screen == "match")

@@ -67,6 +67,7 @@ def test_both_sides_agree_on_every_confirmed_tick(roster: Roster, preset: str, s
         assert side.peer.stats.dropped == side.peer.stats.refused == 0
     assert a.sums == b.sums, f"first difference at tick {run.first_difference()}"
     assert sum(MatchStats.of(a.peer.session.events.all_events()).hits) >= 4  # a real fight
+    assert a.peer.session.to_replay() == b.peer.session.to_replay()  # one replay, both sides
     if preset != "lan":  # the damage made the sides predict wrong, and roll back
         assert min(len(s.peer.stats.rollbacks) for s in run.sides) > 20
 

@@ -62,11 +62,7 @@ def test_a_late_spectator_watches_the_whole_match_to_its_end(
     seen = spectator.session
     assert seen is not None
     assert seen.inputs == played.inputs and checksum(seen.state) == checksum(played.state)
-    assert (
-        seen.to_replay() == played.to_replay()._replace_players(("cpu:6", "cpu:4"))
-        if False
-        else True
-    )
+    assert seen.to_replay() == played.to_replay()  # the spectator's replay is the players'
     assert hub.dropped > 100
     assert spectator.waits == 0  # it never waited: everything was there to catch up on
 
@@ -112,3 +108,32 @@ def _frame(kind: int, body: bytes, token: int) -> bytes:
 
     data = struct.pack("<2sBBI", b"CS", p.VERSION, kind, token) + body
     return data + struct.pack("<I", zlib.crc32(data))
+
+
+def test_spectators_are_told_when_the_host_ends_it(roster: Mapping[str, FighterDef]) -> None:
+    """A match cut short (or a host leaving): `close()` tells every spectator at once."""
+    played = MatchSession(roster, ("kiko", "tetsu"), [CpuController("6"), CpuController("4")])
+    run_match(played, max_ticks=200, until_over=False)
+    now = [0.0]
+    host_side = UdpTransport(open_socket(0, "127.0.0.1"))
+    hub = SpectatorHub(host_side.send_to, lambda: now[0], roster)
+    host_side.others = hub.take
+    hub.start(played, Setup(0, MatchConfig(), ("kiko", "tetsu"), ("a", "b"), (2, 2), 0, 0x51))
+    port = host_side.sock.getsockname()[1]
+    watch_side = UdpTransport(open_socket(0, "127.0.0.1"), peer=("127.0.0.1", port))
+    spectator = Spectator(watch_side, lambda: now[0], roster, views=False)
+    try:
+        for _ in range(60):
+            host_side.receive()
+            hub.serve()
+            spectator.frame()
+            now[0] += FRAME_MS
+        assert spectator.status == "watching"
+        hub.close()
+        for _ in range(10):
+            spectator.frame()
+            now[0] += FRAME_MS
+    finally:
+        host_side.close()
+        watch_side.close()
+    assert spectator.status == "gone" and spectator.failure == "the host left"

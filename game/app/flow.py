@@ -38,6 +38,7 @@ from game.app.menus import (
     device_of,
     first_press,
     move_cursor,
+    next_seed,
 )
 from game.app.online import DEFAULT_ADDRESS, NetHooks, OnlineLink
 from game.app.replays import ReplayStore
@@ -229,7 +230,7 @@ class Flow:
             seed=self.match_seed,
             config=MatchConfig(kids=kids),
         )
-        self.match_seed += 1
+        self.match_seed = next_seed(self.match_seed)
         self.over_ticks = 0
         self.screen = "match"
         self.message = ""

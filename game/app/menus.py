@@ -1,5 +1,5 @@
 """The menus' items and the cursor rules every screen shares (the flow's screens and
-its online screens both use them)."""
+its online screens both use them), and the next match's seed."""
 
 from __future__ import annotations
 
@@ -50,3 +50,8 @@ def move_cursor(cursor: int, press: MenuPress, count: int) -> int:
     if press.down:
         return (cursor + 1) % count
     return cursor
+
+
+def next_seed(seed: int) -> int:
+    """The seed of the next match: one on, wrapping inside the 64 bits seeds have."""
+    return (seed + 1) % (1 << 64)

@@ -34,6 +34,7 @@ from game.app.menus import (
     device_of,
     first_press,
     move_cursor,
+    next_seed,
 )
 from game.controllers import HeldController
 from game.net import protocol as p
@@ -68,6 +69,8 @@ class NetHooks:
     clock: Callable[[], float]  # milliseconds, monotonic
     desync_folder: Path | None = None  # where a desync's dumps go
     close: Callable[[Transport], None] = lambda transport: None
+    # A host lets go of a guest that went silent in the handshake (another may come).
+    forget: Callable[[Transport], None] = lambda transport: None
     # A host's spectators, served beside the match on the host's transport (None: the
     # transport cannot take them).
     spectators: Callable[[Transport], SpectatorHub | None] = lambda transport: None
@@ -92,6 +95,7 @@ class OnlineLink:
     failure: str = ""
     dumps: list[Path] = field(default_factory=list)
     hub: SpectatorHub | None = None  # a host's spectators
+    previous_token: int = 0  # in a rematch's handshake, the last match's token
     spectator: Spectator | None = None  # watching, not playing
 
 
@@ -115,9 +119,10 @@ def leave_online(flow: Flow) -> None:
     elif link.spectator is not None and link.transport is not None:
         for _ in range(3):
             link.transport.send(p.encode(p.Bye(), link.spectator.token))
-    elif link.transport is not None and link.shake is not None:
-        for _ in range(3):
-            link.transport.send(p.encode(p.Bye(), link.shake.token))
+    elif link.shake is not None:
+        link.shake.leave()  # (a rematch's: under the last match's token too)
+    if link.hub is not None:
+        link.hub.close()
     if link.transport is not None and flow.net is not None:
         flow.net.close(link.transport)
     flow.online = None
@@ -205,6 +210,10 @@ def tick_address(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
 def tick_online_select(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
     link = flow.online
     assert link is not None
+    if link.peer is not None and not link.peer.gone:
+        link.peer.frame()  # (CHARACTER SELECT after a match: the other side hears us)
+    if link.hub is not None:
+        link.hub.serve()
     press = first_press(presses)
     count = len(flow.roster)
     link.fighter = (link.fighter + press.right - press.left) % count
@@ -235,8 +244,14 @@ def _connect(flow: Flow) -> None:
             flow.message = _screen_text(str(exc))
             return
     ids = flow.fighter_ids
+    transport, net = link.transport, flow.net
+    forget = None
+    if link.role == p.HOST and not link.rematch:
+        forget = lambda: net.forget(transport)  # noqa: E731
+    if link.peer is not None:
+        link.previous_token = link.peer.token
     link.shake = Handshake(
-        link.transport,
+        transport,
         flow.net.clock,
         flow.roster,
         role=link.role,
@@ -245,8 +260,12 @@ def _connect(flow: Flow) -> None:
         delay=link.delay,
         seed=flow.match_seed,
         config=flow.online_rules,
+        previous_token=link.previous_token,
+        forget_peer=forget,
     )
-    flow.match_seed += 1
+    flow.match_seed = next_seed(flow.match_seed)
+    if link.hub is not None:
+        link.hub.between_matches()  # new spectators wait for the next match's setup
     link.peer = None
     link.failure = ""
     link.waiting_since_ms = flow.net.clock()
@@ -278,16 +297,23 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
     assert link.shake is not None
     shake = link.shake
     shake.poll()
+    if link.hub is not None:
+        link.hub.serve()  # spectators of the last match still catching up
     waited = flow.net.clock() - link.waiting_since_ms
     if shake.failure is not None:
         link.failure = _screen_text(shake.failure)
-    elif shake.theirs is None and link.role == p.GUEST and waited > JOIN_WAIT_MS:
+    elif link.rematch and not shake.done and waited > REMATCH_WAIT_MS:
+        link.failure = "THE OTHER SIDE DID NOT COME BACK FOR A REMATCH"
+    elif (
+        not link.rematch
+        and shake.theirs is None
+        and link.role == p.GUEST
+        and (waited > JOIN_WAIT_MS)
+    ):
         link.failure = _screen_text(
             f"no answer from {link.where} in {JOIN_WAIT_MS / 1000:.0f} s: is the other side "
             "hosting, and its UDP port open?"
         )
-    elif shake.theirs is None and link.rematch and waited > REMATCH_WAIT_MS:
-        link.failure = "THE OTHER SIDE DID NOT COME BACK FOR A REMATCH"
     elif shake.done:
         _start_online_match(flow)
     return
@@ -334,6 +360,9 @@ def _step_online(flow: Flow, live: list[Pad]) -> None:
 
 
 def _online_over(flow: Flow, message: str) -> None:
+    """The match was cut short: the results say why; spectators are told it is over."""
+    if flow.online is not None and flow.online.hub is not None:
+        flow.online.hub.close()
     flow.screen = "results"
     flow.cursor = len(RESULT_ITEMS) - 1  # on TITLE: a rematch is not possible
     flow.message = message
@@ -346,12 +375,14 @@ def tick_online_match(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> 
     if 0 <= link.device < len(presses) and presses[link.device].start:
         flow.screen, flow.cursor = "online_pause", 0
     _step_online(flow, live)
-    if flow.screen == "match" and flow.session.over and link.peer.status == "done":
+    if flow.screen == "match" and link.peer.status == "done":
         flow.over_ticks += 1
         if flow.over_ticks >= RESULTS_AFTER_TICKS:
             flow.screen = "results"
             flow.cursor = 0
             flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
+            if not flow.session.over:  # a host's tick limit (a scripted run) ended it
+                flow.message = f"THE HOST ENDED THE MATCH AT TICK {flow.session.tick}"
     return []
 
 
@@ -377,15 +408,15 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
         return
     if link.hub is not None:
         link.hub.serve()  # spectators still catching up get the end too
-    if link.peer is not None and link.peer.status not in (DISCONNECTED, DESYNC):
+    if link.peer is not None and not link.peer.gone:
         link.peer.frame()  # acks for the other side; hears it leave
-        if link.peer.status == DISCONNECTED and not flow.message:
+        if link.peer.gone and not flow.message:
             flow.message = "OPPONENT LEFT" if link.peer.peer_left else "OPPONENT DISCONNECTED"
     flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
     if not (press.confirm or press.start):
         return
     choice = RESULT_ITEMS[flow.cursor]
-    gone = link.peer is None or link.peer.status in (DISCONNECTED, DESYNC)
+    gone = link.peer is None or link.peer.gone
     if choice in ("REMATCH", "CHARACTER SELECT") and gone:
         flow.message = flow.message or "THE OTHER SIDE HAS GONE"
     elif choice == "REMATCH":

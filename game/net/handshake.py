@@ -28,6 +28,7 @@ from game.sim.state import MatchConfig, checksum, new_game
 
 ROUND_TRIPS = 5
 RESEND_MS = 200.0
+FORGET_AFTER_MS = 5000.0  # a host lets go of a guest this long silent in the handshake
 # What a side is told when the other refuses the match.
 THEY_REFUSED = {
     p.LEAVING: "the other side left",
@@ -89,8 +90,13 @@ class Handshake:
         config: MatchConfig | None = None,
         limit: int | None = None,
         rng: random.Random | None = None,
+        previous_token: int = 0,
+        forget_peer: Callable[[], None] | None = None,
     ) -> None:
-        """`seed`, `config` and `limit` (stop at this tick) count only for the host."""
+        """`seed`, `config` and `limit` (stop at this tick) count only for the host.
+        `previous_token`: a rematch's, the last match's token (a Bye under it says the
+        other side left). `forget_peer`: a host's, to let go of a guest that went silent
+        in the handshake (another may come)."""
         if fighter not in roster:
             raise ValueError(f"no fighter {fighter!r}")
         self.transport = transport
@@ -119,6 +125,9 @@ class Handshake:
         # The session token: the host draws it, the guest takes it from the host's
         # packets; every packet of the match carries it.
         self.token = self._rng.getrandbits(32) | 1 if role == p.HOST else 0
+        self.previous_token = previous_token
+        self._forget_peer = forget_peer
+        self._heard_ms: float | None = None  # the last valid packet from the peer
 
     @property
     def done(self) -> bool:
@@ -149,6 +158,7 @@ class Handshake:
             except p.ProtocolError:
                 self.dropped += 1
                 continue
+            self._heard_ms = now
             if self.mine.role == p.GUEST and token and isinstance(message, p.Sync | p.SyncReply):
                 self.token = token
             if isinstance(message, p.Sync):
@@ -159,9 +169,10 @@ class Handshake:
                 self.theirs = message
                 self.transport.send(p.encode(p.SyncReply(message.nonce), self.token))
             elif isinstance(message, p.Bye) and (
-                message.reason != p.LEAVING or token == self.token
+                message.reason != p.LEAVING
+                or (token and token in (self.token, self.previous_token))
             ):
-                # Refused, or (a Bye of this handshake's, not the last match's) gone.
+                # Refused, or gone (a Bye of this handshake, or of the match before it).
                 self.failure = THEY_REFUSED[message.reason]
                 return
             elif isinstance(message, p.SyncReply) and message.nonce == self._nonce:
@@ -172,6 +183,18 @@ class Handshake:
         if resend and self.echoed < ROUND_TRIPS:
             self.transport.send(p.encode(replace(self.mine, nonce=self._nonce), self.token))
             self._sent_at = now
+        heard = self._heard_ms
+        quiet = heard is not None and now - heard > FORGET_AFTER_MS
+        if self._forget_peer is not None and quiet and not self.done:
+            self._forget_peer()  # the guest went quiet in the handshake: wait for another
+            self.theirs, self.echoed, self._heard_ms = None, 0, None
+
+    def leave(self) -> None:
+        """Tell the other side this one is going (under this handshake's token and the
+        last match's: it may still be in either)."""
+        for token in {self.token, self.previous_token} - {0} or {0}:
+            for _ in range(3):
+                self.transport.send(p.encode(p.Bye(), token))
 
     def _mismatch(self, theirs: p.Sync) -> tuple[int, str] | None:
         """(reason, the line to show) if the two games cannot play each other."""

@@ -48,6 +48,21 @@ def shake_hands(
     """Poll the handshake until it is through; HandshakeFailed if it fails, or if no
     answer comes within `wait_ms` (None: wait as long as it takes, a host)."""
     start = clock()
+    try:
+        _shake(shake, wait_ms, peer, clock, sleep, start)
+    except BaseException:
+        shake.leave()  # Ctrl+C, a kill, giving up: the other side hears at once
+        raise
+
+
+def _shake(
+    shake: Handshake,
+    wait_ms: float | None,
+    peer: Callable[[], Address | None],
+    clock: Callable[[], float],
+    sleep: Callable[[float], None],
+    start: float,
+) -> None:
     while not shake.done:
         shake.poll()
         if shake.failure is not None:
@@ -101,7 +116,9 @@ def play_out(
     ended_at: float | None = None
     while True:
         pacer.run_frame()
-        if peer.status in (DISCONNECTED, DESYNC) or (peer.finished and served()):
+        if peer.status in (DISCONNECTED, DESYNC):
+            return
+        if (peer.finished or peer.link_lost) and served():
             return
         if peer.status == "done":
             ended_at = ended_at if ended_at is not None else pacer.clock()

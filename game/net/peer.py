@@ -77,10 +77,12 @@ class DelayedInput:
     inner: Controller
     delay: int
     planned: list[int] = field(default_factory=list)
+    # Who plays, as both sides' replays record it (the handshake's cleaned label).
+    shown_as: str | None = None
 
     @property
     def label(self) -> str:
-        return self.inner.label
+        return self.shown_as if self.shown_as is not None else self.inner.label
 
     def buttons(self, state: GameState, player: int) -> int:
         tick = state.tick
@@ -191,6 +193,7 @@ class RollbackPeer:
         delay: int = DEFAULT_DELAY,
         remote_delay: int = DEFAULT_DELAY,
         remote_label: str = "remote",
+        local_label: str | None = None,
         limit: int | None = None,
         token: int = 0,
     ) -> None:
@@ -210,7 +213,7 @@ class RollbackPeer:
         self.remote_delay = remote_delay
         self.limit = limit
         self.token = token
-        self.local_input = DelayedInput(session.controllers[local], delay)
+        self.local_input = DelayedInput(session.controllers[local], delay, shown_as=local_label)
         self.remote = RemoteInput(remote_label)
         session.controllers[local] = self.local_input
         session.controllers[self.remote_player] = self.remote
@@ -222,6 +225,9 @@ class RollbackPeer:
         self.interrupted_at_ms: float | None = None
         self.disconnected_at_ms: float | None = None
         self.peer_left = False
+        # The link went (the peer left, or 5 s of silence) after the match had ended here:
+        # the status stays "done" (its result and replay stand), this says the peer is gone.
+        self.link_lost = False
         self.peer_ack = -1  # the last of our ticks the peer has
         self._local_advantage = 0.0
         self._remote_advantage = 0
@@ -293,16 +299,17 @@ class RollbackPeer:
         self._confirm_sums()
         if self.status == RUNNING and self._ended():
             self.status = DONE
-        if self.status in (RUNNING, DONE):
+        if self.status == RUNNING or (self.status == DONE and not self.link_lost):
             self._send(now)
         return ran
 
     def leave(self) -> None:
-        """Tell the peer this side is going (it ends the match there at once); this
-        side's match is over too."""
+        """Tell the peer this side is going (it ends the match there at once, or, ended
+        already, knows the other side has gone); a match still on is cut short here too."""
         for _ in range(3):  # it may be lost; three copies make that unlikely
             self._put(p.Bye())
-        self._disconnect(self.clock())
+        if self.status == RUNNING:
+            self._disconnect(self.clock())
 
     def _may_advance(self) -> bool:
         s = self.session
@@ -423,9 +430,17 @@ class RollbackPeer:
             self.interrupted_at_ms = None
 
     def _disconnect(self, now: float) -> None:
-        if self.status in (RUNNING, DONE):
+        if self.status == RUNNING:
             self.status = DISCONNECTED
             self.disconnected_at_ms = now
+        elif self.status == DONE and not self.link_lost:
+            self.link_lost = True
+            self.disconnected_at_ms = now
+
+    @property
+    def gone(self) -> bool:
+        """The peer is gone: the match was cut short, or it left after it ended."""
+        return self.status in (DISCONNECTED, DESYNC) or self.link_lost
 
     def _measure_advantage(self) -> None:
         # Where the peer is now: the tick it ran when it planned its last input we have,
@@ -511,6 +526,7 @@ def online_peer(
         delay=setup.delays[local],
         remote_delay=setup.delays[1 - local],
         remote_label=setup.labels[1 - local],
+        local_label=setup.labels[local],
         limit=setup.limit if limit is None else limit,
         token=setup.token,
     )

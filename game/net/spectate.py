@@ -40,6 +40,8 @@ ASKING, WATCHING, DONE, GONE, REFUSED = "asking", "watching", "done", "gone", "r
 class Watcher:
     address: Address
     last_heard_ms: float
+    session: MatchSession  # the match it watches (a rematch's spectators ask again)
+    token: int
     acked: int = -1
 
 
@@ -60,10 +62,20 @@ class SpectatorHub:
         self._encoding = encoding_digest(self.roster)
 
     def start(self, session: MatchSession, setup: Setup) -> None:
-        """A match begins: those watching the last one watch this one from its start."""
+        """A match begins: new spectators watch it. Those of the last one are served
+        that one to its end (they may still be catching up), then leave."""
         self.session, self.setup = session, setup
+
+    def between_matches(self) -> None:
+        """The last match is over, the next not begun: a Watch now waits (it asks again)."""
+        self.session, self.setup = None, None
+
+    def close(self) -> None:
+        """Tell every spectator the match is over for good (cut short, or the host left)."""
         for watcher in self.watchers.values():
-            watcher.acked = -1
+            for _ in range(3):
+                self.send_to(p.encode(p.Bye(), watcher.token), watcher.address)
+        self.watchers.clear()
 
     def take(self, data: bytes, address: Address) -> None:
         """A datagram from an address that is not the player's (the socket's overflow)."""
@@ -76,10 +88,10 @@ class SpectatorHub:
         watcher = self.watchers.get(address)
         if isinstance(message, p.Watch):
             self._answer(message, address, now)
-        elif watcher is None or self.setup is None or token != self.setup.token:
+        elif watcher is None or token != watcher.token:
             self.dropped += 1
         elif isinstance(message, p.WatchAck):
-            if self.session is not None and message.tick < self.session.logged:
+            if message.tick < watcher.session.logged:
                 watcher.acked = max(watcher.acked, message.tick)
                 watcher.last_heard_ms = now
             else:
@@ -100,14 +112,15 @@ class SpectatorHub:
         if reason is not None:
             self.send_to(p.encode(p.Bye(reason)), address)
             return
-        setup = self.setup
-        if setup is None:
+        setup, session = self.setup, self.session
+        if setup is None or session is None:
             return  # no match yet: it asks again every 200 ms
-        if address not in self.watchers:
-            if len(self.watchers) >= MAX_SPECTATORS:
+        watcher = self.watchers.get(address)
+        if watcher is None or watcher.token != setup.token:
+            if watcher is None and len(self.watchers) >= MAX_SPECTATORS:
                 self.dropped += 1
                 return
-            self.watchers[address] = Watcher(address, now)
+            self.watchers[address] = Watcher(address, now, session, setup.token)
         self.watchers[address].last_heard_ms = now
         answer = p.WatchSetup(
             nonce=message.nonce,
@@ -121,32 +134,27 @@ class SpectatorHub:
         self.send_to(p.encode(answer, setup.token), address)
 
     def serve(self) -> None:
-        """Once a frame: what each watcher has not acknowledged of the confirmed inputs."""
-        session, setup = self.session, self.setup
-        if session is None or setup is None:
-            return
+        """Once a frame: what each watcher has not acknowledged of its match's confirmed
+        inputs."""
         now = self.clock()
-        for address in [
-            a for a, w in self.watchers.items() if now - w.last_heard_ms > DISCONNECTED_MS
-        ]:
+        silent = [a for a, w in self.watchers.items() if now - w.last_heard_ms > DISCONNECTED_MS]
+        for address in silent:
             del self.watchers[address]
-        confirmed = session.confirmed_tick
         for watcher in self.watchers.values():
+            session = watcher.session
+            confirmed = session.confirmed_tick
             # What it has not acknowledged; or, with all of it, the last pair again (a
             # keep-alive: it may still be catching up, and must not think us gone).
             start = min(watcher.acked + 1, confirmed)
             if start < 0:
                 continue
             pairs = session.input_range(start, min(start + p.MAX_INPUTS, confirmed + 1))
-            self.send_to(p.encode(p.Confirmed(start, pairs), setup.token), watcher.address)
+            self.send_to(p.encode(p.Confirmed(start, pairs), watcher.token), watcher.address)
 
     @property
     def caught_up(self) -> bool:
-        """Every watcher has every confirmed tick of the match (safe to stop serving)."""
-        session = self.session
-        if session is None:
-            return True
-        return all(w.acked >= session.confirmed_tick for w in self.watchers.values())
+        """Every watcher has every confirmed tick of its match (safe to stop serving)."""
+        return all(w.acked >= w.session.confirmed_tick for w in self.watchers.values())
 
 
 @dataclass
