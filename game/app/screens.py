@@ -205,14 +205,14 @@ def draw_menu(
         batch.text(
             "CHIBI SHOCK",
             width / 2,
-            120 * u,
+            90 * u,
             120 * u,
             GOLD,
             align="center",
             shadow=(0.3, 0.05, 0.0, 0.9),
         )
-        batch.text("every blow is felt", width / 2, 250 * u, 34 * u, WHITE, align="center")
-        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 290 * u, u, spacing=46.0)
+        batch.text("every blow is felt", width / 2, 220 * u, 34 * u, WHITE, align="center")
+        _items(batch, TITLE_ITEMS, flow.cursor, width / 2, 282 * u, u, spacing=46.0)
         batch.text(
             title_hint(bindings),
             width / 2,
