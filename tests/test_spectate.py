@@ -111,7 +111,8 @@ def _frame(kind: int, body: bytes, token: int) -> bytes:
 
 
 def test_spectators_are_told_when_the_host_ends_it(roster: Mapping[str, FighterDef]) -> None:
-    """A match cut short (or a host leaving): `close()` tells every spectator at once."""
+    """A match cut short (or a host leaving): `close()` tells every spectator, which
+    shows what it has, then says the host left."""
     played = MatchSession(roster, ("kiko", "tetsu"), [CpuController("6"), CpuController("4")])
     run_match(played, max_ticks=200, until_over=False)
     now = [0.0]
@@ -130,10 +131,13 @@ def test_spectators_are_told_when_the_host_ends_it(roster: Mapping[str, FighterD
             now[0] += FRAME_MS
         assert spectator.status == "watching"
         hub.close()
-        for _ in range(10):
+        shown = spectator.session.tick if spectator.session else 0
+        for _ in range(300):
             spectator.frame()
             now[0] += FRAME_MS
     finally:
         host_side.close()
         watch_side.close()
     assert spectator.status == "gone" and spectator.failure == "the host left"
+    # What had arrived was shown to its end first, not cut off at the Bye.
+    assert spectator.session is not None and shown < spectator.session.tick == 200

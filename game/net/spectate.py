@@ -9,7 +9,8 @@ the match from its first tick and catches up (two ticks a frame while it is behi
 
 A spectator (`Spectator`) never predicts and never rolls back: it runs a tick only
 when both players' inputs for it are confirmed, so what it shows is the match as it
-happened, and its replay is the players' replay, byte for byte.
+happened, and its replay is the players' replay, byte for byte. What it has it shows
+to the end: the host leaving (a Bye) or going silent ends it only once it runs out.
 """
 
 from __future__ import annotations
@@ -194,6 +195,7 @@ class Spectator:
         self.feed: list[TickInput] = []
         self.dropped = 0
         self.waits = 0
+        self.host_left = False  # a Bye came: show what is here, then stop
         self.started_ms = clock()
         self.last_heard_ms = self.started_ms
         self._nonce = self._rng.getrandbits(32)
@@ -215,11 +217,20 @@ class Spectator:
             return False
         if self.status != WATCHING:
             return False
-        if now - self.last_heard_ms > DISCONNECTED_MS:
+        assert self.session is not None
+        starved = self.session.tick >= len(self.feed)  # nothing left to show
+        if starved and self.host_left:
+            self.status, self.failure = GONE, "the host left"
+            return False
+        if starved and now - self.last_heard_ms > DISCONNECTED_MS:
             self.status, self.failure = GONE, "the host is gone"
             return False
         self.transport.send(p.encode(p.WatchAck(len(self.feed) - 1), self.token))
-        return self._run()
+        ran = self._run()
+        if self.status == DONE:  # through: the host need not serve us any more
+            for _ in range(3):
+                self.transport.send(p.encode(p.Bye(), self.token))
+        return ran
 
     def _fields(self) -> tuple[bytes, bytes, str]:
         return self._ask.data_digest, self._ask.encoding_digest, self._ask.version
@@ -249,13 +260,11 @@ class Spectator:
             except p.ProtocolError:
                 self.dropped += 1
                 continue
-            if isinstance(message, p.Bye) and (message.reason != p.LEAVING or token == self.token):
-                self.status = GONE if message.reason == p.LEAVING else REFUSED
-                self.failure = (
-                    "the host left"
-                    if message.reason == p.LEAVING
-                    else (THEY_REFUSED[message.reason])
-                )
+            if isinstance(message, p.Bye) and message.reason == p.LEAVING and token == self.token:
+                # The host is through (or gone): what is here already is still shown.
+                self.host_left = True
+            elif isinstance(message, p.Bye) and message.reason != p.LEAVING:
+                self.status, self.failure = REFUSED, THEY_REFUSED[message.reason]
                 return
             if isinstance(message, p.WatchSetup) and message.nonce == self._nonce:
                 if self.status == ASKING:
