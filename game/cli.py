@@ -774,6 +774,7 @@ def _start_online(flow: Any, args: argparse.Namespace, roster: dict[str, Fighter
     """`netplay host` / `netplay join` in the window: straight to the fighter pick."""
     from game.net import protocol
 
+    flow.online_delay = args.delay  # (checked to be 0..4 by cmd_netplay)
     if args.mode == "host":
         if not 0 < args.port <= 65535:
             raise CliError(f"--port: {args.port} is not a port (1 to 65535)")

@@ -339,3 +339,14 @@ def test_a_rematch_waits_more_than_a_join_does(roster: Mapping[str, FighterDef])
     assert not guest.online.failure
     pair.press(0, PUNCH)  # the host: REMATCH
     pair.until(lambda: host.screen == guest.screen == "match")
+
+
+def test_each_side_plays_with_its_own_input_delay(roster: Mapping[str, FighterDef]) -> None:
+    pair = Pair(roster)
+    host, guest = pair.flows
+    host.online_delay = 4  # `netplay host --delay 4`
+    pair.connect()
+    assert host.online is not None and host.online.peer is not None
+    assert guest.online is not None and guest.online.peer is not None
+    assert (host.online.peer.delay, host.online.peer.remote_delay) == (4, 2)
+    assert (guest.online.peer.delay, guest.online.peer.remote_delay) == (2, 4)

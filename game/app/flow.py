@@ -44,6 +44,7 @@ from game.app.online import DEFAULT_ADDRESS, NetHooks, OnlineLink
 from game.app.replays import ReplayStore
 from game.app.sound_settings import CHANNELS, Volumes, save_volumes
 from game.controllers import CpuController, HeldController
+from game.net.peer import DEFAULT_DELAY
 from game.net.udp import DEFAULT_PORT
 from game.replay import Replay, ReplayError, check_fighters
 from game.session import Controller, MatchSession, replay_session
@@ -135,6 +136,7 @@ class Flow:
     address_for: str = "join"  # what ENTER on the address does: "join" or "watch"
     host_port: int = DEFAULT_PORT
     online_rules: MatchConfig = field(default_factory=MatchConfig)  # a host's; they win
+    online_delay: int = DEFAULT_DELAY  # this side's input delay online, ticks
     _hands: list[HeldController] = field(default_factory=list)
     _before: list[Pad] = field(default_factory=list)
 

@@ -104,7 +104,9 @@ def start_online(flow: Flow, role: int, where: str = "", *, fighter: int = 0) ->
     join `where` with: the command line's `netplay host` / `netplay join`."""
     leave_online(flow)
     port_or_address = where or (str(DEFAULT_PORT) if role == p.HOST else DEFAULT_ADDRESS)
-    flow.online = OnlineLink(role=role, where=port_or_address, fighter=fighter)
+    flow.online = OnlineLink(
+        role=role, where=port_or_address, fighter=fighter, delay=flow.online_delay
+    )
     flow.screen = "online_select"
     flow.message = ""
 
