@@ -7,12 +7,15 @@ skips, saying why, where they cannot be had.
 from __future__ import annotations
 
 import os
+import random
 import select
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 import pytest
@@ -48,31 +51,58 @@ def two_displays() -> object:
 
 
 def xvfb() -> tuple[subprocess.Popen[bytes], str]:
-    """A fresh Xvfb server. It picks a free display number itself and writes it to a pipe
-    once it accepts connections (-displayfd), so tests running side by side on one
-    machine (or a display left behind) never collide, and no socket file is guessed at."""
+    """A fresh Xvfb server on a display number drawn at random from a high range, which it
+    writes to a pipe once it accepts connections (-displayfd). Another X server may already
+    answer at a low number (CI once could not open :0 of a server -displayfd had just
+    picked, while a second one probed it): numbers with a lock file or socket are never
+    tried, a server that cannot take its number exits, and one that started must answer
+    xdotool with its own screen size, else another number is tried."""
+    draw = random.Random()
+    failures: list[str] = []
+    for _ in range(8):
+        number = draw.randrange(200, 30000)
+        if Path(f"/tmp/.X{number}-lock").exists() or Path(f"/tmp/.X11-unix/X{number}").exists():
+            continue  # another server's (or one left behind): never probe a number in use
+        with tempfile.TemporaryFile() as log:
+            server, written = start_xvfb(number, log)
+            if written == str(number) and answers(f":{number}"):
+                return server, f":{number}"
+            server.kill()
+            server.wait(timeout=10)
+            log.seek(0)
+            lines = log.read().decode(errors="replace").strip().splitlines()
+        failures.append(f":{number}: {lines[-1] if lines else 'no answer'}")
+    pytest.skip(f"Xvfb did not start ({'; '.join(failures)})")
+
+
+def start_xvfb(number: int, log: IO[bytes]) -> tuple[subprocess.Popen[bytes], str]:
+    """Xvfb on display `number`, its messages to `log`; returns it and what it wrote to
+    -displayfd within 10 s (its number once it accepts connections; '' if it exited)."""
     read_end, write_end = os.pipe()
+    command = ["Xvfb", f":{number}", "-displayfd", str(write_end), "-nolisten", "tcp"]
     server = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
+        [*command, "-screen", "0", "1280x720x24"],
         pass_fds=(write_end,),
         stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stderr=log,
     )
     os.close(write_end)
-    number = b""
+    written = b""
     deadline = time.monotonic() + 10
-    while not number.endswith(b"\n") and time.monotonic() < deadline:
+    while not written.endswith(b"\n") and time.monotonic() < deadline:
         ready, _, _ = select.select([read_end], [], [], max(0.0, deadline - time.monotonic()))
         chunk = os.read(read_end, 16) if ready else b""
         if not chunk:
             break
-        number += chunk
+        written += chunk
     os.close(read_end)
-    if not number.strip().isdigit():
-        server.kill()
-        server.wait(timeout=10)
-        pytest.skip("Xvfb did not start")
-    return server, f":{number.strip().decode()}"
+    return server, written.decode(errors="replace").strip()
+
+
+def answers(display: str) -> bool:
+    """Whether an X server answers on `display` with the screen our Xvfb was given."""
+    shown = xdotool(display, "getdisplaygeometry")
+    return shown.returncode == 0 and shown.stdout.split() == ["1280", "720"]
 
 
 def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
@@ -125,7 +155,9 @@ def start_game(
         time.sleep(0.2)
     else:
         game.kill()
-        pytest.fail(f"no game window appeared: {game.stderr.read() if game.stderr else ''}")
+        said = game.stderr.read() if game.stderr else ""
+        shown = "answers" if answers(display) else "does not answer"
+        pytest.fail(f"no game window appeared (X server {display} {shown}): {said}")
     xdotool(display, "mousemove", "320", "180")
     time.sleep(1.0)
     return game
