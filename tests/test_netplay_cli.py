@@ -102,6 +102,29 @@ def test_two_processes_through_a_poor_network_finish_with_the_same_checksum(
     assert check.returncode == 0, check.stderr
 
 
+def test_two_processes_on_a_direct_link_both_see_the_match_to_its_end() -> None:
+    """Straight over 127.0.0.1 (a millisecond's ping): a whole match, to its natural end.
+    The side through first says Bye while the other may be a tick from the end: that
+    one still plays its last ticks and ends the match as the first did."""
+    host = _game(
+        "netplay", "host", "--headless", "--port", "0", "--input", "cpu:6", "--wait", "60",
+        "--round-seconds", "2", "--rounds-to-win", "1", "--seed", "4",
+    )  # fmt: skip
+    port = _port_of(host)
+    guest = _game("netplay", "join", f"127.0.0.1:{port}", "--headless", "--input", "cpu:4")
+    try:
+        guest_out, guest_err = guest.communicate(timeout=60)
+        host_out, host_err = host.communicate(timeout=30)
+    finally:
+        host.kill()
+    assert guest.returncode == host.returncode == 0, guest_err + host_err
+    a, b = json.loads(host_out), json.loads(guest_out)
+    assert a["status"] == b["status"] == "done"
+    assert a["ticks"] == b["ticks"] > 120
+    assert (a["checksum"], a["winner"], a["rounds"]) == (b["checksum"], b["winner"], b["rounds"])
+    assert a["rounds"]  # the match's result rows: it ended, it was not cut off
+
+
 def test_the_sync_test_rolls_back_every_tick_and_finds_nothing_different() -> None:
     done = subprocess.run(
         [sys.executable, "-m", "game", "netplay", "synctest", "--ticks", "300", "--distance", "5"],

@@ -104,6 +104,30 @@ def test_leaving_ends_the_match_for_the_other_side_at_once(roster: Roster) -> No
     assert n > 200 and run.sides[0].sums[:n] == run.sides[1].sums[:n]
 
 
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_side_through_first_leaving_does_not_cut_the_other_short(
+    roster: Roster, seed: int
+) -> None:
+    """A side leaves (Bye) as soon as its match has ended and the peer has all its
+    inputs, as the game does; the peer, a tick or two from the end, still ends it."""
+
+    def leave_when_through(side: int, peer: RollbackPeer) -> None:
+        if peer.finished and not peer.link_lost and not left:
+            left.append(side)
+            peer.leave()
+
+    left: list[int] = []
+    # The side that leaves runs a little ahead (the other's clock is slow): the other is
+    # behind when the Bye comes.
+    run = _play(roster, "lan", seed, on_frame=leave_when_through, skew=(1.0, 1.08))
+    assert len(left) == 1
+    for side in run.sides:
+        assert side.peer.status == "done" and side.peer.session.tick == TICKS
+        assert len(side.sums) == TICKS + 1
+    assert run.sides[0].sums == run.sides[1].sums
+    assert run.sides[1 - left[0]].peer.link_lost  # it knows the other side has gone
+
+
 def test_a_desync_stops_both_sides_at_the_first_checked_tick_after_it(
     roster: Roster, tmp_path: Path
 ) -> None:

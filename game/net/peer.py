@@ -293,12 +293,16 @@ class RollbackPeer:
         if self.status == RUNNING and self._may_advance():
             self.session.advance()
             ran = True
-        elif self.status == RUNNING:
+        elif self.status == RUNNING and not self.peer_left:
             self.stats.waits += 1
         self._measure_advantage()
         self._confirm_sums()
         if self.status == RUNNING and self._ended():
             self.status = DONE
+        if self.peer_left and (self.status == DONE or not self._may_advance()):
+            # It left: once the match has ended here too on its inputs, or, where they
+            # run out before the end, the match is cut short.
+            self._disconnect(now)
         if self.status == RUNNING or (self.status == DONE and not self.link_lost):
             self._send(now)
         return ran
@@ -315,6 +319,8 @@ class RollbackPeer:
         s = self.session
         if s.over or (self.limit is not None and s.tick >= self.limit):
             return False
+        if self.peer_left:  # no more inputs will come: only ticks it sent are run
+            return s.tick < self.remote.next
         return s.tick + 1 - self.remote.next <= MAX_PREDICTION
 
     def _ended(self) -> bool:
@@ -356,8 +362,12 @@ class RollbackPeer:
                 # (Once its inputs come, a Sync is the next match's: not ours to answer.)
                 self._put(p.SyncReply(message.nonce))
             elif isinstance(message, p.Bye):
+                # The peer leaves once it has ended the match and we have acknowledged
+                # all its inputs, which may be a tick or more before we are through:
+                # the ticks it sent are still run (`frame`), so both end alike.
                 self.peer_left = True
-                self._disconnect(now)
+                if self.status != RUNNING:
+                    self._disconnect(now)
 
     def _take_inputs(self, message: p.Inputs) -> int | None:
         received = self.remote.received

@@ -172,4 +172,4 @@ def rehearse(
 
 
 def _settled(peer: RollbackPeer) -> bool:
-    return peer.finished or peer.status in ("disconnected", "desync")
+    return peer.finished or peer.link_lost or peer.status in ("disconnected", "desync")
