@@ -20,7 +20,7 @@ import pytest
 from game.controllers import CpuController
 from game.net import protocol as p
 from game.net.fakenet import PRESETS, FakeNetwork
-from game.net.handshake import Handshake
+from game.net.handshake import FORGET_AFTER_MS, Handshake
 from game.net.online import write_desync_dumps
 from game.net.peer import (
     DISCONNECTED_MS,
@@ -209,6 +209,24 @@ def test_another_protocol_version_is_named_not_timed_out(roster: Roster) -> None
         f"the other side runs a different version of Chibi Shock (it speaks protocol "
         f"{p.VERSION + 1}, this game {p.VERSION})"
     )
+
+
+def test_a_guest_gives_up_on_a_host_that_answered_then_went_silent(roster: Roster) -> None:
+    """The host answers once, then its process is killed (no Bye): the guest's handshake
+    fails 5 s after the last packet, not never."""
+    net = FakeNetwork.preset("lan", 1)
+    host = Handshake(net.endpoint(0), lambda: net.now_ms, roster, **_SIDE, role=p.HOST)
+    guest = Handshake(net.endpoint(1), lambda: net.now_ms, roster, **_SIDE, role=p.GUEST)
+    for shake in (guest, host, guest):
+        shake.poll()
+        net.advance(TICK_MS)
+    assert guest.theirs is not None and not guest.done  # in the middle of it
+    heard = net.now_ms - TICK_MS
+    while guest.failure is None and net.now_ms < 60_000:
+        guest.poll()
+        net.advance(TICK_MS)
+    assert guest.failure == "the host went silent in the middle of the handshake"
+    assert FORGET_AFTER_MS < net.now_ms - heard < FORGET_AFTER_MS + 2 * TICK_MS
 
 
 def test_the_host_settings_win_and_each_side_plays_its_pick(roster: Roster) -> None:

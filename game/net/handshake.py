@@ -28,7 +28,9 @@ from game.sim.state import MatchConfig, checksum, new_game
 
 ROUND_TRIPS = 5
 RESEND_MS = 200.0
-FORGET_AFTER_MS = 5000.0  # a host lets go of a guest this long silent in the handshake
+# A host lets go of a guest this long silent in the handshake (it may take another); a
+# guest gives up on a host that answered, then went this long silent.
+FORGET_AFTER_MS = 5000.0
 # What a side is told when the other refuses the match.
 THEY_REFUSED = {
     p.LEAVING: "the other side left",
@@ -188,6 +190,10 @@ class Handshake:
         if self._forget_peer is not None and quiet and not self.done:
             self._forget_peer()  # the guest went quiet in the handshake: wait for another
             self.theirs, self.echoed, self._heard_ms = None, 0, None
+        elif quiet and self.theirs is not None and not self.done:
+            # It was in this handshake with us, and went (killed, a cable: no Bye).
+            other = "host" if self.mine.role == p.GUEST else "other side"
+            self.failure = f"the {other} went silent in the middle of the handshake"
 
     def leave(self) -> None:
         """Tell the other side this one is going (under this handshake's token and the
