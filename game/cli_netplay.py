@@ -258,8 +258,10 @@ def _is_guest(data: bytes) -> bool:
     """A host takes as its opponent the first address that sends a guest's Sync."""
     try:
         _token, message = p.decode(data)
-    except p.ForeignVersion:
-        return True  # a guest of another version: the handshake tells both sides so
+    except p.ForeignVersion as exc:
+        # A guest of another version: the handshake tells both sides so. (Only its Sync:
+        # a spectator's Watch of another version is the hub's to answer.)
+        return exc.kind == p.SYNC
     except p.ProtocolError:
         return False
     return isinstance(message, p.Sync) and message.role == p.GUEST

@@ -106,6 +106,17 @@ def test_another_protocol_version_is_told_apart() -> None:
     with pytest.raises(p.ForeignVersion) as caught:
         p.decode(frame(p.INPUTS, body_of(GOOD[0]), version=p.VERSION + 1))
     assert caught.value.version == p.VERSION + 1
+    assert caught.value.kind == p.INPUTS
+
+
+def test_a_damaged_version_byte_is_damage_not_another_version() -> None:
+    """The CRC is checked first: one flipped bit in a genuine packet's version byte must
+    not end a handshake with "the other side runs a different version"."""
+    data = bytearray(p.encode(GOOD[0], 7))
+    data[2] ^= 0x04
+    with pytest.raises(p.ProtocolError, match="CRC") as caught:
+        p.decode(bytes(data))
+    assert not isinstance(caught.value, p.ForeignVersion)
 
 
 def test_a_packet_never_carries_more_than_64_inputs() -> None:

@@ -139,5 +139,6 @@ def test_spectators_are_told_when_the_host_ends_it(roster: Mapping[str, FighterD
         host_side.close()
         watch_side.close()
     assert spectator.status == "gone" and spectator.failure == "the host left"
+    assert spectator.dropped == 0  # the host's three Byes were heard, not counted as junk
     # What had arrived was shown to its end first, not cut off at the Bye.
     assert spectator.session is not None and shown < spectator.session.tick == 200

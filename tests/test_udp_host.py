@@ -91,6 +91,67 @@ def test_a_guest_of_another_version_is_told_and_the_host_says_so(
         guest_side.close()
 
 
+def test_a_spectator_of_another_version_is_told_and_takes_no_guest_slot(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """A Watch in another protocol version, at a host waiting for its guest: the hub
+    tells that spectator (a Bye in this version, which it names as another version),
+    and the guest that comes next still plays."""
+    import struct
+    import zlib
+
+    from game.net.spectate import Spectator, SpectatorHub
+
+    now = [0.0]
+    host_side, host = _host(roster, now)
+    hub = SpectatorHub(host_side.send_to, lambda: now[0], roster)
+    host_side.others = hub.take
+    port = host_side.sock.getsockname()[1]
+    watch_side = UdpTransport(open_socket(0, "127.0.0.1"), peer=("127.0.0.1", port))
+    guest_side, guest = _guest(roster, now, port, "tetsu")
+    try:
+        data = struct.pack("<2sBBI", b"CS", p.VERSION + 1, p.WATCH, 0) + b"a newer layout"
+        watch_side.send(data + struct.pack("<I", zlib.crc32(data)))
+        for _ in range(10):
+            host.poll()
+            now[0] += FRAME_MS
+        assert host_side.peer is None and host.failure is None
+        told = _drain(watch_side)
+        assert [p.decode(d)[1] for d in told] == [p.Bye(p.DIFFERENT_VERSION)]
+        # What the spectator of that other version makes of it (as this one would of a
+        # newer host's Bye): it names the other version.
+        newer_bye = told[0][:2] + bytes([p.VERSION + 1]) + told[0][3:-4]
+        newer_bye += struct.pack("<I", zlib.crc32(newer_bye))
+        inbox = _Inbox([newer_bye])
+        spectator = Spectator(inbox, lambda: now[0], roster, views=False)
+        spectator.frame()
+        assert spectator.status == "refused"
+        assert spectator.failure == (
+            f"the host runs a different version of Chibi Shock (it speaks protocol "
+            f"{p.VERSION + 1}, this game {p.VERSION})"
+        )
+        while not (host.done and guest.done) and now[0] < 10_000:
+            host.poll()
+            guest.poll()
+            now[0] += FRAME_MS
+        assert host.done and host_side.peer == guest_side.sock.getsockname()
+    finally:
+        for side in (host_side, watch_side, guest_side):
+            side.close()
+
+
+class _Inbox:
+    def __init__(self, arrivals: list[bytes]) -> None:
+        self.arrivals = arrivals
+
+    def send(self, data: bytes) -> None:
+        pass
+
+    def receive(self) -> list[bytes]:
+        got, self.arrivals = self.arrivals, []
+        return got
+
+
 def _drain(transport: UdpTransport) -> list[bytes]:
     import time
 

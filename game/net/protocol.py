@@ -27,8 +27,11 @@ can do is be counted and dropped.
 - `Bye`: this side is leaving (the match ends for the other at once, not after 5 s),
   or refuses the match, and why (`REFUSALS`).
 
-A packet with our magic but another protocol version raises `ForeignVersion`, so the
-handshake can say "the other side runs a different version" rather than time out.
+A packet with our magic but another protocol version raises `ForeignVersion` (with its
+message type), so the handshake can say "the other side runs a different version"
+rather than time out. What every version keeps, so that this can be told: the header's
+magic, version and type bytes, and the CRC-32 trailer, checked first (a packet damaged
+on the way is dropped, whatever its version byte says).
 """
 
 from __future__ import annotations
@@ -78,9 +81,10 @@ class ProtocolError(ValueError):
 class ForeignVersion(ProtocolError):
     """One of our packets, from a game that speaks another protocol version."""
 
-    def __init__(self, version: int) -> None:
+    def __init__(self, version: int, kind: int) -> None:
         super().__init__(f"protocol version {version}, this game speaks {VERSION}")
         self.version = version
+        self.kind = kind  # its message type (a guest's Sync, a spectator's Watch...)
 
 
 @dataclass(frozen=True)
@@ -295,10 +299,10 @@ def decode(data: bytes) -> tuple[int, Message]:
     magic, version, kind, token = _HEADER.unpack_from(data)
     if magic != MAGIC:
         raise ProtocolError("not a Chibi Shock packet")
-    if version != VERSION:
-        raise ForeignVersion(version)
     if _CRC.unpack_from(data, len(data) - _CRC.size)[0] != zlib.crc32(data[: -_CRC.size]):
         raise ProtocolError("damaged: the CRC does not match")
+    if version != VERSION:
+        raise ForeignVersion(version, kind)
     return token, _message(kind, data[_HEADER.size : -_CRC.size])
 
 

@@ -82,6 +82,12 @@ class SpectatorHub:
         """A datagram from an address that is not the player's (the socket's overflow)."""
         try:
             token, message = p.decode(data)
+        except p.ForeignVersion as exc:
+            if exc.kind == p.WATCH:  # a spectator of another version: told so, in ours
+                self.send_to(p.encode(p.Bye(p.DIFFERENT_VERSION)), address)
+            else:
+                self.dropped += 1
+            return
         except p.ProtocolError:
             self.dropped += 1
             return
@@ -257,6 +263,15 @@ class Spectator:
         for data in self.transport.receive():
             try:
                 token, message = p.decode(data)
+            except p.ForeignVersion as exc:
+                self.status, self.failure = (
+                    REFUSED,
+                    (
+                        f"the host runs a different version of Chibi Shock (it speaks protocol "
+                        f"{exc.version}, this game {p.VERSION})"
+                    ),
+                )
+                return
             except p.ProtocolError:
                 self.dropped += 1
                 continue
@@ -266,7 +281,7 @@ class Spectator:
             elif isinstance(message, p.Bye) and message.reason != p.LEAVING:
                 self.status, self.failure = REFUSED, THEY_REFUSED[message.reason]
                 return
-            if isinstance(message, p.WatchSetup) and message.nonce == self._nonce:
+            elif isinstance(message, p.WatchSetup) and message.nonce == self._nonce:
                 if self.status == ASKING:
                     self._begin(message)
                 self.last_heard_ms = now
