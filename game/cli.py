@@ -739,7 +739,7 @@ def _window(
         store=ReplayStore(replays_dir()),
         volumes=volumes,
         sound_file=sound_path(),
-        net=net_hooks(roster),
+        net=net_hooks(roster, local_port=_local_port(args)),
     )
     if start == "play":
         flow.start_match(
@@ -768,6 +768,15 @@ def _window(
     finally:
         flow.leave_online()  # the other side hears at once that this one has gone
         window.close()
+
+
+def _local_port(args: argparse.Namespace) -> int:
+    """`netplay join/watch --port`: the local UDP port the window joins from (0: any)."""
+    if getattr(args, "mode", None) not in ("join", "watch"):
+        return 0
+    if not 0 <= args.port <= 65535:
+        raise CliError(f"--port: {args.port} is not a port (0 to 65535)")
+    return int(args.port)
 
 
 def _start_online(flow: Any, args: argparse.Namespace, roster: dict[str, FighterDef]) -> None:

@@ -212,9 +212,10 @@ def cmd_netplay(args: argparse.Namespace) -> int:
         transport.close()
 
 
-def net_hooks(roster: Mapping[str, FighterDef]) -> NetHooks:
+def net_hooks(roster: Mapping[str, FighterDef], local_port: int = 0) -> NetHooks:
     """How the window's flow reaches the network: real UDP sockets (a host's serving
-    its spectators too), the monotonic clock, desync dumps in the data folder."""
+    its spectators too; a guest's or a spectator's from `local_port`, 0: any free one),
+    the monotonic clock, desync dumps in the data folder."""
     from game.app.online import NetHooks
     from game.app.replays import replays_dir
     from game.net.online import monotonic_ms
@@ -239,7 +240,7 @@ def net_hooks(roster: Mapping[str, FighterDef]) -> NetHooks:
     return NetHooks(
         spectators=spectators,
         host=lambda port: UdpTransport(open_socket(port), accept=_is_guest),
-        join=lambda address: UdpTransport(open_socket(0), peer=resolve(address)),
+        join=lambda address: UdpTransport(open_socket(local_port), peer=resolve(address)),
         clock=monotonic_ms,
         desync_folder=replays_dir().parent / "desyncs",
         close=close,

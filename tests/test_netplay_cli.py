@@ -140,6 +140,9 @@ def test_the_sync_test_rolls_back_every_tick_and_finds_nothing_different() -> No
     ("args", "words"),
     [
         (["join", "nowhere:", "--headless"], "is not an address like"),
+        (["join", "127.0.0.1:\u00b2", "--headless"], "is not an address like"),
+        (["join", "[::1]:7500", "--headless"], "IPv6 addresses are not supported yet"),
+        (["watch", "fe80::1", "--headless"], "IPv6 addresses are not supported yet"),
         (["join", "127.0.0.1:1", "--headless", "--delay", "9"], "--delay: 0 to 4 ticks"),
         (["host", "--headless", "--fighter", "nobody"], "--fighter: no fighter 'nobody'"),
         (["host", "--headless", "--port", "70000"], "--port: 70000 is not a port"),

@@ -19,7 +19,7 @@ import pytest
 
 from game.controllers import CpuController
 from game.net import protocol as p
-from game.net.fakenet import PRESETS, FakeNetwork
+from game.net.fakenet import PRESETS, Damage, FakeNetwork
 from game.net.handshake import FORGET_AFTER_MS, Handshake
 from game.net.online import write_desync_dumps
 from game.net.peer import (
@@ -126,6 +126,16 @@ def test_the_side_through_first_leaving_does_not_cut_the_other_short(
         assert len(side.sums) == TICKS + 1
     assert run.sides[0].sums == run.sides[1].sums
     assert run.sides[1 - left[0]].peer.link_lost  # it knows the other side has gone
+
+
+def test_the_loss_figure_counts_a_duplicated_report_once(roster: Roster) -> None:
+    """F1's LOSS over a link that loses 10 % and duplicates 30 %: about 10 %, not a
+    figure the copies pull down to nothing."""
+    damage = Damage(latency_ms=40.0, jitter_ms=10.0, loss=0.10, duplicate=0.30)
+    net = FakeNetwork((damage, damage), seed=3)
+    run = rehearse(net, roster, FIGHTERS, _cpus(), ticks=TICKS, seed=3)
+    for side in run.sides:
+        assert side.peer.stats.loss == pytest.approx(0.10, abs=0.04)
 
 
 def test_a_desync_stops_both_sides_at_the_first_checked_tick_after_it(

@@ -160,3 +160,25 @@ def _drain(transport: UdpTransport) -> list[bytes]:
         got += transport.receive()
         time.sleep(0.005)
     return got
+
+
+def test_a_window_joins_and_watches_from_the_port_given(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """`netplay join/watch --port P` in the window: its socket is on P (a forwarded port)."""
+    import socket
+
+    from game.cli import _local_port, build_parser
+    from game.cli_netplay import net_hooks
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("", 0))
+        port = probe.getsockname()[1]
+    for mode in ("join", "watch"):
+        args = build_parser().parse_args(["netplay", mode, "127.0.0.1:7500", "--port", str(port)])
+        transport = net_hooks(roster, local_port=_local_port(args)).join("127.0.0.1:7500")
+        assert isinstance(transport, UdpTransport)
+        try:
+            assert transport.sock.getsockname()[1] == port
+        finally:
+            transport.close()

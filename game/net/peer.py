@@ -130,9 +130,10 @@ class NetStats:
     waits: int = 0  # frames the game waited for the peer (prediction ran out)
     rollbacks: list[Rollback] = field(default_factory=list)
     ping: deque[float] = field(default_factory=lambda: deque(maxlen=PING_SAMPLES))
-    reports: int = 0  # quality reports received
+    reports: int = 0  # quality reports received (each number once: a link duplicates)
     first_report: int | None = None
     last_report: int = -1
+    recent_reports: deque[int] = field(default_factory=lambda: deque(maxlen=64))
 
     @property
     def ping_ms(self) -> float:
@@ -401,6 +402,9 @@ class RollbackPeer:
         self._remote_advantage = message.frame_advantage
         self._put(p.QualityReply(message.timestamp_ms))
         stats = self.stats
+        if message.number in stats.recent_reports:
+            return  # a copy the network made: counted once, or the loss figure reads low
+        stats.recent_reports.append(message.number)
         if stats.first_report is None:
             stats.first_report = message.number
         stats.last_report = max(stats.last_report, message.number)

@@ -96,10 +96,16 @@ def open_socket(port: int, host: str = "") -> socket.socket:
 
 def resolve(text: str, default_port: int = DEFAULT_PORT) -> Address:
     """ "HOST:PORT" (or "HOST", the default port) as an IPv4 address and port."""
+    if text.startswith("[") or text.count(":") > 1:
+        raise NetError(
+            f"{clip(text)!r}: IPv6 addresses are not supported yet; use the host's IPv4 "
+            f"address (like 192.168.1.20:{default_port})"
+        )
     host, sep, port_text = text.rpartition(":")
     if not sep:
         host, port_text = text, str(default_port)
-    if not host or not port_text.isdigit() or not 0 < int(port_text) <= 65535:
+    digits = port_text.isascii() and port_text.isdigit()  # ("²".isdigit() is True)
+    if not host or not digits or not 0 < int(port_text) <= 65535:
         raise NetError(f"{clip(text)!r} is not an address like 192.168.1.20:{default_port}")
     try:
         infos = socket.getaddrinfo(host, int(port_text), socket.AF_INET, socket.SOCK_DGRAM)
