@@ -750,7 +750,7 @@ def _window(
     elif start == "online":
         _start_online(flow, args, roster)
     elif start == "watch":
-        flow.address = args.address
+        flow.address = _checked_address(args.address)
         flow.start_watching(args.address)
     elif replay is not None:
         flow.start_replay(replay)
@@ -768,6 +768,18 @@ def _window(
     finally:
         flow.leave_online()  # the other side hears at once that this one has gone
         window.close()
+
+
+def _checked_address(address: str) -> str:
+    """`netplay join/watch HOST:PORT` for the window: a bad address is a line here, not
+    a screen once the window is up."""
+    from game.net.udp import NetError, resolve
+
+    try:
+        resolve(address)
+    except NetError as exc:
+        raise CliError(str(exc)) from None
+    return address
 
 
 def _local_port(args: argparse.Namespace) -> int:
@@ -795,5 +807,5 @@ def _start_online(flow: Any, args: argparse.Namespace, roster: dict[str, Fighter
         )
         flow.start_online(protocol.HOST, str(args.port), fighter=list(roster).index(args.fighter))
     else:
-        flow.address = args.address
+        flow.address = _checked_address(args.address)
         flow.start_online(protocol.GUEST, args.address, fighter=list(roster).index(args.fighter))

@@ -14,6 +14,7 @@ from game.app.flow import Flow
 from game.app.online import NetHooks
 from game.net.fakenet import FakeNetwork
 from game.net.transport import Transport
+from game.net.udp import resolve
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig, checksum_of
 
@@ -32,6 +33,7 @@ def _hooks(net: FakeNetwork, side: int, opened: list[str]) -> NetHooks:
         return net.endpoint(side)
 
     def join(address: str) -> Transport:
+        resolve(address)  # (as the real hook does: a bad address is refused here)
         opened.append(f"join:{address}")
         return net.endpoint(side)
 
@@ -85,9 +87,12 @@ class Pair:
         self.press(1, DOWN)
         self.press(1, PUNCH)  # JOIN
         assert guest.screen == "address"
-        for _ in range(4):
-            guest.key_named("backspace")
-        guest.type_text("7500 oops!")  # what is not an address character is not typed
+        assert guest.address == "127.0.0.1:7500" and guest.address_fresh  # the last one
+        guest.type_text("1")  # selected: the first key typed replaces it
+        assert guest.address == "1"
+        guest.key_named("backspace")
+        assert guest.address == ""
+        guest.type_text("127.0.0.1:7500 oops!")  # what is not an address character is not typed
         assert guest.address == "127.0.0.1:7500oops"
         for _ in range(4):
             guest.key_named("backspace")
@@ -187,10 +192,7 @@ def test_the_match_ends_in_results_and_both_can_rematch(roster: Mapping[str, Fig
     assert host.session.tick < 30
 
 
-@pytest.mark.parametrize("answer", ["nothing", "refusal"])
-def test_joining_nobody_or_a_different_game_says_why(
-    roster: Mapping[str, FighterDef], answer: str
-) -> None:
+def test_joining_a_different_game_says_why(roster: Mapping[str, FighterDef]) -> None:
     net = FakeNetwork.preset("lan", 1)
     opened: list[str] = []
     guest = Flow(roster, net=_hooks(net, 1, opened))
@@ -198,20 +200,38 @@ def test_joining_nobody_or_a_different_game_says_why(
     guest.tick([PUNCH, NONE])
     guest.tick([NONE, NONE])
     assert guest.screen == "connecting"
-    if answer == "refusal":
-        from game.net import protocol as p
+    from game.net import protocol as p
 
-        net.endpoint(0).send(p.encode(p.Bye(p.DIFFERENT_DATA), 77))
-    for _ in range(int(11_000 / FRAME_MS)):
+    net.endpoint(0).send(p.encode(p.Bye(p.DIFFERENT_DATA), 77))
+    for _ in range(30):
         guest.tick([NONE, NONE])
         net.advance(FRAME_MS)
-        if guest.online is not None and guest.online.failure:
-            break
-    assert guest.online is not None
-    words = "NO ANSWER FROM 10.0.0.9:7500" if answer == "nothing" else "DIFFERENT FIGHTER DATA"
-    assert words in guest.online.failure
+    assert guest.online is not None and "DIFFERENT FIGHTER DATA" in guest.online.failure
     guest.tick([KICK, NONE])
     assert guest.screen == "online" and guest.online is None
+    assert guest.cursor == 1  # on JOIN, where it came from
+
+
+def test_a_guest_keeps_trying_a_host_still_picking_its_fighter(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """The guest is ready first; the host takes 20 s over its pick. After 10 s the guest
+    says what to check, and goes on trying: the match starts when the host is ready."""
+    pair = Pair(roster)
+    host, guest = pair.flows
+    host.start_online(0)
+    assert host.screen == "online_select"
+    assert pair.opened == ["host:7500"]  # listening already, while it picks
+    guest.start_online(1, "127.0.0.1:7500")
+    pair.press(1, PUNCH)
+    assert guest.screen == "connecting"
+    for _ in range(int(20_000 / FRAME_MS)):
+        pair.tick()
+    assert guest.screen == "connecting" and guest.online is not None
+    assert not guest.online.failure
+    assert guest.online.hint.startswith("NO ANSWER YET AFTER 20 S: IS THE OTHER SIDE HOSTING")
+    pair.press(0, PUNCH)  # the host: ready at last
+    pair.until(lambda: host.screen == guest.screen == "match")
 
 
 def _free_port() -> int:
@@ -282,6 +302,65 @@ def _to_results(pair: Pair) -> None:
     pair.until(lambda: host.screen == guest.screen == "results", ticks=3000)
     for _ in range(30):  # the results menu answers once the controls are let go
         pair.tick()
+
+
+@pytest.mark.parametrize(("item", "cursor"), [("JOIN", 1), ("WATCH", 2)])
+def test_esc_on_the_address_goes_back_to_the_online_menu(
+    roster: Mapping[str, FighterDef], item: str, cursor: int
+) -> None:
+    """Esc is the keyboard's START too: the ONLINE menu must not take it as a choice."""
+    flow = Flow(roster, net=_hooks(FakeNetwork.preset("lan", 1), 1, []))
+    flow.screen, flow.cursor = "online", cursor
+    flow.tick([PUNCH, NONE])
+    flow.tick([NONE, NONE])
+    assert flow.screen == "address" and flow.address_for == item.lower()
+    flow.key_named("escape")
+    for _ in range(3):
+        flow.tick([START, NONE])  # the same Esc, held for a few ticks
+    flow.tick([NONE, NONE])
+    assert flow.screen == "online" and flow.cursor == cursor
+
+
+@pytest.mark.parametrize("address", ["999.1.1.1:70000", "host:", "[::1]:7500"])
+def test_a_bad_address_is_said_on_the_address_screen(
+    roster: Mapping[str, FighterDef], address: str
+) -> None:
+    opened: list[str] = []
+    flow = Flow(roster, net=_hooks(FakeNetwork.preset("lan", 1), 1, opened))
+    flow.screen, flow.address_for, flow.address = "address", "join", address
+    flow.key_named("enter")
+    assert flow.screen == "address" and opened == []
+    assert "NOT AN ADDRESS" in flow.message or "IPV6" in flow.message
+    flow.address_for = "watch"
+    flow.key_named("enter")
+    assert flow.screen == "address" and flow.message and flow.online is None
+
+
+def test_the_other_side_leaving_as_the_match_ends_is_said_on_the_results(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """The guest leaves while the host still shows the match's end (the window's polls
+    between frames may hear the Bye there too): the results still say so."""
+    pair = Pair(roster)
+    host, guest = pair.flows
+    pair.connect()
+    pair.until(lambda: guest.online is not None and guest.online.peer.status == "done")  # type: ignore[union-attr]
+    guest.leave_online()
+    pair.until(lambda: host.screen == "results")
+    pair.tick()
+    assert host.message == "OPPONENT LEFT"
+
+
+def test_the_other_side_asking_for_a_rematch_is_said(roster: Mapping[str, FighterDef]) -> None:
+    pair = Pair(roster)
+    host, guest = pair.flows
+    _to_results(pair)
+    pair.press(1, PUNCH)  # the guest: REMATCH
+    for _ in range(10):
+        pair.tick()
+    assert host.message == "THE OTHER SIDE WANTS A REMATCH"
+    pair.press(0, PUNCH)
+    pair.until(lambda: host.screen == guest.screen == "match")
 
 
 def test_leaving_after_the_match_keeps_its_result_and_replay(

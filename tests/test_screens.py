@@ -142,3 +142,51 @@ def test_a_mirror_match_names_the_winning_player(roster: dict[str, FighterDef]) 
 
     _results(Batch(), view, 1280, 1.0)  # type: ignore[arg-type]
     assert texts[0] == "KIKO P2 WINS"
+
+
+RED = np.array([235, 41, 46])
+
+
+def red_share(frame: np.ndarray, rows: slice) -> float:
+    return float((np.abs(frame[rows] - RED).max(axis=2) < 50).mean())
+
+
+@pytest.mark.parametrize("screen", ["address", "hosting", "connecting", "rematch", "cut_short"])
+def test_the_online_screens_say_where_they_stand(
+    target: Any, shipped_roster: dict[str, FighterDef], screen: str, tmp_path: Path
+) -> None:
+    """The address (the last one selected, a bad one's reason), the host's pick (it
+    listens already), a guest still trying, a rematch's countdown, a match cut short."""
+    from game.app.online import NetHooks, OnlineLink
+    from game.net.fakenet import FakeNetwork
+
+    net = FakeNetwork.preset("lan", 1)
+    hooks = NetHooks(host=lambda port: net.endpoint(0), join=lambda a: net.endpoint(1),
+                     clock=lambda: net.now_ms)  # fmt: skip
+    flow = Flow(shipped_roster, net=hooks)
+    rows = slice(0, 360)
+    if screen == "address":
+        flow.screen, flow.address_for, flow.address_fresh = "address", "join", True
+        flow.message = "'999.1.1.1:70000' IS NOT AN ADDRESS LIKE 192.168.1.20:7500"
+        rows = slice(185, 215)  # the reason, under the field
+    elif screen == "hosting":
+        flow.start_online(0)
+        assert flow.screen == "online_select"
+    else:
+        flow.online = OnlineLink(role=1, where="10.0.0.9:7500")
+        flow.screen = "connecting"
+        if screen == "connecting":
+            flow.online.hint = "NO ANSWER YET AFTER 12 S: IS THE OTHER SIDE HOSTING? STILL TRYING"
+            rows = slice(185, 215)
+        elif screen == "rematch":
+            flow.online.rematch = True
+        else:
+            flow.screen, flow.online.ended_why = "results", "OPPONENT LEFT"
+            flow.message = "NO REPLAY: THE MATCH DID NOT FINISH"
+            rows = slice(50, 80)  # the heading, in red
+    frame = draw(target, flow)
+    Image.fromarray(frame.astype(np.uint8)).save(tmp_path / f"{screen}.png")
+    if screen in ("address", "connecting", "cut_short"):
+        assert red_share(frame, rows) > 0.005, screen
+    else:
+        assert gold_share(frame, slice(0, 160)) > 0.004, screen

@@ -134,6 +134,8 @@ class Flow:
     online: OnlineLink | None = None
     address: str = DEFAULT_ADDRESS
     address_for: str = "join"  # what ENTER on the address does: "join" or "watch"
+    # The address shown is the last one, selected: the first key typed replaces it.
+    address_fresh: bool = False
     host_port: int = DEFAULT_PORT
     online_rules: MatchConfig = field(default_factory=MatchConfig)  # a host's; they win
     online_delay: int = DEFAULT_DELAY  # this side's input delay online, ticks

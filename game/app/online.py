@@ -97,6 +97,9 @@ class OnlineLink:
     hub: SpectatorHub | None = None  # a host's spectators
     previous_token: int = 0  # in a rematch's handshake, the last match's token
     spectator: Spectator | None = None  # watching, not playing
+    hint: str = ""  # while connecting: no answer yet (it goes on trying)
+    ended_why: str = ""  # a match cut short: why (the results' heading)
+    told_gone: bool = False  # the results have said the other side has gone
 
 
 def start_online(flow: Flow, role: int, where: str = "", *, fighter: int = 0) -> None:
@@ -104,11 +107,21 @@ def start_online(flow: Flow, role: int, where: str = "", *, fighter: int = 0) ->
     join `where` with: the command line's `netplay host` / `netplay join`."""
     leave_online(flow)
     port_or_address = where or (str(DEFAULT_PORT) if role == p.HOST else DEFAULT_ADDRESS)
-    flow.online = OnlineLink(
-        role=role, where=port_or_address, fighter=fighter, delay=flow.online_delay
-    )
-    flow.screen = "online_select"
+    link = OnlineLink(role=role, where=port_or_address, fighter=fighter, delay=flow.online_delay)
     flow.message = ""
+    if role == p.HOST and flow.net is not None:
+        # It listens from now on, so "HOSTING ON UDP PORT" is true while it picks and a
+        # guest that comes meanwhile is heard once the pick is made.
+        try:
+            link.transport = flow.net.host(int(port_or_address))
+        except (NetError, ValueError, OSError) as exc:
+            flow.screen, flow.cursor = "online", 0
+            flow.message = _screen_text(str(exc))
+            return
+        link.where = f"UDP port {port_or_address}"
+        link.hub = flow.net.spectators(link.transport)
+    flow.online = link
+    flow.screen = "online_select"
 
 
 def leave_online(flow: Flow) -> None:
@@ -135,6 +148,8 @@ def type_text(flow: Flow, text: str) -> None:
     if flow.screen != "address":
         return
     kept = "".join(c for c in text if c in ADDRESS_CHARS)
+    if kept and flow.address_fresh:  # the old address was selected: typing replaces it
+        flow.address, flow.address_fresh = "", False
     flow.address = (flow.address + kept)[:MAX_ADDRESS]
 
 
@@ -142,40 +157,66 @@ def key_named(flow: Flow, name: str) -> None:
     """A key the address field answers to: "backspace", "enter", "escape"."""
     if flow.screen == "address":
         if name == "backspace":
-            flow.address = flow.address[:-1]
+            flow.address = "" if flow.address_fresh else flow.address[:-1]
+            flow.address_fresh = False
         elif name == "enter" and flow.address:
             _address_entered(flow)
         elif name == "escape":
-            flow.screen, flow.cursor = "online", 1
+            _back_to_online_menu(flow)
     elif name == "f1" and flow.online is not None:
         flow.online.panel = not flow.online.panel
 
 
+def _back_to_online_menu(flow: Flow) -> None:
+    """Esc (or a pad's back) on the address: the ONLINE menu, on the item it came from."""
+    flow.screen = "online"
+    flow.cursor = ONLINE_ITEMS.index("WATCH" if flow.address_for == "watch" else "JOIN")
+    flow.message = ""
+    # The Esc that did it is the keyboard's START too: not the menu's to take as a choice.
+    flow.menu_locked, flow.menu_lock_ticks = True, 2
+
+
 def _address_entered(flow: Flow) -> None:
-    """ENTER on the address: join it (to pick a fighter first) or watch it."""
+    """ENTER on the address: join it (to pick a fighter first) or watch it. The socket
+    is opened and the address looked up now: a bad one is said here, on this screen."""
+    flow.address_fresh = False
     if flow.address_for == "watch":
         start_watching(flow, flow.address)
+        if flow.online is None:
+            flow.screen = "address"  # (with the reason: try another)
     else:
+        transport = _open_join(flow, flow.address)
+        if transport is None:
+            return
         start_online(flow, p.GUEST, flow.address)
+        assert flow.online is not None
+        flow.online.transport = transport
     # The ENTER (or the pad's confirm) that did it is not the next screen's.
     flow.menu_locked, flow.menu_lock_ticks = True, 2
+
+
+def _open_join(flow: Flow, address: str) -> Transport | None:
+    """A socket to the host at `address`; None, with the reason on screen, if not."""
+    if flow.net is None:
+        flow.message = "ONLINE PLAY IS OFF IN THIS RUN"
+        return None
+    try:
+        return flow.net.join(address)
+    except (NetError, ValueError, OSError) as exc:
+        flow.message = _screen_text(str(exc))
+        return None
 
 
 def start_watching(flow: Flow, address: str) -> None:
     """Watch the match the host at `address` plays (`netplay watch`, or WATCH)."""
     leave_online(flow)
-    flow.online = link = OnlineLink(role=WATCHER, where=address)
     flow.message = ""
-    if flow.net is None:
-        flow.screen, flow.message = "online", "ONLINE PLAY IS OFF IN THIS RUN"
+    transport = _open_join(flow, address)
+    if transport is None or flow.net is None:
+        flow.screen = "online"
         return
-    try:
-        link.transport = flow.net.join(address)
-    except (NetError, ValueError, OSError) as exc:
-        flow.screen, flow.message = "online", _screen_text(str(exc))
-        flow.online = None
-        return
-    link.spectator = Spectator(link.transport, flow.net.clock, flow.roster)
+    flow.online = link = OnlineLink(role=WATCHER, where=address, transport=transport)
+    link.spectator = Spectator(transport, flow.net.clock, flow.roster)
     flow.screen = "connecting"
 
 
@@ -193,6 +234,7 @@ def tick_online(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
             start_online(flow, p.HOST, str(flow.host_port))
         elif choice in ("JOIN", "WATCH"):
             flow.screen, flow.address_for = "address", choice.lower()
+            flow.address_fresh = bool(flow.address)
             flow.message = ""
         else:
             flow.to_title()
@@ -206,7 +248,9 @@ def tick_address(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
         if press.confirm and flow.address:
             _address_entered(flow)
         elif press.back:
-            flow.screen, flow.cursor = "online", 1
+            _back_to_online_menu(flow)
+        if flow.screen != "address":
+            return
 
 
 def tick_online_select(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
@@ -220,11 +264,16 @@ def tick_online_select(flow: Flow, live: list[Pad], presses: list[MenuPress]) ->
     count = len(flow.roster)
     link.fighter = (link.fighter + press.right - press.left) % count
     if press.back:
+        role = link.role
         leave_online(flow)
-        flow.screen, flow.cursor = "online", 0
+        flow.screen, flow.cursor = "online", ONLINE_ITEMS.index(_item_of(role))
     elif press.confirm or press.start:
         link.device = device_of(presses)
         _connect(flow)
+
+
+def _item_of(role: int) -> str:
+    return "HOST" if role == p.HOST else "JOIN" if role == p.GUEST else "WATCH"
 
 
 def _connect(flow: Flow) -> None:
@@ -281,7 +330,7 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
     press = first_press(presses)
     if press.back:
         leave_online(flow)
-        flow.screen, flow.cursor = "online", 0
+        flow.screen, flow.cursor = "online", ONLINE_ITEMS.index(_item_of(link.role))
         flow.message = ""
         return
     if link.failure:
@@ -306,18 +355,20 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         link.failure = _screen_text(shake.failure)
     elif link.rematch and not shake.done and waited > REMATCH_WAIT_MS:
         link.failure = "THE OTHER SIDE DID NOT COME BACK FOR A REMATCH"
-    elif (
-        not link.rematch
-        and shake.theirs is None
-        and link.role == p.GUEST
-        and (waited > JOIN_WAIT_MS)
-    ):
-        link.failure = _screen_text(
-            f"no answer from {link.where} in {JOIN_WAIT_MS / 1000:.0f} s: is the other side "
-            "hosting, and its UDP port open?"
-        )
     elif shake.done:
         _start_online_match(flow)
+    elif not link.rematch and link.role == p.GUEST:
+        # No answer yet: it goes on trying (the host may still be picking its fighter),
+        # and after 10 s says what to check; KICK gives up.
+        quiet = shake.theirs is None and waited > JOIN_WAIT_MS
+        link.hint = (
+            _screen_text(
+                f"no answer yet after {waited / 1000:.0f} s: is the other side hosting, "
+                "and its UDP port open? still trying"
+            )
+            if quiet
+            else ""
+        )
     return
 
 
@@ -363,8 +414,10 @@ def _step_online(flow: Flow, live: list[Pad]) -> None:
 
 def _online_over(flow: Flow, message: str) -> None:
     """The match was cut short: the results say why; spectators are told it is over."""
-    if flow.online is not None and flow.online.hub is not None:
-        flow.online.hub.close()
+    if flow.online is not None:
+        flow.online.ended_why, flow.online.told_gone = message, True
+        if flow.online.hub is not None:
+            flow.online.hub.close()
     flow.screen = "results"
     flow.cursor = len(RESULT_ITEMS) - 1  # on TITLE: a rematch is not possible
     flow.message = message
@@ -412,7 +465,12 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
         link.hub.serve()  # spectators still catching up get the end too
     if link.peer is not None and not link.peer.gone:
         link.peer.frame()  # acks for the other side; hears it leave
-        if link.peer.gone and not flow.message:
+    if link.peer is not None and link.peer.rematch_asked and not flow.message:
+        flow.message = "THE OTHER SIDE WANTS A REMATCH"
+    if link.peer is not None and link.peer.gone and not link.told_gone:
+        # (Heard here, in the last frames of the match, or by a poll between frames.)
+        link.told_gone = True
+        if not flow.message or flow.message == "THE OTHER SIDE WANTS A REMATCH":
             flow.message = "OPPONENT LEFT" if link.peer.peer_left else "OPPONENT DISCONNECTED"
     flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
     if not (press.confirm or press.start):
@@ -426,7 +484,7 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
         _connect(flow)
     elif choice == "SAVE REPLAY":
         if link.peer is None or link.peer.status != "done":
-            flow.message = "THE MATCH DID NOT FINISH: NO REPLAY TO SAVE"
+            flow.message = "NO REPLAY: THE MATCH DID NOT FINISH"
         else:
             flow.save_replay()
     elif choice == "CHARACTER SELECT":
@@ -466,7 +524,7 @@ def _spectator_results(flow: Flow, press: MenuPress) -> None:
     if choice == "SAVE REPLAY" and link.spectator.status == DONE:
         flow.save_replay()
     elif choice == "SAVE REPLAY":
-        flow.message = "THE MATCH DID NOT FINISH: NO REPLAY TO SAVE"
+        flow.message = "NO REPLAY: THE MATCH DID NOT FINISH"
     elif choice in ("REMATCH", "CHARACTER SELECT"):
         flow.message = "ONLY THE PLAYERS CAN DO THAT: WATCH AGAIN FROM THE ONLINE MENU"
     else:

@@ -23,6 +23,7 @@ from game.app.menus import (
     RESULT_ITEMS,
     TITLE_ITEMS,
 )
+from game.app.online import REMATCH_WAIT_MS
 from game.app.replays import title_of
 from game.looks import look_of
 from game.net.peer import DISCONNECTED_MS
@@ -40,6 +41,7 @@ SCENE_SCREENS = ("match", "attract", "replay", "pause", "results", "online_pause
 WORLD_ONLY = DrawOptions(overlay=False)
 DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
+SELECTED: Color = (0.2, 0.35, 0.75, 0.9)  # behind selected text (the address to replace)
 TITLE_PULL = 1.6
 TITLE_RAISE_M = 0.55
 
@@ -164,7 +166,7 @@ def online_key(flow: Flow) -> tuple[object, ...]:
     """What the online screens and the network HUD show, as `menu_key` compares it."""
     link = flow.online
     if link is None:
-        return (flow.address, flow.address_for)
+        return (flow.address, flow.address_for, flow.address_fresh)
     peer = link.peer
     figures: tuple[object, ...] = ()
     if peer is not None:
@@ -185,7 +187,20 @@ def online_key(flow: Flow) -> tuple[object, ...]:
                 stats.dropped + stats.refused,
             ),
         )
-    return (flow.address, link.fighter, link.failure, link.where, link.rematch, figures)
+    waited: tuple[int, ...] = ()
+    if flow.screen == "connecting" and flow.net is not None:
+        waited = (int((flow.net.clock() - link.waiting_since_ms) // 1000),)
+    return (
+        flow.address,
+        link.fighter,
+        link.failure,
+        link.where,
+        link.rematch,
+        link.hint,
+        link.ended_why,
+        waited,
+        figures,
+    )
 
 
 def draw_menu(
@@ -263,10 +278,10 @@ def draw_menu(
                 _items(batch, PAUSE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         elif screen == "results":
             over = view is not None and view.winner is not None
-            cut_short = flow.online is not None and not over and flow.message
-            rounds = _results(batch, view, width, u, title=flow.message if cut_short else None)
+            why = flow.online.ended_why if flow.online is not None and not over else ""
+            rounds = _results(batch, view, width, u, title=why or None)
             _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
-            if flow.message and not cut_short:  # SAVE REPLAY: where it went, or why not
+            if flow.message and flow.message != why:  # a replay saved, the other side...
                 batch.text(flow.message, width / 2, 655 * u, 24 * u, GREY, align="center")
         elif screen == "sound":
             _sound(batch, flow, width, u)
@@ -310,17 +325,33 @@ def _address(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bool)
     batch.text(flow.address_for.upper(), width / 2, 70 * u, 96 * u, GOLD, align="center")
     batch.text("THE HOST'S ADDRESS", width / 2, 250 * u, 32 * u, GREY, align="center")
     batch.box(width * 0.2, 300 * u, width * 0.6, 70 * u, (0.0, 0.0, 0.0, 0.7))
-    shown = flow.address + ("_" if blink else " ")
-    batch.text(shown, width / 2, 312 * u, 44 * u, WHITE, align="center")
+    if flow.address_fresh:  # the last address, selected: typing replaces it
+        w = batch.atlas.measure(flow.address, 44 * u)
+        batch.box((width - w) / 2 - 6 * u, 308 * u, w + 12 * u, 54 * u, SELECTED)
+        batch.text(flow.address, width / 2, 312 * u, 44 * u, WHITE, align="center")
+    else:
+        shown = flow.address + ("_" if blink else " ")
+        batch.text(shown, width / 2, 312 * u, 44 * u, WHITE, align="center")
+    if flow.message:
+        _backed(batch, flow.message, width / 2, 390 * u, 26 * u, RED, u)
     batch.text(
         f"type it (like 192.168.1.20:7500)   ENTER: {flow.address_for}   BACKSPACE: rub out"
         "   ESC: back",
         width / 2,
-        420 * u,
+        450 * u,
         26 * u,
         GREY,
         align="center",
     )
+
+
+def _backed(
+    batch: OverlayBatch, text: str, x: float, y: float, size: float, color: Color, u: float
+) -> None:
+    """A line centred at x on a dark band, readable over a scene (an error over heads)."""
+    w = batch.atlas.measure(text, size)
+    batch.box(x - w / 2 - 10 * u, y - 4 * u, w + 20 * u, size * 1.35, (0.0, 0.0, 0.0, 0.65))
+    batch.text(text, x, y, size, color, align="center")
 
 
 def _online_select(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
@@ -333,6 +364,8 @@ def _online_select(batch: OverlayBatch, flow: Flow, width: int, u: float) -> Non
         if link.role == 0
         else (f"JOINING {link.where}")
     )
+    if link.role == 0:
+        doing += f": tell the other side your address ({local_address()})"
     batch.text(doing, width / 2, 110 * u, 30 * u, GREY, align="center")
     batch.text(f"< {fighter.name.upper()} >", width / 2, 520 * u, 52 * u, WHITE, align="center")
     description = look_of(fighter.id).description or f"{fighter.material.name} head"
@@ -343,7 +376,7 @@ def _online_select(batch: OverlayBatch, flow: Flow, width: int, u: float) -> Non
         align="center",
     )  # fmt: skip
     if flow.message:
-        batch.text(flow.message, width / 2, 160 * u, 28 * u, RED, align="center")
+        _backed(batch, flow.message, width / 2, 160 * u, 28 * u, RED, u)
 
 
 def _connecting(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bool) -> None:
@@ -358,6 +391,9 @@ def _connecting(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bo
         return
     if link.rematch:
         heading = "WAITING FOR THE OTHER SIDE"
+        if flow.net is not None:
+            left = (REMATCH_WAIT_MS - (flow.net.clock() - link.waiting_since_ms)) / 1000
+            where = f"to choose REMATCH too ({max(0, math.ceil(left))} s)"
     elif link.role == 0:
         heading = "WAITING FOR AN OPPONENT"
     elif link.spectator is not None:
@@ -367,12 +403,16 @@ def _connecting(batch: OverlayBatch, flow: Flow, width: int, u: float, blink: bo
     batch.text(
         heading + (" ..." if blink else ""), width / 2, 200 * u, 56 * u, GOLD, align="center"
     )
-    where = (
-        f"on {link.where}: tell them your address ({local_address()})"
-        if link.role == 0
-        else f"to {link.where}"
-    )
+    if not link.rematch or flow.net is None:
+        where = (
+            f"on {link.where}: tell them your address ({local_address()})"
+            if link.role == 0
+            else f"to {link.where}"
+        )
     batch.text(where, width / 2, 300 * u, 30 * u, WHITE, align="center")
+    if link.hint:
+        for row, line in enumerate(_wrap(batch, link.hint, 26 * u, width * 0.85)):
+            _backed(batch, line, width / 2, (380 + 38 * row) * u, 26 * u, RED, u)
     batch.text("KICK: cancel", width / 2, 620 * u, 28 * u, GREY, align="center")
 
 

@@ -130,6 +130,9 @@ class GameWindow:
         return bool(glfw.get_key(self.window, code) == glfw.PRESS)
 
     def _on_key(self, window: object, key: int, scancode: int, action: int, mods: int) -> None:
+        if action == glfw.REPEAT and key == glfw.KEY_BACKSPACE:
+            self._typed.append("backspace")  # held: it rubs out, as in any text field
+            return
         if action != glfw.PRESS:
             return
         self._key_went_down = True  # any key, bound or not: ends the attract mode

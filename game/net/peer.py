@@ -226,6 +226,7 @@ class RollbackPeer:
         self.interrupted_at_ms: float | None = None
         self.disconnected_at_ms: float | None = None
         self.peer_left = False
+        self.rematch_asked = False  # after the match, the peer has begun the next one's
         # The link went (the peer left, or 5 s of silence) after the match had ended here:
         # the status stays "done" (its result and replay stand), this says the peer is gone.
         self.link_lost = False
@@ -362,6 +363,8 @@ class RollbackPeer:
                 # The peer is still in its handshake (it missed our replies): answer.
                 # (Once its inputs come, a Sync is the next match's: not ours to answer.)
                 self._put(p.SyncReply(message.nonce))
+            elif isinstance(message, p.Sync) and self.status == DONE:
+                self.rematch_asked = True  # the next match's handshake: it chose REMATCH
             elif isinstance(message, p.Bye):
                 # The peer leaves once it has ended the match and we have acknowledged
                 # all its inputs, which may be a tick or more before we are through:
