@@ -11,7 +11,7 @@ import pytest
 
 from game.app.devices import Pad
 from game.app.flow import Flow
-from game.app.online import NetHooks
+from game.app.online import NetHooks, result_items
 from game.net.fakenet import FakeNetwork
 from game.net.transport import Transport
 from game.net.udp import resolve
@@ -285,6 +285,8 @@ def test_watching_from_the_online_menu_over_real_udp(roster: Mapping[str, Fighte
         watcher.key_named("enter")
         run(3000, lambda: watcher.screen == "results" and host.screen == "results")
         assert watcher.screen == "results" and host.screen == "results"
+        # A spectator's results: no REMATCH or CHARACTER SELECT (only the players can).
+        assert result_items(watcher) == ("SAVE REPLAY", "TITLE") and watcher.cursor == 1
         seen, played = watcher.session, host.session
         assert seen is not None and played is not None and seen.over and played.over
         assert seen.tick == played.tick and seen.inputs == played.inputs

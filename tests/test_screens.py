@@ -190,3 +190,18 @@ def test_the_online_screens_say_where_they_stand(
         assert red_share(frame, rows) > 0.005, screen
     else:
         assert gold_share(frame, slice(0, 160)) > 0.004, screen
+
+
+def test_the_online_menu_keeps_the_match_and_its_health_bars_in_view(
+    target: Any, shipped_roster: dict[str, FighterDef]
+) -> None:
+    """START online opens a menu over a match that runs on: its HUD stays readable."""
+    flow = Flow(shipped_roster)
+    for _ in range(3):
+        step(flow, Pad(punch=True))
+    assert flow.screen == "match"
+    flow.screen = "online_pause"
+    frame = draw(target, flow)
+    yellow = (np.abs(frame[:45] - np.array([250, 209, 46])).max(axis=2) < 40).mean()
+    assert yellow > 0.05, f"no health bars above the menu (yellow share {yellow:.3f})"
+    assert gold_share(frame, slice(50, 110)) > 0.004  # MENU

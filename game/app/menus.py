@@ -18,6 +18,7 @@ TITLE_ITEMS = (
 )
 PAUSE_ITEMS = ("RESUME", "RESTART ROUND", "CONTROLS", "SOUND", "QUIT TO TITLE")
 RESULT_ITEMS = ("REMATCH", "SAVE REPLAY", "CHARACTER SELECT", "TITLE")
+WATCH_RESULT_ITEMS = ("SAVE REPLAY", "TITLE")  # a spectator's: only the players rematch
 ONLINE_ITEMS = ("HOST", "JOIN", "WATCH", "BACK")
 # START in an online match: a menu over it; the match runs on (the other side plays).
 ONLINE_PAUSE_ITEMS = ("RESUME", "LEAVE MATCH")

@@ -31,6 +31,7 @@ from game.app.menus import (
     ONLINE_PAUSE_ITEMS,
     RESULT_ITEMS,
     RESULTS_AFTER_TICKS,
+    WATCH_RESULT_ITEMS,
     device_of,
     first_press,
     move_cursor,
@@ -419,7 +420,7 @@ def _online_over(flow: Flow, message: str) -> None:
         if flow.online.hub is not None:
             flow.online.hub.close()
     flow.screen = "results"
-    flow.cursor = len(RESULT_ITEMS) - 1  # on TITLE: a rematch is not possible
+    flow.cursor = len(result_items(flow)) - 1  # on TITLE: a rematch is not possible
     flow.message = message
     flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
 
@@ -510,25 +511,29 @@ def tick_watching(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None
     elif spectator.status == DONE:
         flow.over_ticks += 1
         if flow.over_ticks >= RESULTS_AFTER_TICKS:
-            flow.screen, flow.cursor = "results", len(RESULT_ITEMS) - 1
+            flow.screen, flow.cursor = "results", len(WATCH_RESULT_ITEMS) - 1
             flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
 
 
 def _spectator_results(flow: Flow, press: MenuPress) -> None:
-    flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
+    flow.cursor = move_cursor(flow.cursor, press, len(WATCH_RESULT_ITEMS))
     if not (press.confirm or press.start):
         return
-    choice = RESULT_ITEMS[flow.cursor]
+    choice = WATCH_RESULT_ITEMS[flow.cursor]
     link = flow.online
     assert link is not None and link.spectator is not None
     if choice == "SAVE REPLAY" and link.spectator.status == DONE:
         flow.save_replay()
     elif choice == "SAVE REPLAY":
         flow.message = "NO REPLAY: THE MATCH DID NOT FINISH"
-    elif choice in ("REMATCH", "CHARACTER SELECT"):
-        flow.message = "ONLY THE PLAYERS CAN DO THAT: WATCH AGAIN FROM THE ONLINE MENU"
     else:
         flow.to_title()
+
+
+def result_items(flow: Flow) -> tuple[str, ...]:
+    """The results menu: a spectator's has no REMATCH or CHARACTER SELECT."""
+    watching = flow.online is not None and flow.online.spectator is not None
+    return WATCH_RESULT_ITEMS if watching else RESULT_ITEMS
 
 
 # The flow's screens this module runs: flow.tick(pads) hands them the live pads and

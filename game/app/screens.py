@@ -20,10 +20,9 @@ from game.app.menus import (
     ONLINE_ITEMS,
     ONLINE_PAUSE_ITEMS,
     PAUSE_ITEMS,
-    RESULT_ITEMS,
     TITLE_ITEMS,
 )
-from game.app.online import REMATCH_WAIT_MS
+from game.app.online import REMATCH_WAIT_MS, result_items
 from game.app.replays import title_of
 from game.looks import look_of
 from game.net.peer import DISCONNECTED_MS
@@ -77,7 +76,8 @@ def draw_screen(
     """
     x, y, w, h = box
     if flow.screen in SCENE_SCREENS and view is not None:
-        live = flow.screen in ("match", "attract", "replay", "watching")
+        # (An online match runs on under its menu: it is drawn live, its HUD kept.)
+        live = flow.screen in ("match", "attract", "replay", "watching", "online_pause")
         # Behind a menu the fight is a dimmed backdrop: no HUD banners under the menu's text.
         options = DEFAULT_OPTIONS if live else WORLD_ONLY
         renderer.draw(
@@ -247,7 +247,7 @@ def draw_menu(
     elif screen == "connecting":
         _connecting(batch, flow, width, u, blink)
     elif screen == "online_pause":
-        batch.box(0, 0, width, height, DIM)
+        batch.box(0, 96 * u, width, height - 96 * u, DIM)  # the health bars stay clear
         batch.text("MENU", width / 2, 150 * u, 96 * u, GOLD, align="center")
         _items(batch, ONLINE_PAUSE_ITEMS, flow.cursor, width / 2, 300 * u, u)
         batch.text(
@@ -280,7 +280,8 @@ def draw_menu(
             over = view is not None and view.winner is not None
             why = flow.online.ended_why if flow.online is not None and not over else ""
             rounds = _results(batch, view, width, u, title=why or None)
-            _items(batch, RESULT_ITEMS, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
+            items = result_items(flow)
+            _items(batch, items, flow.cursor, width / 2, (270 + 40 * rounds) * u, u)
             if flow.message and flow.message != why:  # a replay saved, the other side...
                 batch.text(flow.message, width / 2, 655 * u, 24 * u, GREY, align="center")
         elif screen == "sound":
