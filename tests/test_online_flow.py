@@ -229,7 +229,7 @@ def test_a_guest_keeps_trying_a_host_still_picking_its_fighter(
         pair.tick()
     assert guest.screen == "connecting" and guest.online is not None
     assert not guest.online.failure
-    assert guest.online.hint.startswith("NO ANSWER YET AFTER 20 S: IS THE OTHER SIDE HOSTING")
+    assert guest.online.hint.startswith("NO ANSWER YET AFTER 20 S: THE HOST MAY STILL BE")
     pair.press(0, PUNCH)  # the host: ready at last
     pair.until(lambda: host.screen == guest.screen == "match")
 

@@ -364,8 +364,8 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         quiet = shake.theirs is None and waited > JOIN_WAIT_MS
         link.hint = (
             _screen_text(
-                f"no answer yet after {waited / 1000:.0f} s: is the other side hosting, "
-                "and its UDP port open? still trying"
+                f"no answer yet after {waited / 1000:.0f} s: the host may still be picking, "
+                "or not hosting (is its UDP port open?). still trying"
             )
             if quiet
             else ""

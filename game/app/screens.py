@@ -426,7 +426,10 @@ def _net_hud(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
     peer = link.peer
     stats = peer.stats
     now = peer.clock()
-    line = f"PING {stats.ping_ms:.0f} ms   ROLLBACK {stats.recent_rollback_ticks(now)}"
+    # Ticks re-simulated in the last second: frames a second.
+    line = f"PING {stats.ping_ms:.0f} ms   ROLLBACK {stats.recent_rollback_ticks(now)} f/s"
+    w = batch.atlas.measure(line, 20 * u)
+    batch.box(width - w - 24 * u, 686 * u, w + 16 * u, 28 * u, (0.0, 0.0, 0.0, 0.45))
     batch.text(line, width - 16 * u, 690 * u, 20 * u, GREY, align="right")
     if link.panel:
         rows = (
