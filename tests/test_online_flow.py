@@ -431,3 +431,28 @@ def test_each_side_plays_with_its_own_input_delay(roster: Mapping[str, FighterDe
     assert guest.online is not None and guest.online.peer is not None
     assert (host.online.peer.delay, host.online.peer.remote_delay) == (4, 2)
     assert (guest.online.peer.delay, guest.online.peer.remote_delay) == (2, 4)
+
+
+def test_a_second_try_starts_from_the_fighter_picked_before(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    flow = Flow(roster, net=_hooks(FakeNetwork.preset("lan", 1), 1, []))
+    flow.screen, flow.address_for = "address", "join"
+    flow.key_named("enter")
+    for _ in range(3):
+        flow.tick([NONE, NONE])
+    for _ in range(2):
+        flow.tick([RIGHT, NONE])
+        flow.tick([NONE, NONE])
+    assert flow.online is not None and flow.online.fighter == 2
+    flow.tick([PUNCH, NONE])
+    flow.tick([NONE, NONE])
+    assert flow.screen == "connecting"
+    flow.tick([KICK, NONE])  # no one there: give up
+    assert flow.screen == "online" and flow.cursor == 1
+    flow.tick([NONE, NONE])
+    flow.tick([PUNCH, NONE])  # JOIN again
+    flow.tick([NONE, NONE])
+    flow.key_named("enter")
+    assert flow.screen == "online_select" and flow.online is not None
+    assert flow.online.fighter == 2

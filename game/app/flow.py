@@ -139,6 +139,7 @@ class Flow:
     host_port: int = DEFAULT_PORT
     online_rules: MatchConfig = field(default_factory=MatchConfig)  # a host's; they win
     online_delay: int = DEFAULT_DELAY  # this side's input delay online, ticks
+    online_fighter: int = 0  # the last fighter picked online: the next pick starts there
     _hands: list[HeldController] = field(default_factory=list)
     _before: list[Pad] = field(default_factory=list)
 

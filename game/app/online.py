@@ -189,7 +189,7 @@ def _address_entered(flow: Flow) -> None:
         transport = _open_join(flow, flow.address)
         if transport is None:
             return
-        start_online(flow, p.GUEST, flow.address)
+        start_online(flow, p.GUEST, flow.address, fighter=flow.online_fighter)
         assert flow.online is not None
         flow.online.transport = transport
     # The ENTER (or the pad's confirm) that did it is not the next screen's.
@@ -232,7 +232,7 @@ def tick_online(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
     elif press.confirm or press.start:
         choice = ONLINE_ITEMS[flow.cursor]
         if choice == "HOST":
-            start_online(flow, p.HOST, str(flow.host_port))
+            start_online(flow, p.HOST, str(flow.host_port), fighter=flow.online_fighter)
         elif choice in ("JOIN", "WATCH"):
             flow.screen, flow.address_for = "address", choice.lower()
             flow.address_fresh = bool(flow.address)
@@ -270,6 +270,7 @@ def tick_online_select(flow: Flow, live: list[Pad], presses: list[MenuPress]) ->
         flow.screen, flow.cursor = "online", ONLINE_ITEMS.index(_item_of(role))
     elif press.confirm or press.start:
         link.device = device_of(presses)
+        flow.online_fighter = link.fighter
         _connect(flow)
 
 
