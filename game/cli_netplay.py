@@ -22,7 +22,15 @@ from typing import TYPE_CHECKING, Any
 from game.net import protocol as p
 from game.net.fakenet import PRESETS, Damage
 from game.net.peer import DEFAULT_DELAY, DESYNC, DISCONNECTED, online_peer
-from game.net.udp import DEFAULT_PORT, NetError, UdpTransport, open_socket, resolve, show
+from game.net.udp import (
+    DEFAULT_PORT,
+    Address,
+    NetError,
+    UdpTransport,
+    open_socket,
+    resolve,
+    show,
+)
 from game.runner import SIDE_VALUES
 from game.sim.state import MatchConfig
 
@@ -240,12 +248,17 @@ def net_hooks(roster: Mapping[str, FighterDef], local_port: int = 0) -> NetHooks
     return NetHooks(
         spectators=spectators,
         host=lambda port: UdpTransport(open_socket(port), accept=_is_guest),
-        join=lambda address: UdpTransport(open_socket(local_port), peer=resolve(address)),
+        join=lambda address: _joining(resolve(address), local_port),
         clock=monotonic_ms,
         desync_folder=replays_dir().parent / "desyncs",
         close=close,
         forget=forget,
     )
+
+
+def _joining(peer: Address, local_port: int) -> UdpTransport:
+    """A socket to `peer` (resolved first: a bad address leaves no socket open)."""
+    return UdpTransport(open_socket(local_port), peer=peer)
 
 
 def _open(args: argparse.Namespace, hosting: bool) -> UdpTransport:

@@ -230,6 +230,7 @@ def test_a_guest_keeps_trying_a_host_still_picking_its_fighter(
     assert guest.screen == "connecting" and guest.online is not None
     assert not guest.online.failure
     assert guest.online.hint.startswith("NO ANSWER YET AFTER 20 S: THE HOST MAY STILL BE")
+    assert guest.online.hint.endswith("STILL TRYING")  # whole: the screen wraps it
     pair.press(0, PUNCH)  # the host: ready at last
     pair.until(lambda: host.screen == guest.screen == "match")
 
@@ -456,3 +457,74 @@ def test_a_second_try_starts_from_the_fighter_picked_before(
     flow.key_named("enter")
     assert flow.screen == "online_select" and flow.online is not None
     assert flow.online.fighter == 2
+
+
+def test_a_desync_heard_on_the_results_is_said_and_dumped(
+    roster: Mapping[str, FighterDef], tmp_path: object
+) -> None:
+    """The other side's last checksum can come after this side's match has ended: a
+    difference then is a desync (with its dumps), not a disconnection."""
+    from pathlib import Path
+
+    from game.net import protocol as p
+
+    pair = Pair(roster)
+    host, _guest = pair.flows
+    assert host.net is not None
+    host.net.desync_folder = Path(str(tmp_path))
+    _to_results(pair)
+    peer = host.online.peer  # type: ignore[union-attr]
+    assert peer is not None
+    tick = max(peer._local_sums)
+    peer._take_sum(p.Checksum(tick, peer._local_sums[tick][0] ^ 1))  # theirs, late, different
+    pair.tick()
+    assert host.message.startswith(f"DESYNC AT TICK {tick}: DUMP IN ")
+    assert host.online is not None and host.online.dumps and host.online.dumps[0].exists()
+
+
+def test_a_guest_that_gave_up_while_the_host_picked_does_not_hold_up_the_next(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """Real UDP: one guest asks while the host picks, gives up, and another asks. Once
+    the host is ready, the live one plays it at once (not 5 s later)."""
+    import time
+
+    from game.cli_netplay import net_hooks
+
+    port = _free_port()
+    host = Flow(roster, net=net_hooks(roster), host_port=port)
+    first, second = (Flow(roster, net=net_hooks(roster)) for _ in range(2))
+    flows = [host, first, second]
+
+    def run(seconds: float, done: object = lambda: False) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end and not (callable(done) and done()):
+            for flow in flows:
+                flow.tick([NONE, NONE])
+            time.sleep(1 / 120)
+
+    try:
+        host.screen, host.cursor = "online", 0
+        host.tick([PUNCH, NONE])  # HOST: listening, picking
+        host.tick([NONE, NONE])
+        for guest in (first, second):
+            guest.screen, guest.address_for = "address", "join"
+            guest.address = f"127.0.0.1:{port}"
+            guest.key_named("enter")
+            run(0.1)
+            guest.tick([PUNCH, NONE])
+            guest.tick([NONE, NONE])
+            assert guest.screen == "connecting"
+            run(0.5)
+            if guest is first:
+                guest.tick([KICK, NONE])  # gives up
+                flows.remove(first)
+        host.tick([PUNCH, NONE])  # ready at last
+        host.tick([NONE, NONE])
+        start = time.monotonic()
+        run(10, lambda: host.screen == second.screen == "match")
+        assert host.screen == second.screen == "match"
+        assert time.monotonic() - start < 2.0
+    finally:
+        for flow in (host, first, second):
+            flow.leave_online()

@@ -301,6 +301,10 @@ def _connect(flow: Flow) -> None:
     forget = None
     if link.role == p.HOST and not link.rematch:
         forget = lambda: net.forget(transport)  # noqa: E731
+        # What came while it picked (it listens from HOST on) may be a guest that has
+        # given up since: start clean (a live guest sends its Sync again in 200 ms).
+        transport.receive()
+        forget()
     if link.peer is not None:
         link.previous_token = link.peer.token
     link.shake = Handshake(
@@ -341,7 +345,7 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         spectator = link.spectator
         spectator.frame()
         if spectator.failure:
-            link.failure = _screen_text(f"{link.where}: {spectator.failure}")
+            link.failure = _screen_text(f"{link.where}: {spectator.failure}", wrapped=True)
         elif spectator.session is not None:
             flow.session = spectator.session
             flow.sides, flow.over_ticks, flow.saved_to = [], 0, None
@@ -354,7 +358,7 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         link.hub.serve()  # spectators of the last match still catching up
     waited = flow.net.clock() - link.waiting_since_ms
     if shake.failure is not None:
-        link.failure = _screen_text(shake.failure)
+        link.failure = _screen_text(shake.failure, wrapped=True)
     elif link.rematch and not shake.done and waited > REMATCH_WAIT_MS:
         link.failure = "THE OTHER SIDE DID NOT COME BACK FOR A REMATCH"
     elif shake.done:
@@ -366,7 +370,8 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         link.hint = (
             _screen_text(
                 f"no answer yet after {waited / 1000:.0f} s: the host may still be picking, "
-                "or not hosting (is its UDP port open?). still trying"
+                "or not hosting (is its UDP port open?). still trying",
+                wrapped=True,
             )
             if quiet
             else ""
@@ -403,15 +408,22 @@ def _step_online(flow: Flow, live: list[Pad]) -> None:
     if link.hub is not None:
         link.hub.serve()
     if peer.status == DESYNC and not link.dumps and peer.desync is not None:
-        if flow.net is not None and flow.net.desync_folder is not None:
-            try:
-                link.dumps = write_desync_dumps(peer, flow.net.desync_folder, flow.roster)
-            except OSError as exc:
-                log.warning("cannot write the desync dump: %s", exc)
-        where = f": DUMP IN {link.dumps[0]}" if link.dumps else ""
-        _online_over(flow, f"DESYNC AT TICK {peer.desync.tick}{where}")
+        _online_over(flow, _desync_said(flow, peer))
     elif peer.status == DISCONNECTED and flow.screen in ("match", "online_pause"):
         _online_over(flow, "OPPONENT LEFT" if peer.peer_left else "OPPONENT DISCONNECTED")
+
+
+def _desync_said(flow: Flow, peer: RollbackPeer) -> str:
+    """A desync: its dumps written (once) to the data folder, and the line saying so."""
+    link = flow.online
+    assert link is not None and peer.desync is not None
+    if not link.dumps and flow.net is not None and flow.net.desync_folder is not None:
+        try:
+            link.dumps = write_desync_dumps(peer, flow.net.desync_folder, flow.roster)
+        except OSError as exc:
+            log.warning("cannot write the desync dump: %s", exc)
+    where = f": DUMP IN {link.dumps[0]}" if link.dumps else ""
+    return f"DESYNC AT TICK {peer.desync.tick}{where}"
 
 
 def _online_over(flow: Flow, message: str) -> None:
@@ -472,7 +484,9 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
     if link.peer is not None and link.peer.gone and not link.told_gone:
         # (Heard here, in the last frames of the match, or by a poll between frames.)
         link.told_gone = True
-        if not flow.message or flow.message == "THE OTHER SIDE WANTS A REMATCH":
+        if link.peer.status == DESYNC:  # the other side's last checksum, come late
+            flow.message = _desync_said(flow, link.peer)
+        elif not flow.message or flow.message == "THE OTHER SIDE WANTS A REMATCH":
             flow.message = "OPPONENT LEFT" if link.peer.peer_left else "OPPONENT DISCONNECTED"
     flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
     if not (press.confirm or press.start):
@@ -491,7 +505,7 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
             flow.save_replay()
     elif choice == "CHARACTER SELECT":
         link.rematch = True
-        flow.screen = "online_select"
+        flow.screen, flow.message = "online_select", ""
     else:
         leave_online(flow)
         flow.to_title()
@@ -549,7 +563,8 @@ ONLINE_SCREENS: dict[str, Callable[[Flow, list[Pad], list[MenuPress]], None]] = 
 }
 
 
-def _screen_text(text: str) -> str:
-    """An error line as the menus show it (capitals, one line, not past the screen)."""
+def _screen_text(text: str, *, wrapped: bool = False) -> str:
+    """An error line as the menus show it: capitals, one line not past the screen (or,
+    `wrapped`, whole: a screen that wraps it over lines)."""
     line = " ".join(text.split()).upper()
-    return line if len(line) <= 96 else line[:93] + "..."
+    return line if wrapped or len(line) <= 96 else line[:93] + "..."

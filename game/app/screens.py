@@ -485,8 +485,10 @@ def _results(
             f"ROUND {r.round}: {who(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
             for r in view.results
         ]
-    if title is not None:
-        batch.text(title, width / 2, 130 * u, 56 * u, RED, align="center")
+    if title is not None:  # a short reason large; a long one (a desync's dump) wrapped
+        size = 56 * u if batch.atlas.measure(title, 56 * u) <= width * 0.9 else 28 * u
+        for row, line in enumerate(_wrap(batch, title, size, width * 0.9)[:3]):
+            batch.text(line, width / 2, 130 * u + row * size * 1.2, size, RED, align="center")
     else:
         batch.text(heading, width / 2, 110 * u, 96 * u, GOLD, align="center")
     for i, line in enumerate(lines):

@@ -97,10 +97,7 @@ def open_socket(port: int, host: str = "") -> socket.socket:
 def resolve(text: str, default_port: int = DEFAULT_PORT) -> Address:
     """ "HOST:PORT" (or "HOST", the default port) as an IPv4 address and port."""
     if text.startswith("[") or text.count(":") > 1:
-        raise NetError(
-            f"{clip(text)!r}: IPv6 addresses are not supported yet; use the host's IPv4 "
-            f"address (like 192.168.1.20:{default_port})"
-        )
+        raise NetError(f"{clip(text)!r}: IPv6 addresses are not supported yet; type an IPv4 one")
     host, sep, port_text = text.rpartition(":")
     if not sep:
         host, port_text = text, str(default_port)
