@@ -4,6 +4,8 @@ version is told so, and the host says so too."""
 
 from __future__ import annotations
 
+import struct
+import zlib
 from collections.abc import Mapping
 
 from game.cli_netplay import _is_guest
@@ -70,16 +72,12 @@ def test_a_guest_gone_quiet_in_the_handshake_is_let_go(roster: Mapping[str, Figh
 def test_a_guest_of_another_version_is_told_and_the_host_says_so(
     roster: Mapping[str, FighterDef],
 ) -> None:
-    import struct
-    import zlib
-
     now = [0.0]
     host_side, host = _host(roster, now)
     port = host_side.sock.getsockname()[1]
     guest_side = UdpTransport(open_socket(0, "127.0.0.1"), peer=("127.0.0.1", port))
     try:
-        data = struct.pack("<2sBBI", b"CS", p.VERSION + 1, p.SYNC, 0) + b"a newer layout"
-        guest_side.send(data + struct.pack("<I", zlib.crc32(data)))
+        guest_side.send(_newer(p.SYNC))
         for _ in range(10):
             host.poll()
             now[0] += FRAME_MS
@@ -97,9 +95,6 @@ def test_a_spectator_of_another_version_is_told_and_takes_no_guest_slot(
     """A Watch in another protocol version, at a host waiting for its guest: the hub
     tells that spectator (a Bye in this version, which it names as another version),
     and the guest that comes next still plays."""
-    import struct
-    import zlib
-
     from game.net.spectate import Spectator, SpectatorHub
 
     now = [0.0]
@@ -110,8 +105,7 @@ def test_a_spectator_of_another_version_is_told_and_takes_no_guest_slot(
     watch_side = UdpTransport(open_socket(0, "127.0.0.1"), peer=("127.0.0.1", port))
     guest_side, guest = _guest(roster, now, port, "tetsu")
     try:
-        data = struct.pack("<2sBBI", b"CS", p.VERSION + 1, p.WATCH, 0) + b"a newer layout"
-        watch_side.send(data + struct.pack("<I", zlib.crc32(data)))
+        watch_side.send(_newer(p.WATCH))
         for _ in range(10):
             host.poll()
             now[0] += FRAME_MS
@@ -120,9 +114,7 @@ def test_a_spectator_of_another_version_is_told_and_takes_no_guest_slot(
         assert [p.decode(d)[1] for d in told] == [p.Bye(p.DIFFERENT_VERSION)]
         # What the spectator of that other version makes of it (as this one would of a
         # newer host's Bye): it names the other version.
-        newer_bye = told[0][:2] + bytes([p.VERSION + 1]) + told[0][3:-4]
-        newer_bye += struct.pack("<I", zlib.crc32(newer_bye))
-        inbox = _Inbox([newer_bye])
+        inbox = _Inbox([_newer(p.BYE, told[0][8:-4])])
         spectator = Spectator(inbox, lambda: now[0], roster, views=False)
         spectator.frame()
         assert spectator.status == "refused"
@@ -138,6 +130,12 @@ def test_a_spectator_of_another_version_is_told_and_takes_no_guest_slot(
     finally:
         for side in (host_side, watch_side, guest_side):
             side.close()
+
+
+def _newer(kind: int, body: bytes = b"a newer layout") -> bytes:
+    """A packet as a game one protocol version on would frame it (CRC and all)."""
+    data = struct.pack("<2sBBI", b"CS", p.VERSION + 1, kind, 0) + body
+    return data + struct.pack("<I", zlib.crc32(data))
 
 
 class _Inbox:
