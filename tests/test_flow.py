@@ -21,13 +21,7 @@ from game.replay import load_replay
 from game.sim import events as ev
 from game.sim.components import Health
 from game.sim.fighters import FighterDef
-
-NONE = Pad()
-PUNCH = Pad(punch=True)
-KICK = Pad(kick=True)
-START = Pad(start=True)
-DOWN = Pad(down=True)
-RIGHT = Pad(right=True)
+from tests.pads import DOWN, KICK, NONE, PUNCH, RIGHT, START
 
 
 def press(flow: Flow, pad: Pad, device: int = 0, devices: int = 2) -> None:

@@ -17,13 +17,8 @@ from game.net.transport import Transport
 from game.net.udp import resolve
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig, checksum_of
+from tests.pads import DOWN, KICK, NONE, PUNCH, RIGHT, START
 
-NONE = Pad()
-PUNCH = Pad(punch=True)
-KICK = Pad(kick=True)
-START = Pad(start=True)
-DOWN = Pad(down=True)
-RIGHT = Pad(right=True)
 FRAME_MS = 1000.0 / 60.0
 
 
