@@ -273,6 +273,18 @@ def _add_window_args(
         default=default(None),
         help="save the last frame drawn as a PNG when the window closes",
     )
+    parser.add_argument(
+        "--no-sound",
+        action="store_true",
+        default=default(False),
+        help="open no sound device: play silent, as on a machine without one",
+    )
+    parser.add_argument(
+        "--status",
+        action="store_true",
+        default=default(False),
+        help="print a line on stdout each time what the screen shows changes (scripted runs)",
+    )
 
 
 def _add_player_args(parser: argparse.ArgumentParser) -> None:
@@ -733,6 +745,8 @@ def _window(
         fullscreen=args.fullscreen,
         quit_after_s=args.quit_after,
         capture=args.capture,
+        sound=not args.no_sound,
+        status=sys.stdout if args.status else None,
     )
     flow = Flow(
         roster,

@@ -6,23 +6,32 @@ skips, saying why, where they cannot be had.
 
 from __future__ import annotations
 
+import logging
 import os
 import random
+import re
 import select
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
 import numpy as np
 import pytest
-from PIL import Image
+from PIL import ImageGrab
+
+from game.app.menus import PAUSE_ITEMS, TITLE_ITEMS
 
 ROOT = Path(__file__).resolve().parent.parent
 HEALTH_YELLOW = np.array([250, 209, 46])
+# How long a test waits for the game to show something before it fails: long, since it
+# only ever runs out when something is wrong (a busy machine just takes longer).
+WAIT_S = 120.0
 
 pytestmark = pytest.mark.skipif(
     not (shutil.which("Xvfb") and shutil.which("xdotool")),
@@ -116,30 +125,143 @@ def xdotool(display: str, *args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+class Game:
+    """The game running in a window on an Xvfb display, started with `--status`: each
+    line it prints says what its screen shows, and the test waits for those lines (and
+    for what the screen itself shows) instead of for fixed times, so it passes on a
+    machine however busy."""
+
+    def __init__(self, display: str, process: subprocess.Popen[str]) -> None:
+        self.display = display
+        self.process = process
+        self.lines: list[str] = []
+        self.said: list[str] = []
+        self._changed = threading.Condition()
+        self._readers = [
+            threading.Thread(target=self._read, args=(process.stdout, self.lines), daemon=True),
+            threading.Thread(target=self._read, args=(process.stderr, self.said), daemon=True),
+        ]
+        for reader in self._readers:
+            reader.start()
+
+    def _read(self, stream: IO[str] | None, into: list[str]) -> None:
+        assert stream is not None
+        for line in stream:
+            with self._changed:
+                into.append(line.rstrip("\n"))
+                self._changed.notify_all()
+        with self._changed:
+            self._changed.notify_all()
+
+    @property
+    def status(self) -> str:
+        """The last status line: what the screen shows now."""
+        with self._changed:
+            shown = [line for line in self.lines if line.startswith("status ")]
+        return shown[-1] if shown else ""
+
+    def wait_for(self, pattern: str, timeout_s: float = WAIT_S) -> str:
+        """The first status line from now on (or the current one) that matches `pattern`
+        (a regex); fails, quoting the last lines, if none comes in `timeout_s`."""
+        wanted = re.compile(pattern)
+        deadline = time.monotonic() + timeout_s
+        with self._changed:
+            seen = max(len(self.lines) - 1, 0)
+            while True:
+                for line in self.lines[seen:]:
+                    if line.startswith("status ") and wanted.search(line):
+                        return line
+                seen = len(self.lines)
+                left = deadline - time.monotonic()
+                if left <= 0 or self.process.poll() is not None:
+                    break
+                self._changed.wait(min(left, 1.0))
+        tail = "\n".join(self.lines[-5:] + self.said[-5:])
+        pytest.fail(f"the game never showed {pattern!r}; its last lines:\n{tail}")
+
+    def tap(self, key: str) -> None:
+        """A key pressed and let go as a finger does: held 100 ms, then up for 100 ms
+        before the finger can press again."""
+        self.hold(key, 0.1)
+        time.sleep(0.1)
+
+    def hold(self, key: str, seconds: float) -> None:
+        xdotool(self.display, "keydown", key)
+        time.sleep(seconds)
+        xdotool(self.display, "keyup", key)
+
+    def choose(self, items: tuple[str, ...], item: str) -> None:
+        """On the menu on screen (of `items`), move the cursor onto `item` with the
+        player 1 keys (S down, W up) and press punch (F)."""
+        target = items.index(item)
+        for _ in range(2 * len(items)):
+            cursor = int(re.search(r"cursor=(\d+)", self.wait_for("cursor=")).group(1))
+            if cursor == target:
+                break
+            self.tap("s" if cursor < target else "w")
+            self.wait_for(f"cursor={cursor + (1 if cursor < target else -1)} ")
+        self.tap("f")
+
+    def screenshot(self) -> np.ndarray:
+        """What the X server shows now, as an RGB array."""
+        image = ImageGrab.grab(xdisplay=self.display).convert("RGB")
+        return np.asarray(image, dtype=np.int16)
+
+    def shows(self, looks_right: Callable[[np.ndarray], bool], timeout_s: float = WAIT_S) -> None:
+        """Wait until the screen shows something `looks_right` accepts."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and self.process.poll() is None:
+            if looks_right(self.screenshot()):
+                return
+            time.sleep(0.1)
+        pytest.fail(f"the screen never showed it; last status: {self.status}")
+
+    def finish(self, timeout_s: float = WAIT_S) -> str:
+        """Wait for the game to exit by itself; it must exit 0 with no traceback."""
+        try:
+            self.process.wait(timeout=timeout_s)
+        finally:
+            if self.process.poll() is None:
+                self.process.kill()
+        for reader in self._readers:
+            reader.join(timeout=10)
+        said = "\n".join(self.said)
+        assert self.process.returncode == 0, said
+        assert "Traceback" not in said
+        return said
+
+
 def start_game(
     display: str,
     tmp_path: Path,
-    quit_after: float,
     command: tuple[str, ...] = (),
+    *,
+    quit_after: float | None = None,
     frame: str = "frame.png",
-) -> subprocess.Popen[str]:
-    """The game at 640x360 on `display` (running `command`, else the title), closing
-    after `quit_after` s and saving its last frame as tmp_path/FRAME; returns once its
-    window is up (focus under the pointer)."""
+    options: tuple[str, ...] = (),
+) -> Game:
+    """The game at 640x360 on `display` (running `command`, else the title), reporting
+    its screens (`--status`); with `quit_after`, closing after that many seconds and
+    saving its last frame as tmp_path/FRAME. Returns once its window is up (focus under
+    the pointer) and has drawn its first screen."""
     # Without WAYLAND_DISPLAY, so that glfw opens the window on Xvfb on any machine.
     env = {k: v for k, v in os.environ.items() if k != "WAYLAND_DISPLAY"}
-    env.update(DISPLAY=display, XDG_CONFIG_HOME=str(tmp_path / "config"))
-    game = subprocess.Popen(
+    env.update(
+        DISPLAY=display,
+        XDG_CONFIG_HOME=str(tmp_path / "config"),
+        XDG_DATA_HOME=str(tmp_path / "data"),
+    )
+    timed = ("--quit-after", str(quit_after), "--capture", str(tmp_path / frame))
+    process = subprocess.Popen(
         [
             sys.executable,
             "-m",
             "game",
             "--size",
             "640x360",
-            "--quit-after",
-            str(quit_after),
-            "--capture",
-            str(tmp_path / frame),
+            "--status",
+            *(timed if quit_after is not None else ()),
+            *options,
             *command,
         ],
         cwd=ROOT,
@@ -148,72 +270,101 @@ def start_game(
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and game.poll() is None:
+    game = Game(display, process)
+    deadline = time.monotonic() + WAIT_S
+    while time.monotonic() < deadline and process.poll() is None:
         if xdotool(display, "search", "--name", "Chibi Shock").stdout.strip():
             break
         time.sleep(0.2)
     else:
-        game.kill()
-        said = game.stderr.read() if game.stderr else ""
+        process.kill()
         shown = "answers" if answers(display) else "does not answer"
-        pytest.fail(f"no game window appeared (X server {display} {shown}): {said}")
+        pytest.fail(f"no game window appeared (X server {display} {shown}): {game.said}")
     xdotool(display, "mousemove", "320", "180")
-    time.sleep(1.0)
+    game.wait_for("screen=")  # its first tick has run: the window is up and drawing
     return game
 
 
-def finish(game: subprocess.Popen[str]) -> str:
-    try:
-        _, err = game.communicate(timeout=60)
-    finally:
-        if game.poll() is None:
-            game.kill()
-    assert game.returncode == 0, err
-    assert "Traceback" not in err
-    return err
+def health_bars(frame: np.ndarray) -> bool:
+    """Whether `frame` is of a match: its health bars fill the top band, and the 3D
+    scene is there below them (many colours, not a blank or a menu card)."""
+    top = frame[: frame.shape[0] // 8]
+    yellow = (np.abs(top - HEALTH_YELLOW).max(axis=2) < 40).mean()
+    return bool(yellow > 0.05 and len(np.unique(frame.reshape(-1, 3), axis=0)) > 500)
+
+
+def quit_from_title(game: Game) -> str:
+    """QUIT on the title screen, as a player does; the game must exit 0."""
+    game.wait_for("screen=title")
+    game.choose(TITLE_ITEMS, "QUIT")
+    return game.finish()
 
 
 def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) -> None:
-    game = start_game(display, tmp_path, quit_after=14)
+    game = start_game(display, tmp_path)
     # Title: 1P VS CPU; select: ready; CPU side: ready. Punch is F for player 1.
-    for _ in range(3):
-        xdotool(display, "key", "--delay", "100", "f")
-        time.sleep(0.5)
-    # Walk in and throw a punch once the fight has started.
-    time.sleep(2.5)
-    xdotool(display, "keydown", "d")
-    time.sleep(0.6)
-    xdotool(display, "keyup", "d")
-    xdotool(display, "key", "f")
-    finish(game)
-    frame = np.asarray(Image.open(tmp_path / "frame.png").convert("RGB"), dtype=np.int16)
-    assert frame.shape == (360, 640, 3)
-    # The match's health bars (not the title or the select screen) fill the top band.
-    top = frame[: frame.shape[0] // 8]
-    yellow = (np.abs(top - HEALTH_YELLOW).max(axis=2) < 40).mean()
-    assert yellow > 0.05, f"no health bars in the frame (yellow share {yellow:.3f})"
-    # And the 3D scene is there below them: many colours, not a blank or a menu card.
-    colors = len(np.unique(frame.reshape(-1, 3), axis=0))
-    assert colors > 500
+    game.wait_for("screen=title")
+    game.tap("f")
+    game.wait_for("screen=select .*picked=00")
+    game.tap("f")
+    game.wait_for("screen=select .*picked=10")
+    game.tap("f")
+    game.wait_for("screen=match .*phase=fight")
+    # Walk in and throw a punch.
+    game.hold("d", 0.6)
+    game.tap("f")
+    game.shows(health_bars)
+    frame = game.screenshot()
+    assert frame.shape == (720, 1280, 3)  # the whole screen; the window is its top left
+    # Esc pauses; QUIT TO TITLE; then QUIT on the title.
+    game.tap("Escape")
+    game.wait_for("screen=pause")
+    game.choose(PAUSE_ITEMS, "QUIT TO TITLE")
+    quit_from_title(game)
+
+
+def test_title_left_idle_plays_attract_matches_silent_then_quits(
+    display: str, tmp_path: Path
+) -> None:
+    """The title left alone with no sound device: the attract mode starts by itself and
+    plays match after match (each new one repeats the last one's event keys from tick
+    0: the mixer's voices must not pile up with nothing draining them), and the game
+    still answers and quits cleanly after three whole attract matches."""
+    started = time.monotonic()
+    game = start_game(display, tmp_path, options=("--no-sound",))
+    game.wait_for("screen=attract .*attract=1 ")
+    game.wait_for("screen=attract .*attract=4 ", timeout_s=600)  # three played through
+    idle_s = time.monotonic() - started
+    game.tap("f")  # any key: back to the title
+    said = quit_from_title(game)
+    assert "playing silent" not in said  # --no-sound opened nothing, so it warned of nothing
+    # (`pytest --log-cli-level=INFO` shows how long it ran.)
+    logging.getLogger(__name__).info("idle on the title and in attract for %.0f s", idle_s)
 
 
 def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> None:
-    game = start_game(display, tmp_path, quit_after=6)
-    xdotool(display, "key", "F11")
-    finish(game)
-    # The screen is 1280x720: full screen, the frame read back is that size.
-    assert Image.open(tmp_path / "frame.png").size == (1280, 720)
+    game = start_game(display, tmp_path)
+    game.tap("F11")
+    # The screen is 1280x720: full screen, the window is that size.
+    deadline = time.monotonic() + WAIT_S
+    while time.monotonic() < deadline:
+        shown = xdotool(display, "search", "--name", "Chibi Shock", "getwindowgeometry")
+        if "Geometry: 1280x720" in shown.stdout:
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail(f"the window never filled the screen: {shown.stdout.strip()}")
+    quit_from_title(game)
 
 
 def test_two_windows_play_online_through_a_damaged_network(
     two_displays: tuple[str, str], tmp_path: Path
 ) -> None:
     """Two windows, two displays: one hosts, the other joins through the damage proxy
-    (poor). Both get into the match; the guest closes first and the host is told."""
+    (poor). Both get into the match; the guest leaves it and the host is told."""
     import socket
-    import threading
 
+    from game.app.menus import ONLINE_PAUSE_ITEMS, RESULT_ITEMS
     from game.net.proxy import DamageProxy
 
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
@@ -225,36 +376,37 @@ def test_two_windows_play_online_through_a_damaged_network(
     thread.start()
     host_display, guest_display = two_displays
     try:
-        host = start_game(
-            host_display, tmp_path, 22, ("netplay", "host", "--port", str(port)), "host.png"
-        )
+        host = start_game(host_display, tmp_path, ("netplay", "host", "--port", str(port)))
         guest = start_game(
             guest_display,
             tmp_path,
-            16,
             ("netplay", "join", f"127.0.0.1:{proxy.port}", "--fighter", "tetsu"),
-            "guest.png",
         )
-        for shown in (host_display, guest_display):
-            xdotool(shown, "key", "--delay", "100", "f")  # ready: the fighter is picked
-        time.sleep(6)
-        xdotool(guest_display, "keydown", "a")  # the guest walks in (p2, from the right)
-        time.sleep(0.6)
-        xdotool(guest_display, "keyup", "a")
-        xdotool(guest_display, "key", "f")
-        finish(guest)
-        finish(host)
+        for game in (host, guest):
+            game.wait_for("screen=online_select")
+            game.tap("f")  # ready: the fighter is picked
+        for game in (host, guest):
+            game.wait_for("screen=match .*phase=fight")
+        guest.hold("a", 0.6)  # the guest walks in (p2, from the right) and punches
+        guest.tap("f")
+        guest.shows(health_bars)
+        guest.tap("Escape")
+        guest.wait_for("screen=online_pause")
+        guest.choose(ONLINE_PAUSE_ITEMS, "LEAVE MATCH")
+        quit_from_title(guest)
+        # The host is told at once: the results, their heading in red (OPPONENT LEFT).
+        host.wait_for("screen=results .*message=OPPONENT LEFT")
+        host.shows(red_heading)
+        host.choose(RESULT_ITEMS, "TITLE")
+        quit_from_title(host)
     finally:
         stop.set()
         thread.join()
         proxy.close()
-    guest_frame = np.asarray(Image.open(tmp_path / "guest.png").convert("RGB"), dtype=np.int16)
-    top = guest_frame[: guest_frame.shape[0] // 8]
-    yellow = (np.abs(top - HEALTH_YELLOW).max(axis=2) < 40).mean()
-    assert yellow > 0.05, f"the guest's last frame is not of a match (yellow {yellow:.3f})"
-    # The host's last frame: the results screen, its heading in red (OPPONENT LEFT).
-    host_frame = np.asarray(Image.open(tmp_path / "host.png").convert("RGB"), dtype=np.int16)
-    heading = host_frame[30:90]
-    red = (np.abs(heading - np.array([235, 41, 46])).max(axis=2) < 50).mean()
-    assert red > 0.01, f"no red heading on the host's results (red {red:.3f})"
     assert proxy.forwarded[0] > 100 and proxy.forwarded[1] > 100
+
+
+def red_heading(frame: np.ndarray) -> bool:
+    """Whether the 640x360 window at the screen's top left shows a red heading."""
+    heading = frame[30:90, :640]
+    return bool((np.abs(heading - np.array([235, 41, 46])).max(axis=2) < 50).mean() > 0.01)

@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import cast
+from typing import TextIO, cast
 
 import glfw
 import moderngl
@@ -27,6 +27,7 @@ from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
 from game.app.sound_settings import Volumes
+from game.app.status import StatusReport
 from game.app.ui_sound import Glance, UiSound
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
@@ -66,6 +67,9 @@ class RunOptions:
     capture: Path | None = None
     # Open the sound device (without one, or with sound off, the game plays silent).
     sound: bool = True
+    # For scripts and tests: a line on this stream each time what the screen shows
+    # changes (game/app/status.py), so that they wait for the screen, not for a time.
+    status: TextIO | None = None
 
 
 class GameWindow:
@@ -212,6 +216,7 @@ class GameWindow:
         started = last = clock()
         frame_budget = 1.0 / FRAME_CAP_HZ
         quit_after = self.options.quit_after_s
+        status = StatusReport(self.options.status) if self.options.status is not None else None
         frames = 0
         while not glfw.window_should_close(self.window) and not flow.quit:
             now = clock()
@@ -234,6 +239,8 @@ class GameWindow:
                     applied = flow.volumes
                     applied.apply(self.mixer)
                 self.ui_sound.update(glance, flow)
+                if status is not None:
+                    status.update(flow)
                 self._key_went_down = False
                 session = flow.session
                 if session is not shown:
