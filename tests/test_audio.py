@@ -182,6 +182,47 @@ def test_the_mixer_pans_and_gives_way_to_new_voices() -> None:
     assert not np.any(mixer.render(256))
 
 
+def test_a_new_voice_replaces_a_busy_one_that_shares_its_key_with_another() -> None:
+    """Issue 22: with every voice busy and two of them keyed alike (a new match repeats its
+    events' keys from tick 0), the voice that gives way is removed by identity: comparing
+    voices compared their clips, arrays of other lengths, and raised."""
+    mixer = Mixer()
+    for i in range(VOICES - 2):
+        mixer.play(("long", i), np.full(200_000, 0.01, np.float32))
+    mixer.play(("hit", 5), np.full(120_000, 0.01, np.float32))
+    nearest_end = np.full(39_024, 0.01, np.float32)
+    mixer.play(("hit", 5), nearest_end)
+    assert len(mixer.voices) == VOICES
+    assert mixer.play("new", np.full(1000, 0.01, np.float32))
+    assert len(mixer.voices) == VOICES
+    assert not any(v.clip is nearest_end for v in mixer.voices)  # that one gave way
+    assert [v.key for v in mixer.voices].count(("hit", 5)) == 1 and mixer.playing("new")
+
+
+def test_without_a_device_voices_end_on_the_game_s_clock(roster: Roster) -> None:
+    """Issue 22: the silent output pulls the mixer a tick's worth each tick, as the window
+    does without a device. Attract matches one after another (each one's event keys
+    again from tick 0) never raise, never keep more than the voices, and between matches
+    every cue has ended (nothing piles up waiting for a device)."""
+    mixer = Mixer()
+    silent = output.SilentOutput(mixer)
+    cues = SoundCues(roster, mixer)
+    busiest, started = 0, 0
+    for match in range(4):
+        session = _cpu(roster, seed=match)
+        cues.reset()
+        while session.tick < 1200:
+            session.advance()
+            cues.update(session.tick, session.view, *session.drain_effects())
+            silent.advance(TICK_FRAMES)
+            busiest = max(busiest, len(mixer.voices))
+        started = cues.started
+        for _ in range(3 * 60):  # three seconds on the title screen: no cue
+            silent.advance(TICK_FRAMES)
+        assert not mixer.voices, match
+    assert busiest <= VOICES and started > 100
+
+
 class _Late:
     """A remote player whose inputs never arrive in time: the session predicts them."""
 
@@ -248,7 +289,7 @@ def test_no_device_means_one_warning_and_silence(
 
     monkeypatch.setattr(miniaudio, "PlaybackDevice", refuse)
     with caplog.at_level(logging.WARNING):
-        assert output.open_output(Mixer()) is None
+        assert isinstance(output.open_output(Mixer()), output.SilentOutput)
     lines = [r.getMessage() for r in caplog.records]
     assert len(lines) == 1 and lines[0].startswith("sound: no playback device"), lines
 

@@ -30,7 +30,8 @@ from game.app.sound_settings import Volumes
 from game.app.ui_sound import Glance, UiSound
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
-from game.audio.output import Output, open_output
+from game.audio.output import Output, SilentOutput, open_output
+from game.audio.synth import RATE
 from game.render.offscreen import save_png
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import Presentation
@@ -114,11 +115,14 @@ class GameWindow:
             KeyboardHalf("keyboard (player 2 keys)", self._key_down, keys[1]),
         ]
         # Sound: the cues follow the match's event log; the device pulls from the mixer on
-        # its own thread. Without a device the mixer still runs (and is silent).
+        # its own thread. Without a device the mixer still runs (and is silent), pulled a
+        # tick's worth each tick (`output.advance`) so its voices end and free up.
         self.mixer = Mixer()
         self.sound = SoundCues(roster, self.mixer)
         self.ui_sound = UiSound(self.mixer)  # the menus' sounds and the music
-        self.output: Output | None = open_output(self.mixer) if options.sound else None
+        self.output: Output | SilentOutput = (
+            open_output(self.mixer) if options.sound else SilentOutput(self.mixer)
+        )
         self.gamepads = [
             Gamepad(jid, f"gamepad {jid + 1}", _gamepad_state, bindings.pad)
             for jid in range(GAMEPAD_SLOTS)
@@ -249,6 +253,7 @@ class GameWindow:
                     if running or fired or cancelled:
                         presentation.update(session.view, fired, cancelled)
                         self.sound.update(session.tick, session.view, fired, cancelled)
+                self.output.advance(round(step.tick_seconds * RATE))  # the tick's sound
             view = shown.view if shown is not None else None
             previous = shown.previous_view if shown is not None and running else None
             final = quit_after is not None and clock() - started >= quit_after
@@ -316,8 +321,7 @@ class GameWindow:
         save_png(image, path)
 
     def close(self) -> None:
-        if self.output is not None:
-            self.output.close()
+        self.output.close()
         self.ctx.release()
         glfw.destroy_window(self.window)
         glfw.terminate()

@@ -35,7 +35,10 @@ BUSES = ("effects", "voice", "music")
 Block = npt.NDArray[np.float32]
 
 
-@dataclass
+# eq=False: voices are compared (and removed) by identity. Two voices may share a key (a
+# new match repeats its events' keys from tick 0) and a clip is a numpy array, which has
+# no single truth value: a compared dataclass would compare the clips.
+@dataclass(eq=False)
 class Voice:
     key: Hashable
     clip: Clip
@@ -92,7 +95,8 @@ class Mixer:
             if len(self.voices) >= self.voice_count:
                 # Never the music: it never nears an end.
                 short = [v for v in self.voices if not v.loop] or self.voices
-                self.voices.remove(min(short, key=lambda v: len(v.clip) - v.position))
+                gone = min(short, key=lambda v: len(v.clip) - v.position)
+                self.voices = [v for v in self.voices if v is not gone]
             self.voices.append(voice)
         return True
 
