@@ -5,7 +5,7 @@ Format (JSON, UTF-8), version 2:
     {
       "format": "chibi-shock-replay",
       "version": 2,
-      "seed": 7,                                  # the match's RNG seed
+      "seed": 7,                                  # the match's RNG seed, 0..2^64 - 1
       "fighters": ["bonbon", "tetsu"],            # p1, p2 fighter ids
       "fighter_digests": ["...", "..."],          # their data files' digests
       "derived_digests": ["...", "..."],          # what loading computed from them
@@ -16,6 +16,11 @@ Format (JSON, UTF-8), version 2:
       "commands": [[812, "restart_round"]],       # logged between ticks: [tick, name]
       "checksum": "81c7ce3eaac857c0"              # state checksum after the last tick
     }
+
+Every field is checked in its range: the seed 0..2^64 - 1, at most MAX_MATCH_TICKS ticks,
+each command at a recorded tick, at most MAX_COMMANDS_PER_TICK a tick and
+MAX_COMMANDS in all, the digests and the checksum 16 hexadecimal digits. (The players'
+labels are information only, any strings: a `pattern:...` label has no set length.)
 
 `derived_digests` cover the numbers computed when the fighters load (the shock law's
 constants, hitboxes and hurt volumes placed by forward kinematics): a replay recorded on
@@ -40,6 +45,7 @@ from game.files import atomic_write
 from game.sim.encoding import digest
 from game.sim.fighters import FighterDef
 from game.sim.inputs import TickInput
+from game.sim.rng import MASK64
 from game.sim.state import CONFIG_RANGES, MAX_MATCH_TICKS, MatchConfig
 from game.sim.step import COMMANDS
 from game.sim.tables import clip
@@ -49,6 +55,11 @@ VERSION = 2
 # A replay of the longest match (state.MAX_MATCH_TICKS, 4 hex digits a tick) and its
 # other fields fit in this with room to spare; a bigger file is refused before it is read.
 MAX_BYTES = 4 << 20
+# Commands come from the pause menu (RESTART ROUND), one at a time: a tick never logs
+# more than this, a match (a pause, a cursor move and a confirm each) never this many.
+MAX_COMMANDS_PER_TICK = 4
+MAX_COMMANDS = 10_000
+DIGEST_HEX = 16  # the fighters' digests and the state checksum: 64-bit, in hexadecimal
 
 
 _HEX = re.compile(r"[0-9a-fA-F]*")
@@ -72,10 +83,11 @@ class Replay:
     checksum: str
 
     def command_log(self) -> dict[int, tuple[str, ...]]:
-        log: dict[int, tuple[str, ...]] = {}
+        """The commands by tick, each tick's in the order logged (linear in their count)."""
+        log: dict[int, list[str]] = {}
         for tick, name in self.commands:
-            log[tick] = (*log.get(tick, ()), name)
-        return log
+            log.setdefault(tick, []).append(name)
+        return {tick: tuple(names) for tick, names in log.items()}
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -138,6 +150,8 @@ def load_replay(path: Path) -> Replay:
         return value
 
     seed = field("seed", int)
+    if not 0 <= seed <= MASK64:
+        raise ReplayError(f"{path}: seed: {clip(str(seed))} is outside 0..2^64 - 1")
     fighters = field("fighters", list)
     digests = field("fighter_digests", list)
     derived = field("derived_digests", list)
@@ -150,6 +164,9 @@ def load_replay(path: Path) -> Replay:
     ):
         if len(value) != 2 or not all(isinstance(v, str) for v in value):
             raise ReplayError(f"{path}: {name}: expected two strings")
+    for name, value in (("fighter_digests", digests), ("derived_digests", derived)):
+        if not all(_is_digest(v) for v in value):
+            raise ReplayError(f"{path}: {name}: expected two {DIGEST_HEX}-digit hex digests")
     config = _config(path, field("config", dict))
     ticks = field("ticks", int)
     if not 0 <= ticks <= MAX_MATCH_TICKS:
@@ -165,7 +182,13 @@ def load_replay(path: Path) -> Replay:
     raw = bytes.fromhex(hex_inputs)
     inputs = tuple((raw[i], raw[i + 1]) for i in range(0, len(raw), 2))
     commands = []
-    for i, entry in enumerate(field("commands", list)):
+    entries = field("commands", list)
+    if len(entries) > MAX_COMMANDS:
+        raise ReplayError(
+            f"{path}: commands: {len(entries)} commands, more than a match logs ({MAX_COMMANDS})"
+        )
+    per_tick: dict[int, int] = {}
+    for i, entry in enumerate(entries):
         ok = (
             isinstance(entry, list)
             and len(entry) == 2
@@ -179,8 +202,18 @@ def load_replay(path: Path) -> Replay:
             raise ReplayError(
                 f"{path}: commands[{i}]: expected [tick in 0..{ticks - 1}, one of {known}]"
             )
+        per_tick[entry[0]] = per_tick.get(entry[0], 0) + 1
+        if per_tick[entry[0]] > MAX_COMMANDS_PER_TICK:
+            raise ReplayError(
+                f"{path}: commands[{i}]: more than {MAX_COMMANDS_PER_TICK} commands at tick "
+                f"{entry[0]}"
+            )
         commands.append((entry[0], entry[1]))
     checksum = field("checksum", str)
+    if not _is_digest(checksum):
+        raise ReplayError(
+            f"{path}: checksum: expected {DIGEST_HEX} hex digits, got {clip(repr(checksum))}"
+        )
     return Replay(
         seed=seed,
         fighters=(fighters[0], fighters[1]),
@@ -192,6 +225,10 @@ def load_replay(path: Path) -> Replay:
         commands=tuple(commands),
         checksum=checksum,
     )
+
+
+def _is_digest(text: str) -> bool:
+    return len(text) == DIGEST_HEX and _HEX.fullmatch(text) is not None
 
 
 def _read_text(path: Path) -> str:

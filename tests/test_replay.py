@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import time
 from pathlib import Path
 from typing import Any
 
@@ -363,6 +364,9 @@ def test_inputs_not_hex(recorded: Path, capsys: pytest.CaptureFixture[str]) -> N
     [
         ("seed", "3"),
         ("seed", True),
+        ("seed", -1),  # issue 22: these played on to "checksum mismatch", exit 1
+        ("seed", 2**64),
+        ("seed", 10**40),
         ("ticks", "1500"),
         ("fighters", ["bonbon"]),
         ("fighters", "bonbon,tetsu"),
@@ -493,6 +497,19 @@ def _tampered(tmp_path: Path, recorded: Path, change: Any) -> Path:
         (lambda d: d.update(ticks=-4, inputs=""), "ticks: -4 is outside 0..432000"),
         (lambda d: d.update(ticks=432_001), "ticks: 432001 is outside 0..432000"),
         (lambda d: d.update(inputs=d["inputs"][:4] + "  " + d["inputs"][6:]), "not hexadecimal"),
+        # Issue 22: every field in its stated range, not only the ticks and the rules.
+        (lambda d: d.update(seed=-1), "seed: -1 is outside 0..2^64 - 1"),
+        (lambda d: d.update(seed=2**64), "seed: 18446744073709551616 is outside"),
+        (lambda d: d.update(seed=10**40), "seed: 10000000000000000000000000000000000000000 is"),
+        (lambda d: d.update(checksum="f" * 17), "checksum: expected 16 hex digits"),
+        (lambda d: d.update(checksum="\x1b[2J" + "0" * 11), "checksum: expected 16 hex digits"),
+        (lambda d: d["fighter_digests"].__setitem__(0, "z" * 16), "fighter_digests: expected"),
+        (lambda d: d["derived_digests"].__setitem__(1, "0" * 4000), "derived_digests: expected"),
+        (lambda d: d.update(commands=[[0, "restart_round"]] * 5), "commands[4]: more than 4"),
+        (
+            lambda d: d.update(commands=[[t % 1500, "restart_round"] for t in range(10_001)]),
+            "commands: 10001 commands, more than a match logs (10000)",
+        ),
     ],
 )
 def test_bad_values_in_a_replay_are_one_line(
@@ -500,6 +517,40 @@ def test_bad_values_in_a_replay_are_one_line(
 ) -> None:
     with pytest.raises(ReplayError, match=re.escape(message)):
         load_replay(_tampered(tmp_path, recorded, change))
+
+
+def test_a_replay_of_150_000_commands_at_one_tick_is_refused_at_once(
+    tmp_path: Path, recorded: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Issue 22: 3.3 MB (under the 4 MiB cap) of `[0, "restart_round"]` ran for minutes
+    (the command log was rebuilt a tuple per command); now the loader's caps refuse it."""
+    path = _tampered(
+        tmp_path, recorded, lambda d: d.update(commands=[[0, "restart_round"]] * 150_000)
+    )
+    assert 3 << 20 < path.stat().st_size < game.replay.MAX_BYTES
+    began = time.perf_counter()
+    line = _refused(capsys, path)
+    assert time.perf_counter() - began < 10.0
+    assert "commands: 150000 commands, more than a match logs (10000)" in line
+
+
+def test_the_command_log_is_linear_in_the_commands() -> None:
+    """20,000 commands at one tick took 2.4 s (a tuple rebuilt per command); now a few ms."""
+    replay = Replay(
+        seed=0,
+        fighters=("a", "b"),
+        fighter_digests=("0" * 16, "0" * 16),
+        derived_digests=("0" * 16, "0" * 16),
+        config=MatchConfig(),
+        players=("idle", "idle"),
+        inputs=((0, 0),) * 10,
+        commands=((3, "restart_round"),) * 20_000 + ((1, "restart_round"),),
+        checksum="0" * 16,
+    )
+    began = time.perf_counter()
+    log = replay.command_log()
+    assert time.perf_counter() - began < 0.5
+    assert log == {3: ("restart_round",) * 20_000, 1: ("restart_round",)}
 
 
 def test_a_nan_ring_or_deep_nesting_or_a_fifo_is_refused(tmp_path: Path, recorded: Path) -> None:
