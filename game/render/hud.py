@@ -45,8 +45,9 @@ def draw_hud(batch: OverlayBatch, view: MatchView, width: int, height: int) -> N
         batch.box(x - 3 * unit, top - 3 * unit, bar_w + 6 * unit, bar_h + 6 * unit, BAR_BACK)
         batch.box(x, top, bar_w, bar_h, BAR_LOST)
         fill = bar_w * share
-        # Player 1's bar drains towards the centre from the left, player 2's from the right.
-        fx = x + bar_w - fill if player == 0 else x
+        # What is left stays anchored at the outer edge (the screen's side) and shrinks
+        # towards the timer, as in Street Fighter, Tekken and Virtua Fighter.
+        fx = x if player == 0 else x + bar_w - fill
         batch.box(fx, top, fill, bar_h, BAR_LOW if share < 0.3 else BAR_HEALTH)
         align = "left" if player == 0 else "right"
         name_x = x if player == 0 else x + bar_w
