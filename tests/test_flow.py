@@ -174,7 +174,11 @@ def test_pause_restart_round_and_quit(roster: dict[str, FighterDef]) -> None:
     assert flow.screen == "match" and p2.hp == p2.max_hp
     assert flow.match.match.phase == "intro"
     press(flow, START)
-    press(flow, Pad(up=True))  # QUIT TO TITLE (wraps)
+    for _ in range(4):
+        press(flow, DOWN)  # QUIT TO TITLE
+    press(flow, PUNCH)
+    assert flow.screen == "pause" and flow.confirming == "QUIT TO TITLE"
+    press(flow, Pad(left=True))  # YES
     press(flow, PUNCH)
     assert flow.screen == "title"
 
@@ -190,6 +194,9 @@ def test_controls_screen_and_quit(roster: dict[str, FighterDef]) -> None:
     assert flow.cursor == 5  # back on CONTROLS, where it was
     press(flow, DOWN)
     press(flow, DOWN)
+    press(flow, PUNCH)  # QUIT: are you sure?
+    assert not flow.quit and flow.confirming == "QUIT"
+    press(flow, Pad(left=True))  # YES
     press(flow, PUNCH)
     assert flow.quit
 
@@ -324,8 +331,9 @@ def test_a_human_match_is_saved_and_replays_to_the_same_checksum(
 
     press(flow, DOWN)
     press(flow, DOWN)
-    press(flow, PUNCH)  # TITLE
-    for _ in range(4):
+    press(flow, PUNCH)  # TITLE: the cursor on 2P VERSUS, the item last chosen
+    assert flow.screen == "title" and flow.cursor == 1
+    for _ in range(3):
         press(flow, DOWN)
     press(flow, PUNCH)  # REPLAYS
     assert flow.screen == "replays" and flow.replay_files == saved
@@ -429,3 +437,192 @@ def test_any_key_ends_the_attract_mode(roster: dict[str, FighterDef]) -> None:
     assert flow.screen == "attract"
     flow.tick([NONE, NONE], key=True)  # Enter, Space or X: no control, but a key
     assert flow.screen == "title"
+
+
+def _knocked_out_to_results(flow: Flow) -> None:
+    """1P VS CPU, player 1 knocked out twice: the results screen, answering."""
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    assert flow.screen == "match" and flow.match is not None
+    for _ in range(800):
+        if flow.screen == "results":
+            break
+        if flow.match.match.phase == "fight":
+            flow.match.world.component(flow.match.fighters[0], Health).hp = 0
+        flow.tick([NONE, NONE])
+    assert flow.screen == "results"
+    idle(flow, MENU_AFTER_MATCH_TICKS)
+
+
+UP = Pad(up=True)
+LEFT = Pad(left=True)
+
+
+def test_the_menus_stop_at_their_ends_rather_than_wrap_onto_quit(
+    roster: dict[str, FighterDef],
+) -> None:
+    flow = Flow(roster)
+    press(flow, UP)  # on the first item: stays there, not on QUIT
+    assert flow.cursor == 0
+    for _ in range(12):
+        press(flow, DOWN)
+    assert flow.cursor == 7  # QUIT, the last: no further
+    press(flow, UP)
+    press(flow, UP)
+    press(flow, UP)
+    press(flow, PUNCH)  # REPLAYS
+    assert flow.screen == "replays"
+    press(flow, KICK)
+    for _ in range(6):
+        press(flow, UP)
+    assert flow.cursor == 0
+    press(flow, PUNCH)  # 1P VS CPU
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    press(flow, START)
+    assert flow.screen == "pause"
+    press(flow, UP)  # on RESUME: stays (no wrap onto QUIT TO TITLE)
+    press(flow, PUNCH)
+    assert flow.screen == "match"
+
+
+def test_quit_asks_first_and_no_is_chosen(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    for _ in range(7):
+        press(flow, DOWN)
+    press(flow, START)  # QUIT (Esc chooses on the title)
+    assert flow.confirming == "QUIT" and not flow.quit
+    press(flow, PUNCH)  # NO, chosen at first
+    assert not flow.quit and not flow.confirming and flow.cursor == 7
+    for no in (START, KICK):  # Esc again, or kick: NO, never YES
+        press(flow, PUNCH)
+        assert flow.confirming == "QUIT"
+        press(flow, no)
+        assert not flow.quit and not flow.confirming
+    press(flow, PUNCH)
+    press(flow, LEFT)  # YES
+    press(flow, RIGHT)  # NO
+    press(flow, PUNCH)
+    assert not flow.quit
+    press(flow, PUNCH)
+    press(flow, UP)  # YES (up works too)
+    press(flow, PUNCH)
+    assert flow.quit
+
+
+def test_quit_to_title_from_pause_asks_first(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    press(flow, START)
+    for _ in range(4):
+        press(flow, DOWN)
+    press(flow, PUNCH)  # QUIT TO TITLE
+    assert flow.screen == "pause" and flow.confirming == "QUIT TO TITLE"
+    assert flow.match is not None
+    tick = flow.match.tick
+    press(flow, START)  # Esc: NO; still paused, the menu on QUIT TO TITLE
+    assert flow.screen == "pause" and not flow.confirming and flow.cursor == 4
+    assert flow.match.tick == tick
+    press(flow, PUNCH)
+    press(flow, PUNCH)  # NO
+    assert flow.screen == "pause" and flow.session is not None
+    press(flow, PUNCH)
+    press(flow, LEFT)
+    press(flow, PUNCH)  # YES
+    assert flow.screen == "title" and flow.session is None
+
+
+def test_start_on_the_results_picks_nothing(roster: dict[str, FighterDef]) -> None:
+    """Esc (the keyboard's start) on the results, cursor on REMATCH: no rematch."""
+    flow = Flow(roster)
+    _knocked_out_to_results(flow)
+    assert flow.cursor == 0
+    press(flow, START)
+    press(flow, START, device=1)
+    assert flow.screen == "results"
+    press(flow, PUNCH)
+    assert flow.screen == "match"  # REMATCH, with punch
+
+
+def test_the_title_cursor_comes_back_to_the_item_last_chosen(
+    roster: dict[str, FighterDef], tmp_path: Path
+) -> None:
+    flow = Flow(roster, store=_store(tmp_path))
+    for item, back in ((2, KICK), (3, KICK), (4, KICK), (1, KICK)):  # WATCH, ONLINE...
+        while flow.cursor < item:
+            press(flow, DOWN)
+        while flow.cursor > item:
+            press(flow, UP)
+        press(flow, PUNCH)
+        assert flow.screen != "title"
+        press(flow, back)
+        assert flow.screen == "title" and flow.cursor == item, (item, flow.cursor)
+    press(flow, UP)
+    press(flow, PUNCH)  # 1P VS CPU, to a match and back from its pause
+    press(flow, PUNCH)
+    press(flow, PUNCH)
+    press(flow, START)
+    for _ in range(4):
+        press(flow, DOWN)
+    press(flow, PUNCH)
+    press(flow, LEFT)
+    press(flow, PUNCH)
+    assert flow.screen == "title" and flow.cursor == 0
+    press(flow, DOWN)
+    press(flow, DOWN)
+    idle(flow, ATTRACT_AFTER_TICKS + 1)  # left on WATCH: the attract mode, then back
+    assert flow.screen == "attract"
+    press(flow, PUNCH)
+    assert flow.screen == "title" and flow.cursor == 2
+
+
+def test_a_held_direction_repeats_in_the_menus(roster: dict[str, FighterDef]) -> None:
+    """400 ms held, then every 100 ms: counted in the flow's 60 Hz ticks."""
+    flow = Flow(roster)
+    seen = []
+    for _ in range(24 + 1 + 6 * 3):
+        flow.tick([DOWN, NONE])
+        seen.append(flow.cursor)
+    assert seen[0] == 1 and seen[23] == 1  # pressed, then held 23 ticks: no repeat yet
+    assert seen[24] == 2 and seen[29] == 2 and seen[30] == 3 and seen[36] == 4
+    assert seen[42] == 5
+    flow.tick([NONE, NONE])
+    flow.tick([DOWN, NONE])
+    assert flow.cursor == 6  # let go and pressed again: one step, the count starts over
+
+
+def test_a_held_direction_does_not_flicker_kids_mode(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    press(flow, PUNCH)  # 1P VS CPU
+    on = flow.kids_on(0)
+    for _ in range(120):
+        flow.tick([DOWN, NONE])
+    assert flow.kids_on(0) is not on  # toggled once, by the press, not by the hold
+
+
+def test_the_results_line_stays_on_the_results(
+    roster: dict[str, FighterDef], tmp_path: Path
+) -> None:
+    """SAVED AS ... is the results screen's: CHARACTER SELECT does not show it."""
+    flow = Flow(roster, store=_store(tmp_path))
+    _knocked_out_to_results(flow)
+    press(flow, DOWN)
+    press(flow, PUNCH)  # SAVE REPLAY
+    assert flow.message.startswith("SAVED AS")
+    press(flow, DOWN)
+    press(flow, PUNCH)  # CHARACTER SELECT
+    assert flow.screen == "select" and flow.message == ""
+
+
+def test_m_mutes_and_says_so(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    flow.key_named("mute")
+    assert flow.muted and flow.notice == "SOUND OFF"
+    flow.key_named("mute")
+    assert not flow.muted and flow.notice == "SOUND ON"
+    flow.screen = "address"  # typing a host's name: M is a letter there
+    flow.key_named("mute")
+    assert not flow.muted

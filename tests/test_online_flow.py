@@ -159,7 +159,14 @@ def test_leaving_from_the_menu_tells_the_other_side_at_once(
     assert host.screen == "online_pause"
     assert guest.screen == "match"  # nothing stops for the other side
     pair.press(0, DOWN)
-    pair.press(0, PUNCH)  # LEAVE MATCH
+    pair.press(0, PUNCH)  # LEAVE MATCH: are you sure? (NO chosen)
+    assert host.screen == "online_pause" and host.confirming == "LEAVE MATCH"
+    pair.press(0, PUNCH)  # NO: the menu again, the match on
+    assert host.screen == "online_pause" and host.online is not None
+    assert not host.confirming and guest.screen == "match"
+    pair.press(0, PUNCH)
+    pair.press(0, Pad(left=True))  # YES
+    pair.press(0, PUNCH)
     assert host.screen == "title" and host.online is None
     pair.until(lambda: guest.screen == "results", ticks=10)
     assert guest.message == "OPPONENT LEFT"
@@ -378,13 +385,13 @@ def test_leaving_after_the_match_keeps_its_result_and_replay(
     assert guest.screen == "title"
     pair.tick()
     assert host.message == "OPPONENT LEFT"
-    pair.press(0, DOWN)
+    # No one to play with: REMATCH and CHARACTER SELECT are no longer offered, and the
+    # cursor, on REMATCH, goes to TITLE.
+    pair.tick()
+    assert result_items(host) == ("SAVE REPLAY", "TITLE") and host.cursor == 1
+    pair.press(0, Pad(up=True))
     pair.press(0, PUNCH)  # SAVE REPLAY: the match did finish
     assert host.saved_to is not None and host.saved_to.exists()
-    pair.press(0, DOWN)  # (CHARACTER SELECT)
-    pair.press(0, Pad(up=True))
-    pair.press(0, Pad(up=True))
-    pair.press(0, PUNCH)  # REMATCH: no one to play
     assert host.screen == "results" and host.online is not None
 
 
@@ -523,3 +530,17 @@ def test_a_guest_that_gave_up_while_the_host_picked_does_not_hold_up_the_next(
     finally:
         for flow in (host, first, second):
             flow.leave_online()
+
+
+def test_start_on_the_online_results_asks_for_no_rematch(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """Esc (the keyboard's start) on the results, cursor on REMATCH: nothing is chosen."""
+    pair = Pair(roster)
+    host, guest = pair.flows
+    _to_results(pair)
+    assert host.cursor == 0
+    pair.press(0, START)
+    for _ in range(10):
+        pair.tick()
+    assert host.screen == "results" and guest.message != "THE OTHER SIDE WANTS A REMATCH"

@@ -141,7 +141,46 @@ def test_a_mirror_match_names_the_winning_player(roster: dict[str, FighterDef]) 
             return 0.0
 
     _results(Batch(), view, 1280, 1.0)  # type: ignore[arg-type]
-    assert texts[0] == "KIKO P2 WINS"
+    assert texts[0] == "P2 KIKO WINS"
+
+
+def test_a_mirror_match_banner_says_which_side_won(roster: dict[str, FighterDef]) -> None:
+    from game.app.flow import Side
+    from game.sim.components import Health
+
+    flow = Flow(roster)
+    flow.start_match([Side(cpu=True, device=-1), Side(cpu=True, device=-1)])
+    assert flow.session is not None and flow.match is not None
+    name = flow.session.view.fighters[0].name.upper()
+    said: set[str] = set()
+    for _ in range(3000):
+        if flow.match.match.phase == "fight":
+            flow.match.world.component(flow.match.fighters[1], Health).hp = 0
+        flow.tick([Pad(), Pad()])
+        said.add(flow.session.view.banner)
+        if flow.screen == "results":
+            break
+    assert f"P1 {name} WINS" in said and f"P1 {name} WINS THE MATCH" in said
+    assert f"{name} WINS" not in said
+
+
+def test_a_mirror_match_replay_is_named_for_the_side_that_won(
+    roster: dict[str, FighterDef], tmp_path: Path
+) -> None:
+    import datetime
+
+    from game.app.replays import ReplayStore, title_of
+    from game.controllers import CpuController
+    from game.session import MatchSession
+
+    session = MatchSession(roster, ("kiko", "kiko"), [CpuController("4"), CpuController("4")])
+    store = ReplayStore(tmp_path, now=lambda: datetime.datetime(2026, 12, 14, 15, 30, 12))
+    path = store.save(session.to_replay(), ("Kiko", "Kiko"), "p2")
+    assert path.name == "2026-12-14_1530-12_kiko-vs-kiko_kiko-p2-wins.replay.json"
+    assert title_of(path) == "2026-12-14 15:30  KIKO VS KIKO, P2 KIKO WINS"
+    other = store.save(session.to_replay(), ("Kiko", "Tetsu"), "p2")
+    assert other.name.endswith("_kiko-vs-tetsu_tetsu-wins.replay.json")
+    assert title_of(other).endswith("KIKO VS TETSU, TETSU WINS")
 
 
 RED = np.array([235, 41, 46])

@@ -30,15 +30,21 @@ from game.app.devices import (
     to_buttons,
 )
 from game.app.menus import (
+    CONFIRM_NO,
+    DIRECTIONS,
+    LEAVING_ITEMS,
     MENU_AFTER_MATCH_TICKS,
     PAUSE_ITEMS,
     RESULT_ITEMS,
     RESULTS_AFTER_TICKS,
     TITLE_ITEMS,
+    answer_confirm,
     device_of,
     first_press,
+    held_ticks,
     move_cursor,
     next_seed,
+    with_repeats,
 )
 from game.app.online import DEFAULT_ADDRESS, NetHooks, OnlineLink
 from game.app.replays import ReplayStore
@@ -97,6 +103,14 @@ class Flow:
     roster: Mapping[str, FighterDef]
     screen: str = "title"
     cursor: int = 0
+    # The title's item last chosen (or moved to): the cursor is back there on the title.
+    title_cursor: int = 0
+    # A leaving item chosen (QUIT, QUIT TO TITLE, LEAVE MATCH): "are you sure", asked
+    # over the menu until answered; the answer chosen (CONFIRM_ITEMS: NO at first).
+    confirming: str = ""
+    confirm_answer: int = CONFIRM_NO
+    # M: the sound off (the window's mixer follows it), said on screen.
+    muted: bool = False
     idle_ticks: int = 0
     sides: list[Side] = field(default_factory=list)
     session: MatchSession | None = None
@@ -142,6 +156,10 @@ class Flow:
     online_fighter: int = 0  # the last fighter picked online: the next pick starts there
     _hands: list[HeldController] = field(default_factory=list)
     _before: list[Pad] = field(default_factory=list)
+    # Per device, the ticks each direction has been held (menus repeat it), and this
+    # tick's presses without the repeats (a toggle answers only to a press).
+    _held: list[tuple[int, ...]] = field(default_factory=list)
+    _fresh: list[MenuPress] = field(default_factory=list)
 
     @property
     def fighter_ids(self) -> list[str]:
@@ -160,7 +178,11 @@ class Flow:
         live = [p if p is not None else NEUTRAL_PAD for p in pads]
         while len(self._before) < len(live):
             self._before.append(NEUTRAL_PAD)
+            self._held.append((0,) * len(DIRECTIONS))
         presses = [menu_press(p, self._before[i]) for i, p in enumerate(live)]
+        self._held = [held_ticks(self._held[i], p) for i, p in enumerate(live)]
+        self._fresh = presses
+        presses = [with_repeats(p, self._held[i]) for i, p in enumerate(presses)]
         # Any newly pressed control or key at all (guard, Enter, X included): wakes the
         # title, ends attract.
         anything = key or any(newly_pressed(p, self._before[i]) for i, p in enumerate(live))
@@ -171,17 +193,29 @@ class Flow:
                 self.menu_locked = False
             else:
                 presses = [NO_PRESS for _ in presses]
+                self._fresh = presses
         self._before = list(live)
         if self.notice_ticks:
             self.notice_ticks -= 1
             if not self.notice_ticks:
                 self.notice = ""
+        screen, message = self.screen, self.message
+        events: list[Event] = []
         if self.screen in online.ONLINE_SCREENS:
             online.ONLINE_SCREENS[self.screen](self, live, presses)
-            return []
-        handler = getattr(self, f"_tick_{self.screen}")
-        events: list[Event] = handler(live, presses, pads, anything)
+        else:
+            events = getattr(self, f"_tick_{self.screen}")(live, presses, pads, anything)
+        if self.screen != screen:
+            self._left(screen, message)
         return events
+
+    def _left(self, screen: str, message: str) -> None:
+        """The flow has just left `screen`: what that screen said (a replay SAVED AS,
+        a refusal) and an unanswered "are you sure" stay behind; a line set on the way
+        out (HERE COMES A NEW CHALLENGER, OPPONENT LEFT) is the next screen's."""
+        if self.message == message:
+            self.message = ""
+        self.confirming, self.confirm_answer = "", CONFIRM_NO
 
     # -- online play (game.app.online) ----------------------------------------------------
 
@@ -198,7 +232,16 @@ class Flow:
         online.type_text(self, text)
 
     def key_named(self, name: str) -> None:
+        if name == "mute":
+            if self.screen != "address":  # there, M is a letter of a host's name
+                self.toggle_mute()
+            return
         online.key_named(self, name)
+
+    def toggle_mute(self) -> None:
+        """M: the sound off or back on, and a line saying which."""
+        self.muted = not self.muted
+        self.announce("SOUND OFF" if self.muted else "SOUND ON", 1.5)
 
     def announce(self, text: str, seconds: float = 3.0) -> None:
         """Show `text` at the bottom of every screen for a while."""
@@ -248,10 +291,17 @@ class Flow:
     ) -> list[Event]:
         self.idle_ticks = 0 if anything else self.idle_ticks + 1
         press = first_press(presses)
+        if self.confirming:
+            if self.answered(press):
+                self.quit = True
+            return []
         self.cursor = move_cursor(self.cursor, press, len(TITLE_ITEMS))
+        self.title_cursor = self.cursor
         if press.confirm or press.start:
             choice = TITLE_ITEMS[self.cursor]
-            if choice == "1P VS CPU":
+            if choice in LEAVING_ITEMS:
+                self.ask(choice)
+            elif choice == "1P VS CPU":
                 self._to_select(
                     [
                         Side(cpu=False, device=device_of(presses)),
@@ -274,11 +324,21 @@ class Flow:
                 self._to_controls("title")
             elif choice == "SOUND":
                 self._to_sound("title")
-            else:
-                self.quit = True
         elif self.idle_ticks >= ATTRACT_AFTER_TICKS:
             self.start_attract()
         return []
+
+    def ask(self, item: str) -> None:
+        """A leaving item chosen: "are you sure" first, NO chosen."""
+        self.confirming, self.confirm_answer = item, CONFIRM_NO
+
+    def answered(self, press: MenuPress) -> bool:
+        """One tick of the "are you sure" on screen: True once answered YES; NO (or kick,
+        or start) puts the menu back as it was."""
+        self.confirm_answer, yes = answer_confirm(self.confirm_answer, press)
+        if yes is not None:
+            self.confirming, self.confirm_answer = "", CONFIRM_NO
+        return bool(yes)
 
     def _to_select(self, sides: list[Side]) -> None:
         count = len(self.roster)
@@ -314,11 +374,12 @@ class Flow:
             if side.device == UNJOINED:
                 self._join(side, presses)
                 continue
+            source = side.device
             press = presses[side.device] if 0 <= side.device < len(presses) else NO_PRESS
             if solo and not side.ready and not press.any():
-                press = first_press(presses)
+                press, source = first_press(presses), device_of(presses)
                 if press.confirm or press.start:
-                    side.device = device_of(presses)
+                    side.device = source
             if side.ready:
                 if press.back and not any(c.ready for c in cpus):
                     side.ready = False
@@ -327,7 +388,8 @@ class Flow:
                 self.to_title()
                 return []
             side.fighter = (side.fighter + press.right - press.left) % count
-            if press.up or press.down:
+            fresh = self._fresh[source] if 0 <= source < len(self._fresh) else NO_PRESS
+            if (press.up or press.down) and (fresh.up or fresh.down):  # (held: no flicker)
                 side.kids = not self.kids_on(self.sides.index(side))
             if press.confirm or press.start:
                 side.ready = readied_now = True
@@ -432,6 +494,10 @@ class Flow:
         if not waiting and self.message:
             self.message = ""
         press = first_press(presses)
+        if self.confirming and not waiting:
+            if self.answered(press):
+                self.to_title()
+            return []
         self.cursor = move_cursor(self.cursor, press, len(PAUSE_ITEMS))
         if waiting:
             return []
@@ -449,8 +515,8 @@ class Flow:
                 self._to_controls("pause")
             elif choice == "SOUND":
                 self._to_sound("pause")
-            else:
-                self.to_title()
+            elif choice in LEAVING_ITEMS:
+                self.ask(choice)
         return []
 
     def _tick_results(
@@ -461,7 +527,9 @@ class Flow:
             online.tick_online_results(self, press)
             return []
         self.cursor = move_cursor(self.cursor, press, len(RESULT_ITEMS))
-        if press.confirm or press.start:
+        # Punch or Enter only: Esc (the keyboard's start), pressed to pause or to get
+        # away, must not pick REMATCH.
+        if press.confirm:
             choice = RESULT_ITEMS[self.cursor]
             if choice == "REMATCH":
                 for side in self.sides:
@@ -636,7 +704,7 @@ class Flow:
     def to_title(self) -> None:
         online.leave_online(self)
         self.screen = "title"
-        self.cursor = 0
+        self.cursor = self.title_cursor  # where it was left: the item last chosen
         self.idle_ticks = 0
         self.session = None
         self.message = ""

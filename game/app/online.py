@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 
 from game.app.devices import NEUTRAL_PAD, MenuPress, Pad, to_buttons
 from game.app.menus import (
+    ALONE_RESULT_ITEMS,
     MENU_AFTER_MATCH_TICKS,
     ONLINE_ITEMS,
     ONLINE_PAUSE_ITEMS,
@@ -101,6 +102,7 @@ class OnlineLink:
     hint: str = ""  # while connecting: no answer yet (it goes on trying)
     ended_why: str = ""  # a match cut short: why (the results' heading)
     told_gone: bool = False  # the results have said the other side has gone
+    offered: tuple[str, ...] = ()  # the results menu's items as last answered
 
 
 def start_online(flow: Flow, role: int, where: str = "", *, fighter: int = 0) -> None:
@@ -434,6 +436,8 @@ def _online_over(flow: Flow, message: str) -> None:
             flow.online.hub.close()
     flow.screen = "results"
     flow.cursor = len(result_items(flow)) - 1  # on TITLE: a rematch is not possible
+    if flow.online is not None:
+        flow.online.offered = result_items(flow)
     flow.message = message
     flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
 
@@ -449,6 +453,7 @@ def tick_online_match(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> 
         if flow.over_ticks >= RESULTS_AFTER_TICKS:
             flow.screen = "results"
             flow.cursor = 0
+            link.offered = result_items(flow)
             flow.menu_locked, flow.menu_lock_ticks = True, MENU_AFTER_MATCH_TICKS
             if not flow.session.over:  # a host's tick limit (a scripted run) ended it
                 flow.message = f"THE HOST ENDED THE MATCH AT TICK {flow.session.tick}"
@@ -458,13 +463,17 @@ def tick_online_match(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> 
 def tick_online_pause(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None:
     """START online: a menu over the match, which runs on (the other side plays)."""
     press = first_press(presses)
-    flow.cursor = move_cursor(flow.cursor, press, len(ONLINE_PAUSE_ITEMS))
-    if press.start or press.back or (press.confirm and flow.cursor == 0):
-        flow.screen = "match"
-    elif press.confirm:
-        leave_online(flow)
-        flow.to_title()
-        return
+    if flow.confirming:  # LEAVE MATCH: "are you sure" (the match runs on meanwhile)
+        if flow.answered(press):
+            leave_online(flow)
+            flow.to_title()
+            return
+    else:
+        flow.cursor = move_cursor(flow.cursor, press, len(ONLINE_PAUSE_ITEMS))
+        if press.start or press.back or (press.confirm and flow.cursor == 0):
+            flow.screen = "match"
+        elif press.confirm:
+            flow.ask(ONLINE_PAUSE_ITEMS[flow.cursor])
     _step_online(flow, live)
     return
 
@@ -488,14 +497,18 @@ def tick_online_results(flow: Flow, press: MenuPress) -> None:
             flow.message = _desync_said(flow, link.peer)
         elif not flow.message or flow.message == "THE OTHER SIDE WANTS A REMATCH":
             flow.message = "OPPONENT LEFT" if link.peer.peer_left else "OPPONENT DISCONNECTED"
-    flow.cursor = move_cursor(flow.cursor, press, len(RESULT_ITEMS))
-    if not (press.confirm or press.start):
+    items = result_items(flow)
+    if link.offered and link.offered != items:
+        # The other side has gone (REMATCH and CHARACTER SELECT went): the cursor stays
+        # on its item, or goes to TITLE.
+        was = link.offered[min(flow.cursor, len(link.offered) - 1)]
+        flow.cursor = items.index(was) if was in items else len(items) - 1
+    link.offered = items
+    flow.cursor = move_cursor(flow.cursor, press, len(items))
+    if not press.confirm:  # (not start: Esc must not pick REMATCH)
         return
-    choice = RESULT_ITEMS[flow.cursor]
-    gone = link.peer is None or link.peer.gone
-    if choice in ("REMATCH", "CHARACTER SELECT") and gone:
-        flow.message = flow.message or "THE OTHER SIDE HAS GONE"
-    elif choice == "REMATCH":
+    choice = items[flow.cursor]
+    if choice == "REMATCH":
         link.rematch = True
         _connect(flow)
     elif choice == "SAVE REPLAY":
@@ -532,7 +545,7 @@ def tick_watching(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> None
 
 def _spectator_results(flow: Flow, press: MenuPress) -> None:
     flow.cursor = move_cursor(flow.cursor, press, len(WATCH_RESULT_ITEMS))
-    if not (press.confirm or press.start):
+    if not press.confirm:
         return
     choice = WATCH_RESULT_ITEMS[flow.cursor]
     link = flow.online
@@ -546,9 +559,16 @@ def _spectator_results(flow: Flow, press: MenuPress) -> None:
 
 
 def result_items(flow: Flow) -> tuple[str, ...]:
-    """The results menu: a spectator's has no REMATCH or CHARACTER SELECT."""
-    watching = flow.online is not None and flow.online.spectator is not None
-    return WATCH_RESULT_ITEMS if watching else RESULT_ITEMS
+    """The results menu: a spectator's has no REMATCH or CHARACTER SELECT, nor has a
+    player's once the other side has gone (left, disconnected, out of sync)."""
+    link = flow.online
+    if link is None:
+        return RESULT_ITEMS
+    if link.spectator is not None:
+        return WATCH_RESULT_ITEMS
+    if link.peer is None or link.peer.gone:
+        return ALONE_RESULT_ITEMS
+    return RESULT_ITEMS
 
 
 # The flow's screens this module runs: flow.tick(pads) hands them the live pads and

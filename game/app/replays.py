@@ -2,7 +2,8 @@
 
 Replays go to `$XDG_DATA_HOME/chibi-shock/replays/` (`~/.local/share/chibi-shock/...`
 when unset), one file per match, named for when it was played, who fought and who won:
-`2026-12-14_1530-12_kiko-vs-tetsu_kiko-wins.replay.json`. Writing goes through
+`2026-12-14_1530-12_kiko-vs-tetsu_kiko-wins.replay.json`; in a mirror match the winner
+is named with its side, `kiko-vs-kiko_kiko-p2-wins`. Writing goes through
 `replay.save_replay` (a temporary file renamed into place), so a crash leaves no half
 file; a name already taken gets a counter rather than replacing an older match.
 """
@@ -36,9 +37,10 @@ class ReplayStore:
         """Write `replay` under a new name; `names` are the fighters' display names and
         `winner` the match result ("p1", "p2", "draw" or "" if unfinished)."""
         stamp = self.now().strftime("%Y-%m-%d_%H%M-%S")
+        mirror = names[0].lower() == names[1].lower()
         result = {
-            "p1": f"{names[0]}-wins",
-            "p2": f"{names[1]}-wins",
+            "p1": f"{names[0]}-p1-wins" if mirror else f"{names[0]}-wins",
+            "p2": f"{names[1]}-p2-wins" if mirror else f"{names[1]}-wins",
             "draw": "draw",
         }.get(winner, "unfinished")
         stem = _slug(f"{stamp}_{names[0]}-vs-{names[1]}_{result}")
@@ -68,12 +70,17 @@ def _slug(text: str) -> str:
 
 
 def title_of(path: Path) -> str:
-    """A listing line: 2026-12-14 15:30 KIKO VS TETSU, KIKO WINS."""
+    """A listing line: 2026-12-14 15:30 KIKO VS TETSU, KIKO WINS (a mirror match's
+    winner with its side: KIKO VS KIKO, P2 KIKO WINS)."""
     stem = path.name[: -len(SUFFIX)] if path.name.endswith(SUFFIX) else path.stem
     parts = stem.split("_")
     if len(parts) >= 4 and re.fullmatch(r"\d{4}-\d{2}-\d{2}", parts[0]):
         when = f"{parts[0]} {parts[1][:2]}:{parts[1][2:4]}"
         fight = parts[2].replace("-vs-", " VS ").upper()
-        result = parts[3].replace("-", " ").upper()
+        side = re.fullmatch(r"(.+)-(p[12])-wins(-\d+)?", parts[3])
+        if side:  # a mirror match: kiko-p2-wins
+            result = f"{side[2]} {side[1]} wins".replace("-", " ").upper()
+        else:
+            result = parts[3].replace("-", " ").upper()
         return f"{when}  {fight}, {result}"
     return stem.upper()

@@ -17,6 +17,8 @@ from game.app.flow import (
     Flow,
 )
 from game.app.menus import (
+    CONFIRM_ITEMS,
+    CONFIRM_QUESTIONS,
     ONLINE_ITEMS,
     ONLINE_PAUSE_ITEMS,
     PAUSE_ITEMS,
@@ -31,7 +33,7 @@ from game.render.hud import GOLD, RED, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import CameraRig, Presentation, camera_target
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
-from game.sim.state import DRAW, PLAYER_NAMES, new_game
+from game.sim.state import DRAW, new_game
 from game.sim.view import REASON_TEXT, MatchView, extract
 
 ASPECT = 16 / 9
@@ -159,6 +161,7 @@ def menu_key(
         tuple(flow.replay_files) if flow.screen == "replays" else (),
         flow.volumes if flow.screen == "sound" else None,
         online_key(flow) if flow.online is not None or flow.screen == "address" else None,
+        (flow.confirming, flow.confirm_answer),
     )
 
 
@@ -304,6 +307,26 @@ def draw_menu(
             batch.text("PRESS START", width / 2, 676 * u, 30 * u, WHITE, align="center")
     if screen in ("match", "online_pause") and flow.online is not None:
         _net_hud(batch, flow, width, u)
+    if flow.confirming:
+        _confirm(batch, flow, width, u)
+
+
+def _confirm(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
+    """ "Are you sure": a small panel over the menu, YES / NO (NO chosen at first)."""
+    question = CONFIRM_QUESTIONS.get(flow.confirming, "ARE YOU SURE?")
+    panel_w = max(460 * u, batch.atlas.measure(question, 44 * u) + 80 * u)
+    batch.box((width - panel_w) / 2, 300 * u, panel_w, 150 * u, (0.05, 0.04, 0.1, 0.92))
+    batch.text(question, width / 2, 318 * u, 44 * u, WHITE, align="center")
+    for i, item in enumerate(CONFIRM_ITEMS):
+        chosen = i == flow.confirm_answer
+        batch.text(
+            f"> {item} <" if chosen else item,
+            width / 2 + (i - 0.5) * 200 * u,
+            384 * u,
+            44 * u,
+            GOLD if chosen else GREY,
+            align="center",
+        )
 
 
 def _online_menu(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
@@ -472,17 +495,11 @@ def _results(
     end); returns the number of round lines."""
     heading, lines = "DRAW GAME", []
     if view is not None:
-        mirror = view.fighters[0].name == view.fighters[1].name
-
-        def who(result: str | None) -> str:
-            """The winner's name; in a mirror match with the player (KIKO P2)."""
-            name = view.name_of(result)
-            return f"{name} {result.upper()}" if mirror and result in PLAYER_NAMES else name
-
+        # (In a mirror match, with the side: P2 KIKO WINS.)
         if view.winner not in (None, DRAW):
-            heading = f"{who(view.winner)} WINS"
+            heading = f"{view.name_of(view.winner)} WINS"
         lines = [
-            f"ROUND {r.round}: {who(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
+            f"ROUND {r.round}: {view.name_of(r.winner)}  ({REASON_TEXT.get(r.reason, r.reason)})"
             for r in view.results
         ]
     if title is not None:  # a short reason large; a long one (a desync's dump) wrapped

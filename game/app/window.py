@@ -42,13 +42,14 @@ from game.sim.view import MatchView
 log = logging.getLogger(__name__)
 
 FRAME_CAP_HZ = 60
-# Keys the flow hears by name (the JOIN address field, F1's network panel).
+# Keys the flow hears by name (the JOIN address field, F1's network panel, M's mute).
 NAMED_KEYS = {
     glfw.KEY_BACKSPACE: "backspace",
     glfw.KEY_ENTER: "enter",
     glfw.KEY_KP_ENTER: "enter",
     glfw.KEY_ESCAPE: "escape",
     glfw.KEY_F1: "f1",
+    glfw.KEY_M: "mute",
 }
 GAMEPAD_SLOTS = 16  # glfw.JOYSTICK_1 .. JOYSTICK_16; device index = 2 + jid
 
@@ -141,8 +142,6 @@ class GameWindow:
             self._typed.append(named)
         if key == glfw.KEY_F11 or (key == glfw.KEY_ENTER and mods & glfw.MOD_ALT):
             self.toggle_fullscreen()
-        elif key == glfw.KEY_M:
-            self.mixer.muted = not self.mixer.muted
 
     def _on_char(self, window: object, codepoint: int) -> None:
         self._typed.append(chr(codepoint))
@@ -230,6 +229,7 @@ class GameWindow:
                 tick_before = flow.session.tick if flow.session is not None else -1
                 glance = Glance.of(flow)
                 flow.tick(pads, key=self._key_went_down)
+                self.mixer.muted = flow.muted  # (M: the flow says SOUND OFF / ON)
                 if flow.volumes is not applied:  # set at start, or on the SOUND screen
                     applied = flow.volumes
                     applied.apply(self.mixer)

@@ -109,10 +109,19 @@ class MatchView(NamedTuple):
     banner_tone: str
 
     def name_of(self, result: str | None) -> str:
-        """A winner as the screens say it: the fighter's name, or DRAW."""
+        """A winner as the screens say it: the fighter's name (in a mirror match with
+        the side, P1 KIKO), or DRAW."""
         if result in (None, DRAW):
             return "DRAW"
-        return self.fighters[PLAYER_NAMES.index(result)].name.upper()
+        player = PLAYER_NAMES.index(result)
+        mirror = self.fighters[0].fighter_id == self.fighters[1].fighter_id
+        return side_name(self.fighters[player].name.upper(), player, mirror)
+
+
+def side_name(name: str, player: int, mirror: bool) -> str:
+    """A fighter's name as the banners say it: in a mirror match both sides have it, so
+    the player comes first (P2 KIKO)."""
+    return f"{PLAYER_NAMES[player].upper()} {name}" if mirror else name
 
 
 def extract(state: GameState) -> MatchView:
@@ -120,7 +129,8 @@ def extract(state: GameState) -> MatchView:
     mirror = len({state.fighter_def(entity).id for entity in state.fighters}) == 1
     fighters = tuple(_fighter_view(state, entity, mirror) for entity in state.fighters)
     match = state.match
-    banner, tone = _banner(state, fighters[0].name.upper(), fighters[1].name.upper())
+    left, right = (side_name(f.name.upper(), i, mirror) for i, f in enumerate(fighters))
+    banner, tone = _banner(state, left, right)
     return MatchView(
         tick=state.tick,
         fighters=(fighters[0], fighters[1]),
