@@ -4,15 +4,32 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from game.render.hud import BAR_HEALTH, BAR_LOST, BAR_LOW, draw_hud
+from game.render.hud import (
+    BAR_HEALTH,
+    BAR_LOST,
+    BAR_LOW,
+    MARKER_SIZE_PX,
+    draw_hud,
+    draw_markers,
+    hud_boxes,
+)
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
 from game.sim.view import MatchView, extract
 
 
+class Atlas:
+    """Text as wide as 0.6 of its size a character (near enough the real font's)."""
+
+    def measure(self, text: str, size: float) -> float:
+        return 0.6 * size * len(text)
+
+
 @dataclass
 class Recording:
     """Stands in for an OverlayBatch: keeps every box and text line laid out."""
+
+    atlas: Atlas = field(default_factory=Atlas)
 
     boxes: list[tuple[float, float, float, float, tuple[float, ...]]] = field(default_factory=list)
     texts: list[tuple[str, float, float, float]] = field(default_factory=list)
@@ -55,3 +72,33 @@ def test_what_is_left_of_a_health_bar_stays_at_the_outer_edge(
         else:
             assert abs((fx + fw) - (bx + bw)) < 1e-6  # touches the right (outer) edge
             assert fx > width / 2
+
+
+def test_a_marker_keeps_off_the_hud(roster: dict[str, FighterDef]) -> None:
+    """Over a head in the open: drawn where asked. Just beside a round win square: moved
+    clear of it. Under a health bar or the timer: left out (not pushed onto the head)."""
+    view = extract(new_game(roster, ("kiko", "bonbon")))
+    width, height = 1280, 720
+    boxes = hud_boxes(view, width, height, Atlas().measure)
+    bar_top = 34
+    timer_x = width / 2
+
+    def drawn(spot: tuple[float, float]) -> list[tuple[str, float, float, float]]:
+        batch = Recording()
+        draw_markers(batch, view, (spot, None), width, height)  # type: ignore[arg-type]
+        return batch.texts
+
+    assert [(t, x) for t, x, _, _ in drawn((640.0, 400.0))] == [("P1", 640.0)]
+    pip = boxes[2]  # player 1's first round win square, at its bar's inner end
+    beside = drawn((pip[0] + pip[2] + 10.0, bar_top + 26 + 14 + MARKER_SIZE_PX + 10 + 8))
+    assert len(beside) == 1
+    label, x, y, size = beside[0]
+    w = Atlas().measure(label, size)
+    marker = (x - w / 2, y, w, size)
+    assert not any(
+        marker[0] < b[0] + b[2] and b[0] < marker[0] + w and y < b[1] + b[3] and b[1] < y + size
+        for b in boxes
+    )
+    assert drawn((200.0, 90.0)) == []  # the marker would be on player 1's bar
+    assert drawn((timer_x, 120.0)) == []  # on the timer
+    assert drawn((640.0, 20.0)) == []  # off the top

@@ -81,3 +81,60 @@ def test_alpha_one_or_no_previous_draws_the_view_itself(target: Any, base: Match
     # With nothing to blend from, alpha changes nothing (not even the pose's frame).
     assert picture(target, base, None, 0.3) == exact
     assert picture(target, base, before, 0.3) != exact
+
+
+def _fighter_pixels(target: Any, view: MatchView, player: int, rig: CameraRig) -> Any:
+    """Where player's fighter is drawn: the pixels that change when it is taken away."""
+    import numpy as np
+
+    away = view.fighters[player]._replace(position=(0.0, -40.0, 0.0))
+    fighters = list(view.fighters)
+    fighters[player] = away
+    gone = view._replace(fighters=(fighters[0], fighters[1]))
+    shown = np.asarray(target.frame(view, Presentation(camera=rig), WORLD), dtype=np.int16)
+    hidden = np.asarray(target.frame(gone, Presentation(camera=rig), WORLD), dtype=np.int16)
+    return np.abs(shown - hidden).max(axis=2) > 8
+
+
+@pytest.mark.parametrize("pair", [("purin", "tetsu"), ("tetsu", "purin")])
+def test_the_markers_stand_above_the_highest_point_of_each_head(
+    target: Any, shipped_roster: dict[str, FighterDef], pair: tuple[str, str]
+) -> None:
+    """Purin's cherry and Tetsu's antenna included: the spot a marker stands on is at or
+    above the topmost drawn pixel of that fighter (read from the picture)."""
+    import numpy as np
+
+    from game.render.presentation import camera_target
+    from game.render.renderer import view_projection
+
+    view = extract(new_game(shipped_roster, pair))
+    rig = camera_target(view)
+    size = target.size
+    for player in (0, 1):
+        spot = target.renderer.head_top_on_screen(
+            view.fighters[player], 1.0, view_projection(rig, size), size
+        )
+        assert spot is not None
+        rows = np.nonzero(_fighter_pixels(target, view, player, rig).any(axis=1))[0]
+        assert spot[1] <= rows.min() + 1, (pair[player], spot, rows.min())
+        assert spot[1] >= rows.min() - 6  # and just above it, not floating off
+
+
+def test_a_taller_hat_raises_the_head_box(shipped_roster: dict[str, FighterDef]) -> None:
+    """Nothing per fighter: the head's highest point is the model's own, so a new model
+    with something taller on its head joint (a hat's point, 30 cm up) reaches that high;
+    what hangs on another joint does not count."""
+    import numpy as np
+
+    from game.render.model import FighterModel, load_model
+    from game.sim.skeleton import JOINT_INDEX
+
+    model = load_model(shipped_roster["kiko"])
+    low, high = model.head_box
+    assert 0.25 < high[1] < 0.35  # a round head, nothing on it
+    hat, hand = np.zeros((1, 10), dtype=np.float32), np.zeros((1, 10), dtype=np.float32)
+    hat[0, 1], hat[0, 9] = high[1] + 0.3, JOINT_INDEX["head"]
+    hand[0, 1], hand[0, 9] = 2.0, JOINT_INDEX[next(j for j in JOINT_INDEX if j != "head")]
+    tall = FighterModel(np.concatenate([model.vertices, hat, hand]), model.indices, model.source)
+    assert tall.head_box[1][1] == pytest.approx(high[1] + 0.3)
+    assert tuple(tall.head_box[0]) == tuple(low)

@@ -7,6 +7,8 @@ lays them out and picks the colours.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from game.render.overlay import Color, OverlayBatch
 from game.sim import view as match_view
 from game.sim.view import MatchView
@@ -19,8 +21,14 @@ BAR_TOP_PX = 34
 BAR_HEIGHT_PX = 26
 # The big banner's top, as a share of the frame's height: below the fighters' feet.
 BANNER_TOP = 0.79
-# The highest a P1 / P2 marker goes (at 720 lines): just under the HUD.
-MARKER_TOP_PX = 100
+# A P1 / P2 marker: its size, and its gap above the head's highest point (at 720 lines).
+MARKER_SIZE_PX = 30
+MARKER_GAP_PX = 10
+# The timer's text size, and the room kept for it (its width either side of the centre).
+TIMER_SIZE_PX = 64
+TIMER_HALF_WIDTH_PX = 48
+NAME_SIZE_PX = 30
+Box = tuple[float, float, float, float]  # x, y (top left), width, height, in pixels
 # Who is who: player 1 red, player 2 blue (their markers, their shields).
 PLAYER_COLORS: tuple[Color, Color] = ((1.0, 0.32, 0.26, 1.0), (0.3, 0.6, 1.0, 1.0))
 BAR_BACK: Color = (0.08, 0.06, 0.1, 0.85)
@@ -34,14 +42,57 @@ TONE_COLORS: dict[str, Color] = {
 }
 
 
+def _bar_x(player: int, width: int, unit: float) -> float:
+    """The left end of player's health bar: player 1's on the left, player 2's mirrored."""
+    margin, bar_w = 40 * unit, width * 0.36
+    return margin if player == 0 else width - margin - bar_w
+
+
+def _pip_x(player: int, i: int, x: float, bar_w: float, unit: float) -> float:
+    """The left of round win `i`'s square under player's bar, from its inner end."""
+    return x + (bar_w - 22 * unit * (i + 1)) if player == 0 else x + 22 * unit * i
+
+
+def hud_boxes(
+    view: MatchView, width: int, height: int, measure: Callable[[str, float], float]
+) -> tuple[Box, ...]:
+    """Where `draw_hud` draws, as `measure` (the atlas's) sizes text: each bar in its
+    frame, each name, each round win square, the timer. A P1 / P2 marker is kept off
+    them."""
+    unit = height / 720.0
+    bar_w, bar_h, top = width * 0.36, BAR_HEIGHT_PX * unit, BAR_TOP_PX * unit
+    boxes: list[Box] = []
+    for player, fighter in enumerate(view.fighters):
+        x = _bar_x(player, width, unit)
+        boxes.append((x - 3 * unit, top - 3 * unit, bar_w + 6 * unit, bar_h + 6 * unit))
+        name_w = measure(fighter.name.upper(), NAME_SIZE_PX * unit)
+        name_x = x if player == 0 else x + bar_w - name_w
+        boxes.append((name_x, top + bar_h + 8 * unit, name_w, NAME_SIZE_PX * unit * 1.15))
+        for i in range(view.rounds_to_win):
+            pip = _pip_x(player, i, x, bar_w, unit)
+            boxes.append((pip, top + bar_h + 14 * unit, 16 * unit, 16 * unit))
+    boxes.append(
+        (
+            width / 2.0 - TIMER_HALF_WIDTH_PX * unit,
+            top - 10 * unit,
+            2 * TIMER_HALF_WIDTH_PX * unit,
+            TIMER_SIZE_PX * unit * 1.15,
+        )
+    )
+    return tuple(boxes)
+
+
+def _overlaps(a: Box, b: Box) -> bool:
+    return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+
+
 def draw_hud(batch: OverlayBatch, view: MatchView, width: int, height: int) -> None:
     unit = height / 720.0
-    margin = 40 * unit
     bar_w, bar_h = width * 0.36, BAR_HEIGHT_PX * unit
     top = BAR_TOP_PX * unit
     for player, fighter in enumerate(view.fighters):
         share = fighter.health / fighter.max_health
-        x = margin if player == 0 else width - margin - bar_w
+        x = _bar_x(player, width, unit)
         batch.box(x - 3 * unit, top - 3 * unit, bar_w + 6 * unit, bar_h + 6 * unit, BAR_BACK)
         batch.box(x, top, bar_w, bar_h, BAR_LOST)
         fill = bar_w * share
@@ -52,14 +103,16 @@ def draw_hud(batch: OverlayBatch, view: MatchView, width: int, height: int) -> N
         align = "left" if player == 0 else "right"
         name_x = x if player == 0 else x + bar_w
         name = fighter.name.upper()
-        batch.text(name, name_x, top + bar_h + 8 * unit, 30 * unit, WHITE, align=align)
+        batch.text(name, name_x, top + bar_h + 8 * unit, NAME_SIZE_PX * unit, WHITE, align=align)
         wins = view.wins[player]
         for i in range(view.rounds_to_win):
-            cx = x + (bar_w - 22 * unit * (i + 1)) if player == 0 else x + 22 * unit * i
+            cx = _pip_x(player, i, x, bar_w, unit)
             color = GOLD if i < wins else (0.2, 0.2, 0.25, 0.9)
             batch.box(cx, top + bar_h + 14 * unit, 16 * unit, 16 * unit, color)
     seconds = view.timer_seconds
-    batch.text(f"{seconds:02d}", width / 2.0, top - 10 * unit, 64 * unit, WHITE, align="center")
+    batch.text(
+        f"{seconds:02d}", width / 2.0, top - 10 * unit, TIMER_SIZE_PX * unit, WHITE, align="center"
+    )
     message, color = banner(view)
     if message:
         # In the floor band below the fighters' feet, where it hides neither head.
@@ -117,17 +170,44 @@ def draw_captions(
 
 
 def draw_markers(
-    batch: OverlayBatch, spots: tuple[tuple[float, float] | None, ...], height: int
+    batch: OverlayBatch,
+    view: MatchView,
+    spots: tuple[tuple[float, float] | None, ...],
+    width: int,
+    height: int,
 ) -> None:
-    """P1 / P2 over each fighter's head, in the player's colour; `spots[i]` is where
-    player i's head top is on screen (pixels from the top left), None when not in view."""
+    """P1 / P2 over each fighter's head, in the player's colour; `spots[i]` is where the
+    highest point of player i's head (a cherry, an antenna, a hat on it) is on screen,
+    pixels from the top left, None when not in view. A marker that would land on the HUD
+    (or off the top) is left out: none among the bars, nor one pushed down onto the head."""
     unit = height / 720.0
+    size = MARKER_SIZE_PX * unit
+    taken = hud_boxes(view, width, height, batch.atlas.measure)
     for player, spot in enumerate(spots):
         if spot is None:
             continue
         x, y = spot
-        size = 30 * unit
-        top = y - size - 10 * unit
-        if top < MARKER_TOP_PX * unit:
-            continue  # a head up by the health bars: no marker among them, nor on the head
-        batch.text(f"P{player + 1}", x, top, size, PLAYER_COLORS[player], align="center")
+        label = f"P{player + 1}"
+        top = y - size - MARKER_GAP_PX * unit
+        w = batch.atlas.measure(label, size)
+        box = (x - w / 2.0, top, w, size)
+        if top < 0:
+            continue
+        # Clear of the HUD where it can be: as it is, or moved sideways by no more than
+        # its own width (past a round win square); else left out.
+        shifts = sorted(
+            {0.0}
+            | {
+                shift
+                for hud in taken
+                if _overlaps(box, hud)
+                for shift in (hud[0] - (box[0] + w), hud[0] + hud[2] - box[0])
+                if abs(shift) <= w
+            },
+            key=abs,
+        )
+        for shift in shifts:
+            moved = (box[0] + shift, top, w, size)
+            if not any(_overlaps(moved, hud) for hud in taken):
+                batch.text(label, x + shift, top, size, PLAYER_COLORS[player], align="center")
+                break

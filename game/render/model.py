@@ -9,6 +9,7 @@ baked into that joint's axes, so each vertex belongs to exactly one joint.
 
 from __future__ import annotations
 
+import functools
 import logging
 import stat
 import struct
@@ -39,6 +40,15 @@ class FighterModel:
     @property
     def triangle_count(self) -> int:
         return len(self.indices) // 3
+
+    @functools.cached_property
+    def head_box(self) -> tuple[FloatArray, FloatArray]:
+        """The head joint's vertices' bounds in its own axes (lowest, highest corner):
+        the head and everything on it (eyes, a cherry, an antenna, a hat)."""
+        rows = self.vertices[self.vertices[:, 9] == JOINT_INDEX["head"]][:, 0:3]
+        if not len(rows):  # (a model with nothing on its head joint: a point there)
+            rows = np.zeros((1, 3), dtype=np.float32)
+        return rows.min(axis=0), rows.max(axis=0)
 
 
 # A fighter's model is a few hundred KiB; a bigger file is refused before it is read.

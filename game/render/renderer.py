@@ -228,10 +228,7 @@ class Renderer:
         rig = presentation.camera if presentation and presentation.camera else None
         rig = rig or camera_target(view)
         shake = presentation.shake_offset() if presentation else (0.0, 0.0, 0.0)
-        eye = glm.vec3(*rig.eye) + glm.vec3(*shake)
-        target = glm.vec3(*rig.target) + glm.vec3(*shake) * 0.5
-        look = glm.lookAt(eye, target, glm.vec3(0.0, 1.0, 0.0))
-        proj = glm.perspective(glm.radians(FOV_DEG), width / max(1, height), 0.1, 60.0)
+        eye, look, proj = camera_matrices(rig, size, shake)
         view_proj = _mul(proj, look)
         fog = (6.0, 26.0)
 
@@ -271,12 +268,16 @@ class Renderer:
         if options.overlay and options.markers:
             # No marker over a fighter lying knocked out: the round is over for them.
             spots = tuple(
-                None if f.knocked_out else self._head_top_on_screen(f, alpha, view_proj, size)
+                None
+                if f.knocked_out
+                else self.head_top_on_screen(f, alpha, view_proj, size, options)
                 for f in drawn
             )
+            # (What the HUD shows where a marker might go: the names and rounds.)
+            hud = (tuple(f.name for f in view.fighters), view.rounds_to_win)
             self.markers.draw(
-                (spots, width, height),
-                lambda batch: draw_markers(batch, spots, height),
+                (spots, width, height, hud),
+                lambda batch: draw_markers(batch, view, spots, width, height),
                 width,
                 height,
             )
@@ -359,19 +360,29 @@ class Renderer:
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
 
-    def _head_top_on_screen(
-        self, fighter: FighterView, alpha: float, view_proj: glm.mat4, size: tuple[int, int]
+    def head_top_on_screen(
+        self,
+        fighter: FighterView,
+        alpha: float,
+        view_proj: glm.mat4,
+        size: tuple[int, int],
+        options: DrawOptions = DEFAULT_OPTIONS,
     ) -> tuple[float, float] | None:
-        """Where the top of the fighter's drawn head is on screen (whole pixels from the top
-        left), in whatever pose it is (standing, crouching, lying); None behind the eye."""
-        definition = self.roster[fighter.fighter_id]
-        frame = float(fighter.frame) - (0.0 if fighter.frozen else 1.0 - alpha)
-        head = self._posed(definition, fighter.pose, max(0.0, frame))[JOINT_INDEX["head"]]
-        # The head joint is the head sphere's centre; its top one radius (as S' scales it) up.
-        hx, hy, hz = (float(v) for v in head[:3, 3])
-        top = definition.skeleton.head_radius_m * max(1.0, fighter.head_scale[1])
-        wx, wy, wz = _to_world(fighter, (hx, hy, hz))
-        clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy + top, wz, 1.0))
+        """Where the highest point of the fighter's drawn head is on screen (whole pixels
+        from the top left), straight above the head joint, in whatever pose it is
+        (standing, crouching, lying); None behind the eye. The height is the model's own:
+        the head mesh with all that hangs on it (a cherry, an antenna, a hat), as the pose
+        turns it and S' scales it, so a fighter with a tall hat needs nothing here."""
+        _, model = self.model(self.roster[fighter.fighter_id], fighter.palette)
+        low, high = model.head_box
+        joints, scales = self.joint_matrices(fighter, alpha, options)
+        head = JOINT_INDEX["head"]
+        matrix = joints[head].T  # (stored column-major for the shader)
+        corners = np.array(list(itertools.product(*zip(low, high, strict=True))), dtype="f4")
+        local = (corners * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
+        hx, _, hz = (float(v) for v in matrix[:3, 3])
+        wx, wy, wz = _to_world(fighter, (hx, float(local[:, 1].max()), hz))
+        clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy, wz, 1.0))
         if clip.w <= 1e-6:
             return None
         width, height = size
@@ -472,6 +483,24 @@ class Renderer:
         self.ctx.disable(moderngl.DEPTH_TEST)
         self.debug_vao.render(moderngl.LINES, vertices=len(rows))
         self.ctx.enable(moderngl.DEPTH_TEST)
+
+
+def camera_matrices(
+    rig: CameraRig, size: tuple[int, int], shake: Vec3 = (0.0, 0.0, 0.0)
+) -> tuple[glm.vec3, glm.mat4, glm.mat4]:
+    """The eye, the look-at and the projection matrices a frame of `size` is drawn with."""
+    width, height = size
+    eye = glm.vec3(*rig.eye) + glm.vec3(*shake)
+    target = glm.vec3(*rig.target) + glm.vec3(*shake) * 0.5
+    look = glm.lookAt(eye, target, glm.vec3(0.0, 1.0, 0.0))
+    proj = glm.perspective(glm.radians(FOV_DEG), width / max(1, height), 0.1, 60.0)
+    return eye, look, proj
+
+
+def view_projection(rig: CameraRig, size: tuple[int, int]) -> glm.mat4:
+    """World to clip space for a frame of `size` seen from `rig` (no shake)."""
+    _, look, proj = camera_matrices(rig, size)
+    return _mul(proj, look)
 
 
 def _between(previous: FighterView | None, current: FighterView, alpha: float) -> FighterView:
