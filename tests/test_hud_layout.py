@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from game.render.hud import (
     BAR_HEALTH,
     BAR_LOST,
@@ -16,32 +14,7 @@ from game.render.hud import (
 from game.sim.fighters import FighterDef
 from game.sim.state import new_game
 from game.sim.view import MatchView, extract
-
-
-class Atlas:
-    """Text as wide as 0.6 of its size a character (near enough the real font's)."""
-
-    def measure(self, text: str, size: float) -> float:
-        return 0.6 * size * len(text)
-
-
-@dataclass
-class Recording:
-    """Stands in for an OverlayBatch: keeps every box and text line laid out."""
-
-    atlas: Atlas = field(default_factory=Atlas)
-
-    boxes: list[tuple[float, float, float, float, tuple[float, ...]]] = field(default_factory=list)
-    texts: list[tuple[str, float, float, float]] = field(default_factory=list)
-
-    def box(self, x: float, y: float, w: float, h: float, color: tuple[float, ...]) -> None:
-        self.boxes.append((x, y, w, h, color))
-
-    def text(
-        self, text: str, x: float, y: float, size: float, *args: object, **kw: object
-    ) -> float:
-        self.texts.append((text, x, y, size))
-        return 0.0
+from tests.recording import Atlas, Recording
 
 
 def with_health(view: MatchView, shares: tuple[float, float]) -> MatchView:

@@ -244,3 +244,97 @@ def test_the_online_menu_keeps_the_match_and_its_health_bars_in_view(
     yellow = (np.abs(frame[:45] - np.array([250, 209, 46])).max(axis=2) < 40).mean()
     assert yellow > 0.05, f"no health bars above the menu (yellow share {yellow:.3f})"
     assert gold_share(frame, slice(50, 110)) > 0.004  # MENU
+
+
+def _laid_out(flow: Flow, width: int = 1280, height: int = 720, atlas: Any = None) -> Any:
+    """What the flow's screen lays over the scene, recorded (no GL; with `atlas`, text
+    measured as the game's font draws it)."""
+    from game.app.screens import draw_menu
+    from tests.recording import Recording
+
+    batch = Recording(atlas) if atlas is not None else Recording()
+    view = flow.session.view if flow.session is not None else None
+    draw_menu(batch, flow, default_bindings(), width, height, True, view)
+    return batch
+
+
+@pytest.mark.parametrize("fighter", range(5))
+def test_the_select_descriptions_read_at_960x540_on_a_dark_panel(
+    target: Any, shipped_roster: dict[str, FighterDef], fighter: int
+) -> None:
+    from game.looks import look_of
+
+    flow = Flow(shipped_roster)
+    step(flow, Pad(punch=True))  # 1P VS CPU
+    flow.sides[0].fighter = fighter
+    flow.sides[1].fighter = (fighter + 1) % len(shipped_roster)
+    batch = _laid_out(flow, 960, 540, target.renderer.overlay.atlas)
+    for side in flow.sides:
+        fighter_id = flow.fighter_ids[side.fighter]
+        words = look_of(fighter_id).description.split()
+        assert words, fighter_id
+        lines = [t for t in batch.texts if t[0].split() and t[0].split()[0] in words]
+        lines = [t for t in lines if " ".join(t[0].split()) in " ".join(words)]
+        assert lines, fighter_id
+        for text, x, y, size in lines:
+            assert size >= 20, (text, size)  # pixels, at 960x540
+            behind = batch.boxes_behind(x, y + size / 2)
+            dark = [b for b in behind if sum(b[4][:3]) < 0.5 and b[4][3] >= 0.6]
+            assert dark, f"no dark band behind {text!r}"
+
+
+def test_watch_does_not_say_choose_your_fighter(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    step(flow, Pad(down=True))
+    step(flow, Pad(down=True))
+    step(flow, Pad(punch=True))  # WATCH
+    assert all(s.cpu for s in flow.sides)
+    said = [t[0] for t in _laid_out(flow).texts]
+    assert "CHOOSE YOUR FIGHTER" not in said and any("CPU VS CPU" in t for t in said)
+    flow = Flow(roster)
+    step(flow, Pad(punch=True))  # 1P VS CPU: the player chooses theirs
+    assert "CHOOSE YOUR FIGHTER" in [t[0] for t in _laid_out(flow).texts]
+
+
+def test_a_select_screen_line_keeps_off_the_side_labels(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    step(flow, Pad(punch=True))
+    flow.message = "HERE COMES A NEW CHALLENGER!"
+    batch = _laid_out(flow)
+    (_, _, my, msize), *_ = [t for t in batch.texts if t[0] == flow.message]
+    band = [b for b in batch.boxes_behind(640, my + msize / 2)]
+    bottom = max([my + msize * 1.2, *(b[1] + b[3] for b in band)])
+    label_top = min(t[2] for t in batch.texts if t[0] in ("P1", "CPU"))
+    assert bottom <= label_top, (bottom, label_top)
+
+
+def test_the_controls_heading_stands_clear_of_the_key_headers(
+    roster: dict[str, FighterDef],
+) -> None:
+    flow = Flow(roster, screen="controls")
+    texts = {t[0]: t for t in _laid_out(flow).texts}
+    _, _, heading_y, heading_size = texts["CONTROLS"]
+    _, _, keys_y, keys_size = texts["P1 KEYS"]
+    assert keys_y >= heading_y + heading_size + 4  # a line's height and a gap
+    assert texts["UP"][2] >= keys_y + keys_size + 4
+
+
+def test_are_you_sure_is_drawn_with_no_chosen(roster: dict[str, FighterDef]) -> None:
+    bindings = default_bindings()
+    for screen, item, question in (
+        ("title", "QUIT", "QUIT THE GAME?"),
+        ("pause", "QUIT TO TITLE", "QUIT THE MATCH?"),
+        ("online_pause", "LEAVE MATCH", "LEAVE THE MATCH?"),
+    ):
+        flow = Flow(roster, screen=screen)
+        asked = menu_key(flow, bindings, True)
+        flow.ask(item)
+        assert menu_key(flow, bindings, True) != asked
+        said = [t[0] for t in _laid_out(flow).texts]
+        assert question in said and "> NO <" in said and "YES" in said, screen
+
+
+def test_m_says_sound_off_on_screen(roster: dict[str, FighterDef]) -> None:
+    flow = Flow(roster)
+    flow.key_named("mute")
+    assert "SOUND OFF" in [t[0] for t in _laid_out(flow).texts]

@@ -33,6 +33,7 @@ from game.render.hud import GOLD, RED, WHITE
 from game.render.overlay import Color, OverlayBatch, OverlayRenderer
 from game.render.presentation import CameraRig, Presentation, camera_target
 from game.render.renderer import DEFAULT_OPTIONS, DrawOptions, Renderer
+from game.sim.fighters import FighterDef
 from game.sim.state import DRAW, new_game
 from game.sim.view import REASON_TEXT, MatchView, extract
 
@@ -44,6 +45,12 @@ DIM: Color = (0.0, 0.0, 0.0, 0.55)
 GREY: Color = (0.75, 0.78, 0.85, 1.0)
 SELECTED: Color = (0.2, 0.35, 0.75, 0.9)  # behind selected text (the address to replace)
 TITLE_PULL = 1.6
+# The select screen's fighter description (sizes at 720 lines, the first that fits in two
+# lines: 28 is 21 pixels at 960x540) and its CPU level / Kids mode line, on a dark panel.
+SELECT_TEXT_PX = (28.0, 25.0, 22.0)
+SELECT_SETTING_PX = 26.0
+SELECT_PANEL: Color = (0.04, 0.03, 0.08, 0.72)
+SELECT_PANEL_TOP_PX = 556
 TITLE_RAISE_M = 0.55
 
 
@@ -315,7 +322,9 @@ def _confirm(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
     """ "Are you sure": a small panel over the menu, YES / NO (NO chosen at first)."""
     question = CONFIRM_QUESTIONS.get(flow.confirming, "ARE YOU SURE?")
     panel_w = max(460 * u, batch.atlas.measure(question, 44 * u) + 80 * u)
-    batch.box((width - panel_w) / 2, 300 * u, panel_w, 150 * u, (0.05, 0.04, 0.1, 0.92))
+    left = (width - panel_w) / 2
+    batch.box(left - 3 * u, 297 * u, panel_w + 6 * u, 156 * u, GOLD)  # its frame
+    batch.box(left, 300 * u, panel_w, 150 * u, (0.05, 0.04, 0.1, 1.0))
     batch.text(question, width / 2, 318 * u, 44 * u, WHITE, align="center")
     for i, item in enumerate(CONFIRM_ITEMS):
         chosen = i == flow.confirm_answer
@@ -391,13 +400,11 @@ def _online_select(batch: OverlayBatch, flow: Flow, width: int, u: float) -> Non
     if link.role == 0:
         doing += f": tell the other side your address ({local_address()})"
     batch.text(doing, width / 2, 110 * u, 30 * u, GREY, align="center")
-    batch.text(f"< {fighter.name.upper()} >", width / 2, 520 * u, 52 * u, WHITE, align="center")
-    description = look_of(fighter.id).description or f"{fighter.material.name} head"
-    for row, line in enumerate(_wrap(batch, description, 22 * u, width * 0.6)):
-        batch.text(line, width / 2, (578 + 26 * row) * u, 22 * u, GREY, align="center")
+    batch.text(f"< {fighter.name.upper()} >", width / 2, 494 * u, 52 * u, WHITE, align="center")
+    bottom = _about(batch, fighter, "", width / 2, width * 0.6, u)
     batch.text(
-        "LEFT / RIGHT: choose   PUNCH: ready   KICK: back", width / 2, 668 * u, 24 * u, GREY,
-        align="center",
+        "LEFT / RIGHT: choose   PUNCH: ready   KICK: back", width / 2, bottom + 14 * u, 24 * u,
+        GREY, align="center",
     )  # fmt: skip
     if flow.message:
         _backed(batch, flow.message, width / 2, 160 * u, 28 * u, RED, u)
@@ -582,47 +589,79 @@ def _sound(batch: OverlayBatch, flow: Flow, width: int, u: float) -> None:
 
 
 def _select(batch: OverlayBatch, flow: Flow, width: int, height: int, u: float) -> None:
-    batch.text("CHOOSE YOUR FIGHTER", width / 2, 40 * u, 56 * u, GOLD, align="center")
-    if flow.message:
-        batch.text(flow.message, width / 2, 100 * u, 34 * u, (1.0, 0.4, 0.3, 1.0), align="center")
+    # WATCH has no one of "your" own: the player picks both CPU fighters.
+    watching = bool(flow.sides) and all(s.cpu for s in flow.sides)
+    heading = "CHOOSE THE FIGHTERS: CPU VS CPU" if watching else "CHOOSE YOUR FIGHTER"
+    batch.text(heading, width / 2, 40 * u, 56 * u, GOLD, align="center")
+    if flow.message:  # (HERE COMES A NEW CHALLENGER!) between the heading and the labels
+        _backed(batch, flow.message, width / 2, 104 * u, 26 * u, RED, u)
     ids = flow.fighter_ids
     for i, side in enumerate(flow.sides):
         fighter = flow.roster[ids[side.fighter]]
         x = width * (0.25 if i == 0 else 0.75)
         who = "CPU" if side.cpu else f"P{i + 1}"
-        batch.text(who, x, 130 * u, 40 * u, GREY, align="center")
+        batch.text(who, x, 138 * u, 40 * u, GREY, align="center")
         if side.device == UNJOINED:
-            batch.text("PRESS PUNCH TO JOIN", x, 520 * u, 36 * u, WHITE, align="center")
+            batch.text("PRESS PUNCH TO JOIN", x, 500 * u, 36 * u, WHITE, align="center")
             continue
+        if i == 1 and flow.sides[0].fighter == side.fighter:
+            batch.text("SECOND COLOURS", x, 466 * u, 24 * u, GREY, align="center")
         batch.text(
             f"< {fighter.name.upper()} >",
             x,
-            520 * u,
+            494 * u,
             52 * u,
             GOLD if side.ready else WHITE,
             align="center",
         )
-        # What the fighter is like, in words; the head's material under it.
-        description = look_of(fighter.id).description or f"{fighter.material.name} head"
-        for row, line in enumerate(_wrap(batch, description, 22 * u, width * 0.44)):
-            batch.text(line, x, (578 + 26 * row) * u, 22 * u, GREY, align="center")
-        if i == 1 and flow.sides[0].fighter == side.fighter:
-            batch.text("SECOND COLOURS", x, 480 * u, 24 * u, GREY, align="center")
+        # What the fighter is like, in words (the head's material without one), and the
+        # CPU level or Kids mode: on a dark panel, large enough to read at 960x540, over
+        # whatever floor or fighter is behind.
+        setting = ""
         if side.cpu:
-            batch.text(
-                f"LEVEL: {LEVEL_NAMES[side.level].upper()} (up/down)",
-                x,
-                632 * u,
-                26 * u,
-                WHITE,
-                align="center",
-            )
+            setting = f"LEVEL: {LEVEL_NAMES[side.level].upper()} (up/down)"
         elif fighter.showcase:
             # Kids mode: one button three times plays the fighter's showcase combo.
-            kids = "ON" if flow.kids_on(i) else "OFF"
-            batch.text(f"KIDS MODE: {kids} (up/down)", x, 632 * u, 26 * u, WHITE, align="center")
+            setting = f"KIDS MODE: {'ON' if flow.kids_on(i) else 'OFF'} (up/down)"
+        bottom = _about(batch, fighter, setting, x, width * 0.47, u)
         if side.ready:
-            batch.text("READY", x, 660 * u, 34 * u, GOLD, align="center")
+            batch.text("READY", x, bottom + 4 * u, 34 * u, GOLD, align="center")
+
+
+def _about(
+    batch: OverlayBatch, fighter: FighterDef, setting: str, x: float, width: float, u: float
+) -> float:
+    """Under a fighter's name on a pick screen: what it is like, in words (the head's
+    material without them), and `setting` (its CPU level, Kids mode), on a dark panel
+    centred at x, large enough to read at 960x540 over any floor or fighter; returns the
+    panel's bottom."""
+    description = look_of(fighter.id).description or f"{fighter.material.name} head"
+    size, lines = _fitted(batch, description, SELECT_TEXT_PX, width, u)
+    rows = [(line, size, WHITE) for line in lines]
+    if setting:
+        rows.append((setting, SELECT_SETTING_PX * u, GREY))
+    step = 1.2
+    panel_w = max(batch.atlas.measure(text, s) for text, s, _ in rows) + 24 * u
+    panel_h = sum(s * step for _, s, _ in rows) + 12 * u
+    top = SELECT_PANEL_TOP_PX * u
+    batch.box(x - panel_w / 2, top, panel_w, panel_h, SELECT_PANEL)
+    y = top + 6 * u
+    for text, text_size, color in rows:
+        batch.text(text, x, y, text_size, color, align="center")
+        y += text_size * step
+    return top + panel_h
+
+
+def _fitted(
+    batch: OverlayBatch, text: str, sizes: tuple[float, ...], width: float, u: float
+) -> tuple[float, list[str]]:
+    """`text` wrapped at the largest of `sizes` (at 720 lines) that takes at most two
+    lines of `width`, else at the smallest; with that size in pixels."""
+    for size in sizes:
+        lines = _wrap(batch, text, size * u, width)
+        if len(lines) <= 2:
+            return size * u, lines
+    return sizes[-1] * u, _wrap(batch, text, sizes[-1] * u, width)
 
 
 def _wrap(batch: OverlayBatch, text: str, size_px: float, width: float) -> list[str]:
@@ -637,15 +676,16 @@ def _wrap(batch: OverlayBatch, text: str, size_px: float, width: float) -> list[
 
 
 def _controls(batch: OverlayBatch, bindings: Bindings, width: int, u: float) -> None:
-    batch.text("CONTROLS", width / 2, 60 * u, 72 * u, GOLD, align="center")
+    # The heading's line, then the P1 / P2 KEYS headers under it, clear of it.
+    batch.text("CONTROLS", width / 2, 36 * u, 72 * u, GOLD, align="center")
     for i, action in enumerate(ACTIONS):
-        y = 170 * u + i * 48 * u
+        y = 178 * u + i * 46 * u
         batch.text(action.upper(), width * 0.2, y, 32 * u, GREY)
         for p in (0, 1):
             keys = " / ".join(bindings.key_names[p].get(action, ()))
             batch.text(keys, width * (0.45 + 0.25 * p), y, 32 * u, WHITE)
-    batch.text("P1 KEYS", width * 0.45, 125 * u, 28 * u, GOLD)
-    batch.text("P2 KEYS", width * 0.70, 125 * u, 28 * u, GOLD)
+    batch.text("P1 KEYS", width * 0.45, 128 * u, 28 * u, GOLD)
+    batch.text("P2 KEYS", width * 0.70, 128 * u, 28 * u, GOLD)
     batch.text(
         "GAMEPAD: X punch, A kick, B guard, START pause; d-pad or left stick",
         width / 2,
