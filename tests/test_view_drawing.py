@@ -120,7 +120,7 @@ def test_the_markers_stand_above_the_highest_point_of_each_head(
         assert spot[1] >= rows.min() - 6  # and just above it, not floating off
 
 
-def test_a_taller_hat_raises_the_head_box(shipped_roster: dict[str, FighterDef]) -> None:
+def test_a_taller_hat_raises_the_head_top(shipped_roster: dict[str, FighterDef]) -> None:
     """Nothing per fighter: the head's highest point is the model's own, so a new model
     with something taller on its head joint (a hat's point, 30 cm up) reaches that high;
     what hangs on another joint does not count."""
@@ -130,11 +130,11 @@ def test_a_taller_hat_raises_the_head_box(shipped_roster: dict[str, FighterDef])
     from game.sim.skeleton import JOINT_INDEX
 
     model = load_model(shipped_roster["kiko"])
-    low, high = model.head_box
-    assert 0.25 < high[1] < 0.35  # a round head, nothing on it
+    top = float(model.head_points[:, 1].max())
+    assert 0.25 < top < 0.35  # a round head, nothing on it
     hat, hand = np.zeros((1, 10), dtype=np.float32), np.zeros((1, 10), dtype=np.float32)
-    hat[0, 1], hat[0, 9] = high[1] + 0.3, JOINT_INDEX["head"]
+    hat[0, 1], hat[0, 9] = top + 0.3, JOINT_INDEX["head"]
     hand[0, 1], hand[0, 9] = 2.0, JOINT_INDEX[next(j for j in JOINT_INDEX if j != "head")]
     tall = FighterModel(np.concatenate([model.vertices, hat, hand]), model.indices, model.source)
-    assert tall.head_box[1][1] == pytest.approx(high[1] + 0.3)
-    assert tuple(tall.head_box[0]) == tuple(low)
+    assert float(tall.head_points[:, 1].max()) == pytest.approx(top + 0.3)
+    assert len(tall.head_points) == len(model.head_points) + 1

@@ -42,13 +42,13 @@ class FighterModel:
         return len(self.indices) // 3
 
     @functools.cached_property
-    def head_box(self) -> tuple[FloatArray, FloatArray]:
-        """The head joint's vertices' bounds in its own axes (lowest, highest corner):
-        the head and everything on it (eyes, a cherry, an antenna, a hat)."""
+    def head_points(self) -> FloatArray:
+        """The head joint's vertices in its own axes, (n, 3): the head and everything on
+        it (eyes, a cherry, an antenna, a hat), where its highest point is found."""
         rows = self.vertices[self.vertices[:, 9] == JOINT_INDEX["head"]][:, 0:3]
         if not len(rows):  # (a model with nothing on its head joint: a point there)
-            rows = np.zeros((1, 3), dtype=np.float32)
-        return rows.min(axis=0), rows.max(axis=0)
+            return np.zeros((1, 3), dtype=np.float32)
+        return np.unique(rows, axis=0)
 
 
 # A fighter's model is a few hundred KiB; a bigger file is refused before it is read.

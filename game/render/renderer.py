@@ -374,12 +374,12 @@ class Renderer:
         the head mesh with all that hangs on it (a cherry, an antenna, a hat), as the pose
         turns it and S' scales it, so a fighter with a tall hat needs nothing here."""
         _, model = self.model(self.roster[fighter.fighter_id], fighter.palette)
-        low, high = model.head_box
         joints, scales = self.joint_matrices(fighter, alpha, options)
         head = JOINT_INDEX["head"]
         matrix = joints[head].T  # (stored column-major for the shader)
-        corners = np.array(list(itertools.product(*zip(low, high, strict=True))), dtype="f4")
-        local = (corners * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
+        # Every point of the head as drawn (a few thousand: a box's corners, turned with
+        # the head, would stand well above a round head tilted forward).
+        local = (model.head_points * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
         hx, _, hz = (float(v) for v in matrix[:3, 3])
         wx, wy, wz = _to_world(fighter, (hx, float(local[:, 1].max()), hz))
         clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy, wz, 1.0))
