@@ -33,11 +33,13 @@ class Glance:
     cursor: int
     picked: tuple[bool, ...]
     volumes: tuple[tuple[str, int], ...] = ()
+    asking: tuple[str, int] = ("", 0)  # an "are you sure" open, and its answer chosen
 
     @staticmethod
     def of(flow: Flow) -> Glance:
         picked = tuple(side.ready for side in flow.sides)
-        return Glance(flow.screen, flow.cursor, picked, flow.volumes.percent)
+        asking = (flow.confirming, flow.confirm_answer)
+        return Glance(flow.screen, flow.cursor, picked, flow.volumes.percent, asking)
 
 
 def menu_sound(before: Glance, after: Glance) -> str | None:
@@ -53,6 +55,10 @@ def menu_sound(before: Glance, after: Glance) -> str | None:
             return None  # the attract mode comes and goes by itself
         deeper = DEPTH.get(after.screen, 1) > DEPTH.get(before.screen, 1)
         return "confirm" if deeper else "back"
+    if after.asking[0] != before.asking[0]:  # "are you sure" opened, or answered NO
+        return "confirm" if after.asking[0] else "back"
+    if after.asking != before.asking:
+        return "move"  # YES / NO
     if after.screen == "select" and sum(after.picked) > sum(before.picked):
         return "pick"
     if after.screen == "select" and sum(after.picked) < sum(before.picked):
