@@ -224,8 +224,8 @@ def draw_menu(
 ) -> None:
     u = height / 720.0
     screen = flow.screen
-    if flow.notice:
-        batch.text(flow.notice, width / 2, 690 * u, 24 * u, WHITE, align="center")
+    if flow.notice:  # (SOUND OFF, GAMEPAD 2 CONNECTED) at the bottom, over any scene
+        _backed(batch, flow.notice, width / 2, 690 * u, 22 * u, WHITE, u)
     if screen == "title":
         batch.text(
             "CHIBI SHOCK",
@@ -241,7 +241,7 @@ def draw_menu(
         batch.text(
             title_hint(bindings),
             width / 2,
-            668 * u,
+            660 * u,
             24 * u,
             GREY,
             align="center",
