@@ -6,7 +6,7 @@ from game.render.hud import (
     BAR_HEALTH,
     BAR_LOST,
     BAR_LOW,
-    MARKER_SIZE_PX,
+    HeadSpot,
     draw_hud,
     draw_markers,
     hud_boxes,
@@ -47,31 +47,39 @@ def test_what_is_left_of_a_health_bar_stays_at_the_outer_edge(
             assert fx > width / 2
 
 
-def test_a_marker_keeps_off_the_hud(roster: dict[str, FighterDef]) -> None:
-    """Over a head in the open: drawn where asked. Just beside a round win square: moved
-    clear of it. Under a health bar or the timer: left out (not pushed onto the head)."""
+def test_a_marker_keeps_off_the_hud_and_off_the_head(roster: dict[str, FighterDef]) -> None:
+    """Over a head in the open: drawn over its highest point. Just beside a round win
+    square: moved clear of it. A head up among the bars: beside the head, on the outer
+    side (player 1 left, player 2 right). Nowhere clear: left out."""
     view = extract(new_game(roster, ("kiko", "bonbon")))
     width, height = 1280, 720
     boxes = hud_boxes(view, width, height, Atlas().measure)
-    bar_top = 34
-    timer_x = width / 2
 
-    def drawn(spot: tuple[float, float]) -> list[tuple[str, float, float, float]]:
+    def drawn(spot: HeadSpot, player: int = 0) -> list[tuple[float, float, float, float]]:
         batch = Recording()
-        draw_markers(batch, view, (spot, None), width, height)  # type: ignore[arg-type]
-        return batch.texts
+        spots = (spot, None) if player == 0 else (None, spot)
+        draw_markers(batch, view, spots, width, height)  # type: ignore[arg-type]
+        return [marker_box(t) for t in batch.texts]
 
-    assert [(t, x) for t, x, _, _ in drawn((640.0, 400.0))] == [("P1", 640.0)]
+    def marker_box(text: tuple[str, float, float, float]) -> tuple[float, float, float, float]:
+        label, x, y, size = text
+        w = Atlas().measure(label, size)
+        return (x - w / 2, y, w, size)
+
+    def overlaps(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+        across = a[0] < b[0] + b[2] and b[0] < a[0] + a[2]
+        return across and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+
+    (x, y, w, size), *more = drawn(HeadSpot(640, 400, 560, 720))
+    assert not more and x + w / 2 == 640 and y + size <= 400  # above the highest point
     pip = boxes[2]  # player 1's first round win square, at its bar's inner end
-    beside = drawn((pip[0] + pip[2] + 10.0, bar_top + 26 + 14 + MARKER_SIZE_PX + 10 + 8))
-    assert len(beside) == 1
-    label, x, y, size = beside[0]
-    w = Atlas().measure(label, size)
-    marker = (x - w / 2, y, w, size)
-    assert not any(
-        marker[0] < b[0] + b[2] and b[0] < marker[0] + w and y < b[1] + b[3] and b[1] < y + size
-        for b in boxes
-    )
-    assert drawn((200.0, 90.0)) == []  # the marker would be on player 1's bar
-    assert drawn((timer_x, 120.0)) == []  # on the timer
-    assert drawn((640.0, 20.0)) == []  # off the top
+    beside_pip = HeadSpot(round(pip[0] + pip[2] + 10), 122, 400, 620)
+    (marker,) = drawn(beside_pip)
+    assert not any(overlaps(marker, b) for b in boxes) and marker[1] + marker[3] <= 122
+    for player, head in ((0, HeadSpot(300, 70, 220, 380)), (1, HeadSpot(900, 70, 820, 980))):
+        (marker,) = drawn(head, player)  # up among the bars: beside the head
+        assert not any(overlaps(marker, b) for b in boxes)
+        assert not overlaps(marker, (head.left, head.y, head.right - head.left, 300))
+        assert (marker[0] + marker[2] <= head.left) if player == 0 else (marker[0] >= head.right)
+    assert drawn(HeadSpot(300, 40, 10, 600)) == []  # in the bar, the head as wide as it
+    assert drawn(HeadSpot(640, 10, 500, 780)) == []  # off the top, the bars either side

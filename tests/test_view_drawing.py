@@ -97,11 +97,12 @@ def _fighter_pixels(target: Any, view: MatchView, player: int, rig: CameraRig) -
 
 
 @pytest.mark.parametrize("pair", [("purin", "tetsu"), ("tetsu", "purin")])
-def test_the_markers_stand_above_the_highest_point_of_each_head(
+def test_the_markers_know_the_highest_point_of_each_head(
     target: Any, shipped_roster: dict[str, FighterDef], pair: tuple[str, str]
 ) -> None:
-    """Purin's cherry and Tetsu's antenna included: the spot a marker stands on is at or
-    above the topmost drawn pixel of that fighter (read from the picture)."""
+    """Purin's cherry and Tetsu's antenna included: the head's highest point on screen
+    is the topmost drawn pixel of that fighter (read from the picture), in its column,
+    and the head's reach left and right lies within the fighter's drawn columns."""
     import numpy as np
 
     from game.render.presentation import camera_target
@@ -111,13 +112,17 @@ def test_the_markers_stand_above_the_highest_point_of_each_head(
     rig = camera_target(view)
     size = target.size
     for player in (0, 1):
-        spot = target.renderer.head_top_on_screen(
+        spot = target.renderer.head_on_screen(
             view.fighters[player], 1.0, view_projection(rig, size), size
         )
         assert spot is not None
-        rows = np.nonzero(_fighter_pixels(target, view, player, rig).any(axis=1))[0]
-        assert spot[1] <= rows.min() + 1, (pair[player], spot, rows.min())
-        assert spot[1] >= rows.min() - 6  # and just above it, not floating off
+        drawn = _fighter_pixels(target, view, player, rig)
+        rows, columns = np.nonzero(drawn.any(axis=1))[0], np.nonzero(drawn.any(axis=0))[0]
+        top = rows.min()
+        assert top - 2 <= spot.y <= top + 2, (pair[player], spot, top)
+        top_columns = np.nonzero(drawn[top])[0]
+        assert top_columns.min() - 3 <= spot.x <= top_columns.max() + 3, (spot, top_columns)
+        assert columns.min() - 2 <= spot.left < spot.x < spot.right <= columns.max() + 2
 
 
 def test_a_taller_hat_raises_the_head_top(shipped_roster: dict[str, FighterDef]) -> None:

@@ -6,6 +6,9 @@
     title --(20 s idle)--> attract (CPU vs CPU, loops) --(any input)--> title
     title -> online (HOST | JOIN | WATCH): the screens of game/app/online.py
 
+QUIT (title), QUIT TO TITLE (pause) and LEAVE MATCH (online) ask "are you sure" first, NO
+chosen; menus stop at their ends and repeat a held direction (game/app/menus.py).
+
 `Flow.tick(pads)` takes each device's controls for the tick, moves the menus and
 advances the match's `MatchSession` (a person's side is a controller holding what their
 device reads this very tick; the CPU's is the CPU policy), and returns the tick's events.

@@ -8,6 +8,7 @@ lays them out and picks the colours.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 from game.render.overlay import Color, OverlayBatch
 from game.sim import view as match_view
@@ -29,6 +30,18 @@ TIMER_SIZE_PX = 64
 TIMER_HALF_WIDTH_PX = 48
 NAME_SIZE_PX = 30
 Box = tuple[float, float, float, float]  # x, y (top left), width, height, in pixels
+
+
+class HeadSpot(NamedTuple):
+    """A head on screen, in pixels from the top left: its highest point (a cherry's
+    stem, an antenna's tip, a hat's crown) and how far it reaches left and right."""
+
+    x: int
+    y: int
+    left: int
+    right: int
+
+
 # Who is who: player 1 red, player 2 blue (their markers, their shields).
 PLAYER_COLORS: tuple[Color, Color] = ((1.0, 0.32, 0.26, 1.0), (0.3, 0.6, 1.0, 1.0))
 BAR_BACK: Color = (0.08, 0.06, 0.1, 0.85)
@@ -64,7 +77,8 @@ def hud_boxes(
     boxes: list[Box] = []
     for player, fighter in enumerate(view.fighters):
         x = _bar_x(player, width, unit)
-        boxes.append((x - 3 * unit, top - 3 * unit, bar_w + 6 * unit, bar_h + 6 * unit))
+        # The bar in its frame, and the strip above it up to the frame's top edge.
+        boxes.append((x - 3 * unit, 0.0, bar_w + 6 * unit, top + bar_h + 3 * unit))
         name_w = measure(fighter.name.upper(), NAME_SIZE_PX * unit)
         name_x = x if player == 0 else x + bar_w - name_w
         boxes.append((name_x, top + bar_h + 8 * unit, name_w, NAME_SIZE_PX * unit * 1.15))
@@ -172,42 +186,44 @@ def draw_captions(
 def draw_markers(
     batch: OverlayBatch,
     view: MatchView,
-    spots: tuple[tuple[float, float] | None, ...],
+    spots: tuple[HeadSpot | None, ...],
     width: int,
     height: int,
 ) -> None:
-    """P1 / P2 over each fighter's head, in the player's colour; `spots[i]` is where the
-    highest point of player i's head (a cherry, an antenna, a hat on it) is on screen,
-    pixels from the top left, None when not in view. A marker that would land on the HUD
-    (or off the top) is left out: none among the bars, nor one pushed down onto the head."""
+    """P1 / P2 by each fighter's head, in the player's colour; `spots[i]` is where player
+    i's head is on screen (None: not in view). Over the head's highest point, moved
+    sideways by up to its width to keep off the HUD (bars, names, round wins, timer);
+    where a head stands up among the bars, beside the head at the height of its top
+    (player 1 on the left, player 2 on the right, else the other side); else left out:
+    never on a head, nor among the bars."""
     unit = height / 720.0
     size = MARKER_SIZE_PX * unit
+    gap = MARKER_GAP_PX * unit
     taken = hud_boxes(view, width, height, batch.atlas.measure)
     for player, spot in enumerate(spots):
         if spot is None:
             continue
-        x, y = spot
         label = f"P{player + 1}"
-        top = y - size - MARKER_GAP_PX * unit
         w = batch.atlas.measure(label, size)
-        box = (x - w / 2.0, top, w, size)
-        if top < 0:
-            continue
-        # Clear of the HUD where it can be: as it is, or moved sideways by no more than
-        # its own width (past a round win square); else left out.
+        above = (spot.x - w / 2.0, spot.y - gap - size)
         shifts = sorted(
             {0.0}
             | {
                 shift
                 for hud in taken
-                if _overlaps(box, hud)
-                for shift in (hud[0] - (box[0] + w), hud[0] + hud[2] - box[0])
+                if _overlaps((*above, w, size), hud)
+                for shift in (hud[0] - (above[0] + w), hud[0] + hud[2] - above[0])
                 if abs(shift) <= w
             },
             key=abs,
         )
-        for shift in shifts:
-            moved = (box[0] + shift, top, w, size)
-            if not any(_overlaps(moved, hud) for hud in taken):
-                batch.text(label, x + shift, top, size, PLAYER_COLORS[player], align="center")
+        beside = [spot.left - gap - w, spot.right + gap]  # left of the head, right of it
+        if player == 1:
+            beside.reverse()
+        tries = [(above[0] + shift, above[1]) for shift in shifts]
+        tries += [(left, float(spot.y)) for left in beside]  # its top level with the head's
+        for left, top in tries:
+            on_screen = top >= 0 and left >= 0 and left + w <= width
+            if on_screen and not any(_overlaps((left, top, w, size), hud) for hud in taken):
+                batch.text(label, left + w / 2.0, top, size, PLAYER_COLORS[player], align="center")
                 break

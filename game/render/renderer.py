@@ -25,7 +25,14 @@ from pyglm import glm
 from game.looks import look_of
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
-from game.render.hud import PLAYER_COLORS, draw_captions, draw_hud, draw_markers, hud_key
+from game.render.hud import (
+    PLAYER_COLORS,
+    HeadSpot,
+    draw_captions,
+    draw_hud,
+    draw_markers,
+    hud_key,
+)
 from game.render.model import FighterModel, FloatArray, load_model, recolored
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import FOV_DEG, CameraRig, Presentation, camera_target
@@ -268,9 +275,7 @@ class Renderer:
         if options.overlay and options.markers:
             # No marker over a fighter lying knocked out: the round is over for them.
             spots = tuple(
-                None
-                if f.knocked_out
-                else self.head_top_on_screen(f, alpha, view_proj, size, options)
+                None if f.knocked_out else self.head_on_screen(f, alpha, view_proj, size, options)
                 for f in drawn
             )
             # (What the HUD shows where a marker might go: the names and rounds.)
@@ -360,35 +365,39 @@ class Renderer:
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
 
-    def head_top_on_screen(
+    def head_on_screen(
         self,
         fighter: FighterView,
         alpha: float,
         view_proj: glm.mat4,
         size: tuple[int, int],
         options: DrawOptions = DEFAULT_OPTIONS,
-    ) -> tuple[float, float] | None:
-        """Where the highest point of the fighter's drawn head is on screen (whole pixels
-        from the top left), straight above the head joint, in whatever pose it is
-        (standing, crouching, lying); None behind the eye. The height is the model's own:
-        the head mesh with all that hangs on it (a cherry, an antenna, a hat), as the pose
-        turns it and S' scales it, so a fighter with a tall hat needs nothing here."""
+    ) -> HeadSpot | None:
+        """Where the fighter's drawn head is on screen (pixels from the top left): its
+        highest point and how far it reaches left and right, in whatever pose it is
+        (standing, crouching, lying); None behind the eye. All from the model's own head:
+        every point of the head mesh with all that hangs on it (a cherry, an antenna, a
+        hat), as the pose turns it and S' scales it, so a fighter with a tall hat needs
+        nothing here."""
         _, model = self.model(self.roster[fighter.fighter_id], fighter.palette)
         joints, scales = self.joint_matrices(fighter, alpha, options)
         head = JOINT_INDEX["head"]
         matrix = joints[head].T  # (stored column-major for the shader)
-        # Every point of the head as drawn (a few thousand: a box's corners, turned with
-        # the head, would stand well above a round head tilted forward).
         local = (model.head_points * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
-        hx, _, hz = (float(v) for v in matrix[:3, 3])
-        wx, wy, wz = _to_world(fighter, (hx, float(local[:, 1].max()), hz))
-        clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy, wz, 1.0))
-        if clip.w <= 1e-6:
+        place = np.array(_place(fighter).to_list(), dtype="f4")  # (column-major rows)
+        world = local @ place[:3, :3] + place[3, :3]
+        clip = np.hstack([world, np.ones((len(world), 1), dtype="f4")]) @ np.array(
+            view_proj.to_list(), dtype="f4"
+        )
+        front = clip[:, 3] > 1e-6
+        top = int(np.argmax(np.where(front, world[:, 1], -np.inf)))
+        if not front[top]:
             return None
         width, height = size
-        sx = (clip.x / clip.w * 0.5 + 0.5) * width
-        sy = (0.5 - clip.y / clip.w * 0.5) * height
-        return (round(sx), round(sy))
+        sx = (clip[front, 0] / clip[front, 3] * 0.5 + 0.5) * width
+        top_x = (clip[top, 0] / clip[top, 3] * 0.5 + 0.5) * width
+        top_y = (0.5 - clip[top, 1] / clip[top, 3] * 0.5) * height
+        return HeadSpot(round(top_x), round(top_y), round(sx.min()), round(sx.max()))
 
     def _posed(self, fighter: FighterDef, pose: str, frame: float) -> FloatArray:
         """Row-major joint matrices of a pose at a frame; whole frames are kept, since a
