@@ -50,6 +50,17 @@ class FighterModel:
             return np.zeros((1, 3), dtype=np.float32)
         return np.unique(rows, axis=0)
 
+    @functools.cached_property
+    def head_extremes(self) -> FloatArray:
+        """The few `head_points` that can be the head's farthest in some direction (its
+        highest, leftmost or rightmost however the pose turns it): the farthest point
+        along each of HEAD_DIRECTIONS, 512 spread over the sphere and the six axes.
+        A head of thousands of points reduces to a hundred or two, so the P1 / P2
+        markers can find them every frame; the farthest along a direction between two
+        sampled ones is off by about a millimetre on a round head."""
+        points = self.head_points
+        return np.unique(points[np.argmax(points @ HEAD_DIRECTIONS.T, axis=0)], axis=0)
+
 
 # A fighter's model is a few hundred KiB; a bigger file is refused before it is read.
 MAX_MODEL_BYTES = 32 << 20
@@ -136,6 +147,22 @@ def load_model(fighter: FighterDef) -> FighterModel:
     return FighterModel(
         np.concatenate(chunks).astype(np.float32), np.concatenate(index_chunks), path
     )
+
+
+def _spread_directions(count: int) -> FloatArray:
+    """`count` unit vectors spread evenly over the sphere (a Fibonacci lattice), and the
+    six axes."""
+    i = np.arange(count) + 0.5
+    y = 1.0 - 2.0 * i / count
+    turn = np.pi * (3.0 - np.sqrt(5.0)) * i
+    ring = np.sqrt(1.0 - y * y)
+    spread = np.stack([ring * np.cos(turn), y, ring * np.sin(turn)], axis=1)
+    axes = np.concatenate([np.eye(3), -np.eye(3)])
+    return np.concatenate([spread, axes]).astype(np.float32)
+
+
+# The directions a head's extremes are taken along (a constant, made once).
+HEAD_DIRECTIONS = _spread_directions(512)
 
 
 def _owning_joint(node: str, parents: dict[str, str]) -> str | None:

@@ -383,12 +383,11 @@ class Renderer:
         joints, scales = self.joint_matrices(fighter, alpha, options)
         head = JOINT_INDEX["head"]
         matrix = joints[head].T  # (stored column-major for the shader)
-        local = (model.head_points * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
+        local = (model.head_extremes * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
         place = np.array(_place(fighter).to_list(), dtype="f4")  # (column-major rows)
         world = local @ place[:3, :3] + place[3, :3]
-        clip = np.hstack([world, np.ones((len(world), 1), dtype="f4")]) @ np.array(
-            view_proj.to_list(), dtype="f4"
-        )
+        to_clip = np.array(view_proj.to_list(), dtype="f4")  # (column-major rows)
+        clip = world @ to_clip[:3] + to_clip[3]
         front = clip[:, 3] > 1e-6
         top = int(np.argmax(np.where(front, world[:, 1], -np.inf)))
         if not front[top]:
