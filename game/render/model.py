@@ -9,6 +9,7 @@ baked into that joint's axes, so each vertex belongs to exactly one joint.
 
 from __future__ import annotations
 
+import functools
 import logging
 import stat
 import struct
@@ -39,6 +40,26 @@ class FighterModel:
     @property
     def triangle_count(self) -> int:
         return len(self.indices) // 3
+
+    @functools.cached_property
+    def head_points(self) -> FloatArray:
+        """The head joint's vertices in its own axes, (n, 3): the head and everything on
+        it (eyes, a cherry, an antenna, a hat), where its highest point is found."""
+        rows = self.vertices[self.vertices[:, 9] == JOINT_INDEX["head"]][:, 0:3]
+        if not len(rows):  # (a model with nothing on its head joint: a point there)
+            return np.zeros((1, 3), dtype=np.float32)
+        return np.unique(rows, axis=0)
+
+    @functools.cached_property
+    def head_extremes(self) -> FloatArray:
+        """The few `head_points` that can be the head's farthest in some direction (its
+        highest, leftmost or rightmost however the pose turns it): the farthest point
+        along each of HEAD_DIRECTIONS, 512 spread over the sphere and the six axes.
+        A head of thousands of points reduces to a hundred or two, so the P1 / P2
+        markers can find them every frame; the farthest along a direction between two
+        sampled ones is off by about a millimetre on a round head."""
+        points = self.head_points
+        return np.unique(points[np.argmax(points @ HEAD_DIRECTIONS.T, axis=0)], axis=0)
 
 
 # A fighter's model is a few hundred KiB; a bigger file is refused before it is read.
@@ -126,6 +147,22 @@ def load_model(fighter: FighterDef) -> FighterModel:
     return FighterModel(
         np.concatenate(chunks).astype(np.float32), np.concatenate(index_chunks), path
     )
+
+
+def _spread_directions(count: int) -> FloatArray:
+    """`count` unit vectors spread evenly over the sphere (a Fibonacci lattice), and the
+    six axes."""
+    i = np.arange(count) + 0.5
+    y = 1.0 - 2.0 * i / count
+    turn = np.pi * (3.0 - np.sqrt(5.0)) * i
+    ring = np.sqrt(1.0 - y * y)
+    spread = np.stack([ring * np.cos(turn), y, ring * np.sin(turn)], axis=1)
+    axes = np.concatenate([np.eye(3), -np.eye(3)])
+    return np.concatenate([spread, axes]).astype(np.float32)
+
+
+# The directions a head's extremes are taken along (a constant, made once).
+HEAD_DIRECTIONS = _spread_directions(512)
 
 
 def _owning_joint(node: str, parents: dict[str, str]) -> str | None:

@@ -25,7 +25,14 @@ from pyglm import glm
 from game.looks import look_of
 from game.render import meshes
 from game.render.gl import Uniforms, load_program
-from game.render.hud import PLAYER_COLORS, draw_captions, draw_hud, draw_markers, hud_key
+from game.render.hud import (
+    PLAYER_COLORS,
+    HeadSpot,
+    draw_captions,
+    draw_hud,
+    draw_markers,
+    hud_key,
+)
 from game.render.model import FighterModel, FloatArray, load_model, recolored
 from game.render.overlay import OverlayRenderer
 from game.render.presentation import FOV_DEG, CameraRig, Presentation, camera_target
@@ -228,10 +235,7 @@ class Renderer:
         rig = presentation.camera if presentation and presentation.camera else None
         rig = rig or camera_target(view)
         shake = presentation.shake_offset() if presentation else (0.0, 0.0, 0.0)
-        eye = glm.vec3(*rig.eye) + glm.vec3(*shake)
-        target = glm.vec3(*rig.target) + glm.vec3(*shake) * 0.5
-        look = glm.lookAt(eye, target, glm.vec3(0.0, 1.0, 0.0))
-        proj = glm.perspective(glm.radians(FOV_DEG), width / max(1, height), 0.1, 60.0)
+        eye, look, proj = camera_matrices(rig, size, shake)
         view_proj = _mul(proj, look)
         fog = (6.0, 26.0)
 
@@ -271,12 +275,14 @@ class Renderer:
         if options.overlay and options.markers:
             # No marker over a fighter lying knocked out: the round is over for them.
             spots = tuple(
-                None if f.knocked_out else self._head_top_on_screen(f, alpha, view_proj, size)
+                None if f.knocked_out else self.head_on_screen(f, alpha, view_proj, size, options)
                 for f in drawn
             )
+            # (What the HUD shows where a marker might go: the names and rounds.)
+            hud = (tuple(f.name for f in view.fighters), view.rounds_to_win)
             self.markers.draw(
-                (spots, width, height),
-                lambda batch: draw_markers(batch, spots, height),
+                (spots, width, height, hud),
+                lambda batch: draw_markers(batch, view, spots, width, height),
                 width,
                 height,
             )
@@ -359,25 +365,38 @@ class Renderer:
         # The shader reads column-major mat4s.
         return np.ascontiguousarray(matrices.transpose(0, 2, 1)), scales
 
-    def _head_top_on_screen(
-        self, fighter: FighterView, alpha: float, view_proj: glm.mat4, size: tuple[int, int]
-    ) -> tuple[float, float] | None:
-        """Where the top of the fighter's drawn head is on screen (whole pixels from the top
-        left), in whatever pose it is (standing, crouching, lying); None behind the eye."""
-        definition = self.roster[fighter.fighter_id]
-        frame = float(fighter.frame) - (0.0 if fighter.frozen else 1.0 - alpha)
-        head = self._posed(definition, fighter.pose, max(0.0, frame))[JOINT_INDEX["head"]]
-        # The head joint is the head sphere's centre; its top one radius (as S' scales it) up.
-        hx, hy, hz = (float(v) for v in head[:3, 3])
-        top = definition.skeleton.head_radius_m * max(1.0, fighter.head_scale[1])
-        wx, wy, wz = _to_world(fighter, (hx, hy, hz))
-        clip = cast(glm.vec4, view_proj * glm.vec4(wx, wy + top, wz, 1.0))
-        if clip.w <= 1e-6:
+    def head_on_screen(
+        self,
+        fighter: FighterView,
+        alpha: float,
+        view_proj: glm.mat4,
+        size: tuple[int, int],
+        options: DrawOptions = DEFAULT_OPTIONS,
+    ) -> HeadSpot | None:
+        """Where the fighter's drawn head is on screen (pixels from the top left): its
+        highest point and how far it reaches left and right, in whatever pose it is
+        (standing, crouching, lying); None behind the eye. All from the model's own head:
+        every point of the head mesh with all that hangs on it (a cherry, an antenna, a
+        hat), as the pose turns it and S' scales it, so a fighter with a tall hat needs
+        nothing here."""
+        _, model = self.model(self.roster[fighter.fighter_id], fighter.palette)
+        joints, scales = self.joint_matrices(fighter, alpha, options)
+        head = JOINT_INDEX["head"]
+        matrix = joints[head].T  # (stored column-major for the shader)
+        local = (model.head_extremes * scales[head]) @ matrix[:3, :3].T + matrix[:3, 3]
+        place = np.array(_place(fighter).to_list(), dtype="f4")  # (column-major rows)
+        world = local @ place[:3, :3] + place[3, :3]
+        to_clip = np.array(view_proj.to_list(), dtype="f4")  # (column-major rows)
+        clip = world @ to_clip[:3] + to_clip[3]
+        front = clip[:, 3] > 1e-6
+        top = int(np.argmax(np.where(front, world[:, 1], -np.inf)))
+        if not front[top]:
             return None
         width, height = size
-        sx = (clip.x / clip.w * 0.5 + 0.5) * width
-        sy = (0.5 - clip.y / clip.w * 0.5) * height
-        return (round(sx), round(sy))
+        sx = (clip[front, 0] / clip[front, 3] * 0.5 + 0.5) * width
+        top_x = (clip[top, 0] / clip[top, 3] * 0.5 + 0.5) * width
+        top_y = (0.5 - clip[top, 1] / clip[top, 3] * 0.5) * height
+        return HeadSpot(round(top_x), round(top_y), round(sx.min()), round(sx.max()))
 
     def _posed(self, fighter: FighterDef, pose: str, frame: float) -> FloatArray:
         """Row-major joint matrices of a pose at a frame; whole frames are kept, since a
@@ -472,6 +491,24 @@ class Renderer:
         self.ctx.disable(moderngl.DEPTH_TEST)
         self.debug_vao.render(moderngl.LINES, vertices=len(rows))
         self.ctx.enable(moderngl.DEPTH_TEST)
+
+
+def camera_matrices(
+    rig: CameraRig, size: tuple[int, int], shake: Vec3 = (0.0, 0.0, 0.0)
+) -> tuple[glm.vec3, glm.mat4, glm.mat4]:
+    """The eye, the look-at and the projection matrices a frame of `size` is drawn with."""
+    width, height = size
+    eye = glm.vec3(*rig.eye) + glm.vec3(*shake)
+    target = glm.vec3(*rig.target) + glm.vec3(*shake) * 0.5
+    look = glm.lookAt(eye, target, glm.vec3(0.0, 1.0, 0.0))
+    proj = glm.perspective(glm.radians(FOV_DEG), width / max(1, height), 0.1, 60.0)
+    return eye, look, proj
+
+
+def view_projection(rig: CameraRig, size: tuple[int, int]) -> glm.mat4:
+    """World to clip space for a frame of `size` seen from `rig` (no shake)."""
+    _, look, proj = camera_matrices(rig, size)
+    return _mul(proj, look)
 
 
 def _between(previous: FighterView | None, current: FighterView, alpha: float) -> FighterView:
