@@ -12,6 +12,7 @@ import random
 import re
 import select
 import shutil
+import socket
 import subprocess
 import sys
 import tempfile
@@ -25,7 +26,7 @@ import numpy as np
 import pytest
 from PIL import ImageGrab
 
-from game.app.menus import PAUSE_ITEMS, TITLE_ITEMS
+from game.app.menus import LEAVING_ITEMS, PAUSE_ITEMS, TITLE_ITEMS
 
 ROOT = Path(__file__).resolve().parent.parent
 HEALTH_YELLOW = np.array([250, 209, 46])
@@ -136,6 +137,7 @@ class Game:
         self.process = process
         self.lines: list[str] = []
         self.said: list[str] = []
+        self._since = 0  # the first line that answers the last key sent
         self._changed = threading.Condition()
         self._readers = [
             threading.Thread(target=self._read, args=(process.stdout, self.lines), daemon=True),
@@ -161,12 +163,13 @@ class Game:
         return shown[-1] if shown else ""
 
     def wait_for(self, pattern: str, timeout_s: float = WAIT_S) -> str:
-        """The first status line from now on (or the current one) that matches `pattern`
-        (a regex); fails, quoting the last lines, if none comes in `timeout_s`."""
+        """The first status line that matches `pattern` (a regex) among those the game
+        printed since the last key this test sent (or the one on show when it was sent),
+        waiting for it; fails, quoting the last lines, if none comes in `timeout_s`."""
         wanted = re.compile(pattern)
         deadline = time.monotonic() + timeout_s
         with self._changed:
-            seen = max(len(self.lines) - 1, 0)
+            seen = self._since
             while True:
                 for line in self.lines[seen:]:
                     if line.startswith("status ") and wanted.search(line):
@@ -176,7 +179,7 @@ class Game:
                 if left <= 0 or self.process.poll() is not None:
                     break
                 self._changed.wait(min(left, 1.0))
-        tail = "\n".join(self.lines[-5:] + self.said[-5:])
+        tail = "\n".join(self.lines[-40:] + self.said[-8:])
         pytest.fail(f"the game never showed {pattern!r}; its last lines:\n{tail}")
 
     def tap(self, key: str) -> None:
@@ -186,21 +189,32 @@ class Game:
         time.sleep(0.1)
 
     def hold(self, key: str, seconds: float) -> None:
+        with self._changed:
+            # What the screen shows from now on answers this key (see wait_for).
+            self._since = max(len(self.lines) - 1, 0)
         xdotool(self.display, "keydown", key)
         time.sleep(seconds)
         xdotool(self.display, "keyup", key)
 
     def choose(self, items: tuple[str, ...], item: str) -> None:
         """On the menu on screen (of `items`), move the cursor onto `item` with the
-        player 1 keys (S down, W up) and press punch (F)."""
+        player 1 keys (S down, W up) and press punch (F); an item that leaves asks "are
+        you sure" first: YES."""
         target = items.index(item)
-        for _ in range(2 * len(items)):
-            cursor = int(re.search(r"cursor=(\d+)", self.wait_for("cursor=")).group(1))
-            if cursor == target:
-                break
-            self.tap("s" if cursor < target else "w")
-            self.wait_for(f"cursor={cursor + (1 if cursor < target else -1)} ")
+        shown = re.search(r"cursor=(\d+)", self.status)  # (the caller waited for the menu)
+        assert shown is not None, self.status
+        cursor = int(shown.group(1))
+        while cursor != target:
+            step = 1 if cursor < target else -1
+            self.tap("s" if step > 0 else "w")
+            cursor += step
+            self.wait_for(f"cursor={cursor} ")
         self.tap("f")
+        if item in LEAVING_ITEMS:  # "are you sure": NO is chosen; up to YES, then punch
+            self.wait_for(f"confirm={item.replace(' ', '_')}:NO")
+            self.tap("w")
+            self.wait_for(f"confirm={item.replace(' ', '_')}:YES")
+            self.tap("f")
 
     def screenshot(self) -> np.ndarray:
         """What the X server shows now, as an RGB array."""
@@ -290,7 +304,9 @@ def health_bars(frame: np.ndarray) -> bool:
     scene is there below them (many colours, not a blank or a menu card)."""
     top = frame[: frame.shape[0] // 8]
     yellow = (np.abs(top - HEALTH_YELLOW).max(axis=2) < 40).mean()
-    return bool(yellow > 0.05 and len(np.unique(frame.reshape(-1, 3), axis=0)) > 500)
+    wide = frame.astype(np.int32)
+    packed = (wide[..., 0] << 16) | (wide[..., 1] << 8) | wide[..., 2]
+    return bool(yellow > 0.05 and len(np.unique(packed)) > 500)
 
 
 def quit_from_title(game: Game) -> str:
@@ -362,25 +378,29 @@ def test_two_windows_play_online_through_a_damaged_network(
 ) -> None:
     """Two windows, two displays: one hosts, the other joins through the damage proxy
     (poor). Both get into the match; the guest leaves it and the host is told."""
-    import socket
-
-    from game.app.menus import ONLINE_PAUSE_ITEMS, RESULT_ITEMS
-    from game.net.proxy import DamageProxy
+    from game.app.menus import ALONE_RESULT_ITEMS, ONLINE_PAUSE_ITEMS
 
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
         probe.bind(("127.0.0.1", 0))
         port = probe.getsockname()[1]
-    proxy = DamageProxy.open(0, ("127.0.0.1", port), "poor", seed=2)
-    stop = threading.Event()
-    thread = threading.Thread(target=lambda: [proxy.step(0.001) for _ in iter(stop.is_set, True)])
-    thread.start()
+    # The proxy runs in a process of its own, as the network between two machines does
+    # (a thread of this one would wait for the GIL while the test looks at the screens).
+    proxy = subprocess.Popen(
+        [sys.executable, "-c", PROXY, str(port)],
+        cwd=ROOT,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    assert proxy.stdout is not None
+    proxy_port = int(proxy.stdout.readline())
     host_display, guest_display = two_displays
     try:
         host = start_game(host_display, tmp_path, ("netplay", "host", "--port", str(port)))
         guest = start_game(
             guest_display,
             tmp_path,
-            ("netplay", "join", f"127.0.0.1:{proxy.port}", "--fighter", "tetsu"),
+            ("netplay", "join", f"127.0.0.1:{proxy_port}", "--fighter", "tetsu"),
         )
         for game in (host, guest):
             game.wait_for("screen=online_select")
@@ -397,13 +417,26 @@ def test_two_windows_play_online_through_a_damaged_network(
         # The host is told at once: the results, their heading in red (OPPONENT LEFT).
         host.wait_for("screen=results .*message=OPPONENT LEFT")
         host.shows(red_heading)
-        host.choose(RESULT_ITEMS, "TITLE")
+        host.choose(ALONE_RESULT_ITEMS, "TITLE")
         quit_from_title(host)
     finally:
-        stop.set()
-        thread.join()
-        proxy.close()
-    assert proxy.forwarded[0] > 100 and proxy.forwarded[1] > 100
+        forwarded, _ = proxy.communicate("stop\n", timeout=30)  # (its stdin closed: it ends)
+    to_host, to_guest = (int(n) for n in forwarded.split())
+    assert to_host > 100 and to_guest > 100
+
+
+# The damage proxy (poor) between the two windows: prints its port, forwards until its
+# standard input closes, then prints how many packets it forwarded each way.
+PROXY = """
+import select, sys
+from game.net.proxy import DamageProxy
+proxy = DamageProxy.open(0, ("127.0.0.1", int(sys.argv[1])), "poor", seed=2)
+print(proxy.port, flush=True)
+while not select.select([sys.stdin], [], [], 0)[0]:
+    proxy.step(0.001)
+proxy.close()
+print(*proxy.forwarded, flush=True)
+"""
 
 
 def red_heading(frame: np.ndarray) -> bool:

@@ -13,17 +13,25 @@ from __future__ import annotations
 from typing import TextIO
 
 from game.app.flow import Flow
+from game.app.menus import CONFIRM_ITEMS
 
 
 def status_line(flow: Flow) -> str:
-    """`screen=select cursor=0 picked=10 round=- phase=- attract=0 message=...`."""
+    """`screen=select cursor=0 picked=10 round=- phase=- attract=0 message=...`, with
+    `confirm=QUIT:NO` after the cursor while an "are you sure" is open."""
     picked = "".join("1" if side.ready else "0" for side in flow.sides) or "-"
     view = flow.session.view if flow.session is not None else None
     round_ = str(view.round) if view is not None else "-"
     phase = view.phase if view is not None else "-"
     message = " ".join(flow.message.split()) or "-"
+    # An "are you sure" open over the screen: the item that asked, and the answer chosen.
+    asking = (
+        f" confirm={flow.confirming.replace(' ', '_')}:{CONFIRM_ITEMS[flow.confirm_answer]}"
+        if flow.confirming
+        else ""
+    )
     return (
-        f"screen={flow.screen} cursor={flow.cursor} picked={picked} round={round_} "
+        f"screen={flow.screen} cursor={flow.cursor}{asking} picked={picked} round={round_} "
         f"phase={phase} attract={flow.attract_count} message={message}"
     )
 
