@@ -8,13 +8,14 @@ checksum does not match).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import gc
 import json
 import logging
 import signal
 import sys
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
@@ -22,6 +23,7 @@ from game import __version__
 from game.bench import bench_sim
 from game.cli_netplay import add_netplay_parser
 from game.controllers import CpuController
+from game.files import check_folder, write_target
 from game.replay import (
     Replay,
     ReplayError,
@@ -34,7 +36,7 @@ from game.runner import SIDE_VALUES, controller_for, run_match
 from game.session import Controller, MatchSession, replay_session
 from game.sim.fighters import FighterDef, load_roster
 from game.sim.state import MAX_MATCH_TICKS, MatchConfig
-from game.sim.tables import AssetError, clip
+from game.sim.tables import AssetError, clip, one_line
 from game.sim.trace import shock_trace, trace_list
 
 if TYPE_CHECKING:
@@ -61,20 +63,16 @@ class OneLineParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         hint = f"see {self.prog} --help"
-        self.exit(2, f"chibi-shock: error: {_one_line(message)} ({hint})\n")
+        self.exit(2, f"chibi-shock: error: {one_line(message)} ({hint})\n")
 
 
-# An error line longer than this is cut in the middle (file names, flags and reasons
-# stay readable; the user input in it is clipped where it is quoted).
-MAX_ERROR_CHARS = 400
+class OneLineFormatter(logging.Formatter):
+    """Our warnings (`chibi-shock: sound: ...`, a settings file's) as the error lines are:
+    one line, escaped, clipped (`tables.one_line`): what a file or a device said can hold
+    a newline, an escape sequence or 60,000 characters."""
 
-
-def _one_line(message: str) -> str:
-    line = " ".join(message.split())
-    if len(line) > MAX_ERROR_CHARS:
-        half = MAX_ERROR_CHARS // 2 - 10
-        line = f"{line[:half]} ... {line[-half:]}"
-    return line
+    def format(self, record: logging.LogRecord) -> str:
+        return f"chibi-shock: {one_line(record.getMessage())}"
 
 
 def _exit_on_signal(signum: int, _frame: object) -> None:
@@ -83,23 +81,57 @@ def _exit_on_signal(signum: int, _frame: object) -> None:
     raise SystemExit(128 + signum)
 
 
+EXIT_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
+
+
+@contextlib.contextmanager
+def process_settings() -> Iterator[None]:
+    """What the entry point sets for the whole process, for as long as a command runs,
+    then put back as it was (a test calls `main` in-process dozens of times): SIGTERM and
+    SIGHUP exit through every `finally`; library warnings (numpy's RuntimeWarning,
+    trimesh's) never reach the player, since what a player can fix is one error line of
+    ours and our own warnings go through logging; logging prints our warnings as one
+    line each; and the garbage collector's frozen heap (`gc.freeze`, after loading) is
+    thawed again."""
+    handlers = {number: signal.getsignal(number) for number in EXIT_SIGNALS}
+    root = logging.getLogger()
+    level = root.level
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(OneLineFormatter())
+    frozen = gc.get_freeze_count()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for number in handlers:
+            signal.signal(number, _exit_on_signal)
+        root.addHandler(handler)
+        root.setLevel(logging.WARNING)
+        try:
+            yield
+        finally:
+            root.removeHandler(handler)
+            root.setLevel(level)
+            for number, previous in handlers.items():
+                # (None: set outside Python; the default is the nearest we can put back.)
+                signal.signal(number, previous if previous is not None else signal.SIG_DFL)
+            if frozen == 0:
+                gc.unfreeze()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    for name in ("SIGTERM", "SIGHUP"):
-        if hasattr(signal, name):
-            signal.signal(getattr(signal, name), _exit_on_signal)
-    # Library warnings (numpy's RuntimeWarning, trimesh's) never reach the player: what a
-    # player can fix is one error line of ours, our own warnings go through logging.
-    warnings.simplefilter("ignore")
+    with process_settings():
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.WARNING, format="chibi-shock: %(message)s")
     if args.command is None:
         args.func = cmd_title
     try:
         code: int = args.func(args)
         return code
     except (CliError, AssetError, ReplayError) as exc:
-        print(f"chibi-shock: error: {_one_line(str(exc))}", file=sys.stderr)
+        print(f"chibi-shock: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0
@@ -332,21 +364,29 @@ def _rule(value: int, flag: str, name: str) -> int:
 
 
 def _output(path: Path, flag: str) -> Path:
-    """A file to write, checked before any work starts: a file name (not `.`, `/` or
-    empty), not a directory, in a folder that exists. A symlink is written through."""
-    shown = clip(str(path), PATH_CHARS)
-    if not path.name or path.name == "..":
-        raise CliError(f"{flag}: {shown!r} is not a file name")
-    if path.is_dir():
-        raise CliError(f"{flag}: {shown} is a directory, not a file")
-    if path.exists() and not path.is_file():
-        raise CliError(f"{flag}: {shown} is not a regular file (a device or a FIFO)")
-    if not path.parent.is_dir():
-        raise CliError(f"{flag}: {shown}: no such folder")
+    """A file to write, checked before any work starts (`files.write_target`): a file
+    name (not `.`, `/` or empty), not a directory, a device or a symlink loop, in a folder
+    that exists and can be written in. A symlink is written through."""
+    try:
+        write_target(path)
+    except OSError as exc:
+        shown = clip(str(path), PATH_CHARS)
+        raise CliError(f"{flag}: {shown}: {exc.strerror}") from None
     return path
 
 
+def output_folder(folder: Path, what: str) -> Path:
+    """A folder files will be written in (the desync dumps'), checked before any work."""
+    try:
+        check_folder(folder)
+    except OSError as exc:
+        shown = clip(str(exc.filename or folder), PATH_CHARS)
+        raise CliError(f"{what}: {shown}: {exc.strerror}") from None
+    return folder
+
+
 def cmd_sim(args: argparse.Namespace) -> int:
+    record = None if args.record is None else _output(args.record, "--record")
     roster = _load_roster()
     fighters = _fighter_pair(args.fighters, roster)
     controllers = (_controller(args.p1, "--p1"), _controller(args.p2, "--p2"))
@@ -356,7 +396,6 @@ def cmd_sim(args: argparse.Namespace) -> int:
         kids=KIDS_BITS[args.kids],
     )
     ticks = _positive(args.ticks, "--ticks", MAX_MATCH_TICKS)
-    record = None if args.record is None else _output(args.record, "--record")
     session = MatchSession(
         roster, fighters, controllers, seed=_seed(args.seed), config=config, views=False
     )
@@ -372,6 +411,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
+    if args.capture is not None:
+        _output(args.capture, "--capture")
     replay = load_replay(args.file)
     roster = _load_roster()
     check_fighters(args.file, replay, roster)
@@ -382,12 +423,12 @@ def cmd_replay(args: argparse.Namespace) -> int:
     summary = run.summary()
     print(json.dumps(summary))
     if summary["checksum"] != replay.checksum:
-        print(
-            f"chibi-shock: error: {args.file}: checksum mismatch: recorded {replay.checksum}, "
-            f"replayed {summary['checksum']} (the simulation is not deterministic, or the "
-            "file was edited)",
-            file=sys.stderr,
+        line = (
+            f"{args.file}: checksum mismatch: recorded {replay.checksum}, replayed "
+            f"{summary['checksum']} (the simulation is not deterministic, or the file was "
+            "edited)"
         )
+        print(f"chibi-shock: error: {one_line(line)}", file=sys.stderr)
         return 1
     return 0
 
@@ -720,14 +761,14 @@ def _window(
     from game.cli_netplay import net_hooks
     from game.render.gl import RenderError
 
+    if args.capture is not None:
+        _output(args.capture, "--capture")
+    size = _size(getattr(args, "size", None) or "1280x720", "--size")
     roster = _load_roster()
     bindings, warnings = load_bindings(controls_path())
     volumes, sound_warnings = load_volumes(sound_path())
     for warning in warnings + sound_warnings:
         logging.warning("%s", warning)
-    size = _size(getattr(args, "size", None) or "1280x720", "--size")
-    if args.capture is not None:
-        _output(args.capture, "--capture")
     options = RunOptions(
         size=size,
         fullscreen=args.fullscreen,

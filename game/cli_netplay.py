@@ -179,9 +179,22 @@ def cmd_synctest(args: argparse.Namespace) -> int:
 
 
 def cmd_netplay(args: argparse.Namespace) -> int:
-    from game.cli import CliError, _controller, _load_roster, _output, _positive, _rule, _seed
+    from game.app.replays import replays_dir
+    from game.cli import (
+        CliError,
+        _controller,
+        _load_roster,
+        _output,
+        _positive,
+        _rule,
+        _seed,
+        output_folder,
+    )
     from game.sim.state import MAX_MATCH_TICKS
 
+    record = None if args.record is None else _output(Path(args.record), "--record")
+    if args.headless:
+        output_folder(replays_dir().parent / "desyncs", "desync dumps")
     roster = _load_roster()
     if args.fighter not in roster:
         known = ", ".join(roster)
@@ -189,7 +202,6 @@ def cmd_netplay(args: argparse.Namespace) -> int:
     if not 0 <= args.delay <= p.MAX_DELAY:
         raise CliError(f"--delay: 0 to {p.MAX_DELAY} ticks, got {args.delay}")
     ticks = None if args.ticks is None else _positive(args.ticks, "--ticks", MAX_MATCH_TICKS)
-    record = None if args.record is None else _output(Path(args.record), "--record")
     hosting = args.mode == "host"
     seed, config = 0, MatchConfig()
     if hosting:
@@ -352,11 +364,15 @@ def _run_headless(
         hub.close()
     result["dropped"] = int(str(result["dropped"])) + transport.foreign + transport.oversized
     if peer.status == DESYNC and peer.desync is not None:
-        dumps = write_desync_dumps(peer, replays_dir().parent / "desyncs", roster)
+        try:
+            dumps = write_desync_dumps(peer, replays_dir().parent / "desyncs", roster)
+        except OSError as exc:  # (the folder was checked at the start; it changed since)
+            dumps, where = [], f"no dump written ({exc.filename}: {exc.strerror})"
+        else:
+            where = "dump in " + ", ".join(str(d) for d in dumps)
         result["dumps"] = [str(d) for d in dumps]
         print(json.dumps(result))
-        where = ", ".join(str(d) for d in dumps)
-        print(f"chibi-shock: DESYNC at tick {peer.desync.tick}; dump in {where}", file=sys.stderr)
+        print(f"chibi-shock: DESYNC at tick {peer.desync.tick}; {where}", file=sys.stderr)
         return 1
     if peer.status == DISCONNECTED:
         print(json.dumps(result))

@@ -6,12 +6,16 @@ only `--help` runs in a subprocess, to check the `python -m game` entry itself.
 
 from __future__ import annotations
 
+import gc
 import json
+import logging
 import math
 import os
 import re
+import signal
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -446,3 +450,99 @@ def test_demo_out_implies_headless_and_seconds_alone_is_an_error(
     assert main(["demo", "--seconds", "1"]) == 2
     err = capsys.readouterr().err
     assert "--seconds is for a clip" in err and err.count("error") == 1
+
+
+# -- issue 22: output paths checked before any work; the process left as it was -------------
+
+OUTPUT_COMMANDS = [
+    ["sim", "--ticks", "10", "--record", "{}"],
+    ["render", "--scene", "idle", "--out", "{}"],
+    ["demo", "--headless", "--seconds", "1", "--out", "{}"],
+    ["--capture", "{}"],
+    ["play", "--capture", "{}"],
+    ["demo", "--capture", "{}"],
+    ["replay", "{replay}", "--capture", "{}"],
+    ["netplay", "host", "--headless", "--record", "{}"],
+    ["netplay", "join", "127.0.0.1:7500", "--headless", "--record", "{}"],
+    ["netplay", "watch", "127.0.0.1:7500", "--headless", "--record", "{}"],
+]
+BAD_OUTPUTS = {
+    "a symlink to itself": ("loop.gif", "is a symlink loop"),
+    "a link into a loop": ("into.gif", "is a symlink loop"),
+    "a folder": ("folder", "is a directory"),
+    "in no folder": ("missing/out.gif", "no such folder"),
+    "a device": ("/dev/null", "is not a regular file"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_OUTPUTS))
+@pytest.mark.parametrize("argv", OUTPUT_COMMANDS, ids=lambda a: " ".join(a[:2]))
+def test_every_output_path_is_checked_before_any_work(
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    argv: list[str],
+    case: str,
+) -> None:
+    """`sim --record L`, L a symlink to itself, was a 33-line traceback after the whole
+    match had run: now every output flag is one line, exit 2, before the fighters load."""
+    (tmp_path / "loop.gif").symlink_to("loop.gif")
+    (tmp_path / "into.gif").symlink_to("loop.gif")
+    (tmp_path / "folder").mkdir()
+    name, words = BAD_OUTPUTS[case]
+    out = name if name.startswith("/") else str(tmp_path / name)
+
+    def no_work() -> None:
+        raise AssertionError("work started before the output was checked")
+
+    monkeypatch.setattr("game.cli._load_roster", no_work)
+    monkeypatch.setattr("game.cli.load_replay", lambda path: no_work())
+    filled = [a.replace("{replay}", str(tmp_path / "r.json")).replace("{}", out) for a in argv]
+    code, out_text, err = _run(capsys, filled)
+    assert (code, out_text) == (2, ""), (code, err)
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("chibi-shock: error: --"), err
+    assert words in lines[0], lines[0]
+    assert os.readlink(tmp_path / "loop.gif") == "loop.gif"
+
+
+def test_an_unusable_desync_folder_is_refused_before_a_headless_match(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = tmp_path / "data"
+    data.write_text("a file where the data folder would be")
+    monkeypatch.setenv("XDG_DATA_HOME", str(data))
+    code, _out, err = _run(capsys, ["netplay", "host", "--headless", "--port", "0"])
+    assert code == 2 and err.startswith("chibi-shock: error: desync dumps: "), err
+    assert "is not a folder" in err and len(err.splitlines()) == 1, err
+
+
+def _process_state() -> tuple[object, ...]:
+    root = logging.getLogger()
+    handlers = tuple(signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP))
+    return (
+        handlers,
+        tuple(warnings.filters),
+        warnings.showwarning,
+        tuple(root.handlers),
+        root.level,
+        gc.get_freeze_count(),
+        gc.isenabled(),
+    )
+
+
+def test_an_in_process_call_leaves_the_process_as_it_was(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """`main` sets signal handlers, the warnings filter, logging and gc.freeze for the
+    process; dozens of tests call it in-process and must not inherit them."""
+    gc.unfreeze()  # (an earlier test may have run a window, which freezes what it holds)
+    before = _process_state()
+    for argv in (
+        ["sim", "--ticks", "10", "--record", str(tmp_path / "m.json")],  # success
+        ["sim", "--p1", "bogus"],  # one of our error lines
+        ["sim", "--ticks", "x"],  # argparse's exit
+        ["replay", str(tmp_path / "m.json"), "--headless"],
+    ):
+        _run(capsys, argv)
+        assert _process_state() == before, argv

@@ -2,14 +2,22 @@
 
 from __future__ import annotations
 
+import fnmatch
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 
-from game.files import atomic_write
+from game.files import (
+    STALE_TEMPORARY_S,
+    TEMPORARY_NAME,
+    atomic_write,
+    check_folder,
+    write_target,
+)
 from game.paths import ROOT
 
 
@@ -94,3 +102,118 @@ def test_sigterm_during_a_write_cleans_up_like_ctrl_c(tmp_path: Path) -> None:
     )
     assert done.returncode == 128 + 15, done.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+# -- issue 22 ---------------------------------------------------------------------------------
+
+
+def test_a_symlink_loop_is_refused_before_anything_is_written(tmp_path: Path) -> None:
+    """It raised Path.resolve's RuntimeError (a traceback wherever it was written)."""
+    loop = tmp_path / "loop.json"
+    loop.symlink_to("loop.json")
+    with pytest.raises(OSError, match="symlink loop"):
+        atomic_write(loop, b"x")
+    other = tmp_path / "other.json"
+    other.symlink_to("loop.json")  # a link into the loop
+    with pytest.raises(OSError, match="symlink loop"):
+        write_target(other)
+    assert os.readlink(loop) == "loop.json"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["loop.json", "other.json"]
+
+
+def test_the_temporary_is_named_as_the_readme_and_gitignore_say(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`.NAME.*.tmp` (README, .gitignore's `.*.tmp`): it was `.NAME.xxxx.<suffix>`."""
+    seen: list[str] = []
+    fsync = os.fsync
+
+    def look(fd: int) -> None:
+        seen.extend(p.name for p in tmp_path.iterdir() if p.name != "match.json")
+        fsync(fd)
+
+    monkeypatch.setattr(os, "fsync", look)
+    atomic_write(tmp_path / "match.json", b"x")
+    assert len(seen) == 1 and TEMPORARY_NAME.fullmatch(seen[0]), seen
+    assert fnmatch.fnmatch(seen[0], ".match.json.*.tmp"), seen
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "`.NAME.*.tmp`" in readme
+    assert ".*.tmp" in (ROOT / ".gitignore").read_text(encoding="utf-8").splitlines()
+
+
+def test_a_write_removes_the_stale_temporaries_a_kill_left_in_its_folder(tmp_path: Path) -> None:
+    """A SIGKILL leaves its temporary; the next write in that folder removes those of our
+    pattern older than an hour, and nothing else."""
+    hours_ago = time.time() - 2 * STALE_TEMPORARY_S
+    stale = [".match.json.k3j_9x0a.tmp", ".shot.png.abcdefgh.tmp"]
+    kept = [
+        ".match.json.fresh123.tmp",  # a write in progress (another process's)
+        ".notes.tmp",  # not our pattern
+        "match.json.abcdefgh.tmp",
+        ".match.json.ABCDEFGH.tmp",
+        "keep.json",
+    ]
+    for name in stale + kept:
+        (tmp_path / name).write_bytes(b"old")
+    for name in stale + kept[1:]:
+        os.utime(tmp_path / name, (hours_ago, hours_ago))
+    old_dir = tmp_path / ".dir.abcdefgh.tmp"  # a folder of that name is not ours
+    old_dir.mkdir()
+    os.utime(old_dir, (hours_ago, hours_ago))
+    atomic_write(tmp_path / "new.json", b"new")
+    left = sorted(p.name for p in tmp_path.iterdir())
+    assert left == sorted([*kept, ".dir.abcdefgh.tmp", "new.json"]), left
+
+
+def test_a_killed_write_leaves_a_temporary_the_next_write_removes(tmp_path: Path) -> None:
+    """The real thing: `sim --record` killed with SIGKILL in the middle of its write."""
+    script = (
+        "import os, signal, sys\n"
+        "import game.cli, game.files\n"
+        "def die(fd):\n"
+        "    os.kill(os.getpid(), signal.SIGKILL)\n"
+        "game.files.os.fsync = die\n"
+        "sys.exit(game.cli.main(['sim', '--ticks', '10', '--record', sys.argv[1]]))\n"
+    )
+    out = tmp_path / "match.json"
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        timeout=60,
+        check=False,
+    )
+    assert done.returncode == -9, done.stderr
+    (left,) = tmp_path.iterdir()
+    assert fnmatch.fnmatch(left.name, ".match.json.*.tmp"), left.name
+    atomic_write(out, b"x")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [left.name, "match.json"]  # recent
+    hours_ago = time.time() - 2 * STALE_TEMPORARY_S
+    os.utime(left, (hours_ago, hours_ago))
+    atomic_write(out, b"y")
+    assert [p.name for p in tmp_path.iterdir()] == ["match.json"]
+
+
+def test_write_target_names_what_stops_a_write(tmp_path: Path) -> None:
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "file").write_bytes(b"")
+    for path, words in [
+        (Path("."), "is not a file name"),
+        (Path("/"), "is not a file name"),
+        (tmp_path / "..", "is not a file name"),
+        (tmp_path / "folder", "is a directory"),
+        (Path("/dev/null"), "is not a regular file"),
+        (tmp_path / "missing" / "x.json", "no such folder"),
+        (tmp_path / "file" / "x.json", "no such folder"),
+    ]:
+        with pytest.raises(OSError, match=words):
+            write_target(path)
+    assert write_target(tmp_path / "new.json") == tmp_path / "new.json"
+    with pytest.raises(OSError, match="is not a folder"):
+        check_folder(tmp_path / "file" / "desyncs")
+    loop = tmp_path / "loop"
+    loop.symlink_to("loop")
+    with pytest.raises(OSError):
+        check_folder(loop / "desyncs")
+    check_folder(tmp_path / "not" / "made" / "yet")  # it can be made
+    assert not (tmp_path / "not").exists()

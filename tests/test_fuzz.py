@@ -34,7 +34,7 @@ from game.runner import run_match
 from game.session import MatchSession, replay_session
 from game.sim.components import Transform
 from game.sim.fighters import FighterDef, load_fighter
-from game.sim.tables import AssetError
+from game.sim.tables import LINE_CHARS, AssetError
 from tests.fixtures import FIGHTERS_DIR, MOVESETS_DIR, POSES_DIR, load_fixture_roster
 
 # Seconds one example may take at most (a hang or a runaway load fails it).
@@ -293,6 +293,7 @@ def test_fuzz_controls_file(raw: bytes) -> None:
         if warnings:
             assert bindings == default_bindings()
             assert str(path) in warnings[0] and "\n" not in warnings[0], warnings
+            assert warnings[0].isprintable() and len(warnings[0]) <= LINE_CHARS, warnings
         assert path.read_bytes() == raw  # never rewritten
 
 

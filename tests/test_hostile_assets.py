@@ -132,6 +132,14 @@ def test_deep_nesting_a_fifo_a_device_or_a_huge_file_is_refused(tmp_path: Path) 
     fighter.write_text("# padding\n" * 200_000)
     with pytest.raises(AssetError, match="larger than"):
         _load(folders)
+    fighter.unlink()
+    fighter.write_text("x = " + "9" * 5000 + "\n")  # past Python's integer digit limit
+    with pytest.raises(AssetError, match="a number too long"):
+        _load(folders)
+    fighter.unlink()
+    fighter.symlink_to(fighter.name)  # a symlink to itself
+    with pytest.raises(AssetError, match="cannot read"):
+        _load(folders)
 
 
 def test_too_many_moves_or_hitboxes_are_refused(tmp_path: Path) -> None:

@@ -582,3 +582,23 @@ def test_a_saved_replay_keeps_the_files_mode_or_gets_the_usual_one(
     path.chmod(0o640)
     save_replay(path, _sample_replay(shipped_roster, ticks=30))
     assert path.stat().st_mode & 0o777 == 0o640
+
+
+@pytest.mark.parametrize("blocker", ["a file", "a symlink loop", "a loop above it"])
+def test_the_game_s_replay_folder_blocked_is_a_replay_error(
+    tmp_path: Path, shipped_roster: dict[str, FighterDef], blocker: str
+) -> None:
+    """SAVE REPLAY in the window shows `COULD NOT SAVE: ...` for a ReplayError; a
+    symlink loop or a file where the folder goes raised something else (a crash)."""
+    from game.app.replays import ReplayStore
+
+    folder = tmp_path / "replays"
+    if blocker == "a file":
+        folder.write_text("in the way")
+    elif blocker == "a symlink loop":
+        folder.symlink_to("replays")
+    else:
+        (tmp_path / "up").symlink_to("up")
+        folder = tmp_path / "up" / "replays"
+    with pytest.raises(ReplayError, match="cannot write"):
+        ReplayStore(folder).save(_sample_replay(shipped_roster), ("A", "B"), "p1")

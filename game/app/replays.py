@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from game.replay import Replay, load_replay, save_replay
+from game.replay import Replay, ReplayError, load_replay, save_replay
 
 SUFFIX = ".replay.json"
 LIST_LIMIT = 200  # newest first; older files stay on disk, unlisted
@@ -42,7 +42,10 @@ class ReplayStore:
             "draw": "draw",
         }.get(winner, "unfinished")
         stem = _slug(f"{stamp}_{names[0]}-vs-{names[1]}_{result}")
-        self.folder.mkdir(parents=True, exist_ok=True)
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:  # (a file, a dangling link or a symlink loop in the way)
+            raise ReplayError(f"{self.folder}: cannot write: {exc.strerror}") from None
         path = self.folder / f"{stem}{SUFFIX}"
         count = 2
         while path.exists():

@@ -48,6 +48,7 @@ def render_demo(
     frames = 0
     with tempfile.TemporaryDirectory() as work:
         sound = Path(work) / "sound.wav"
+        # (`-f`: the file ffmpeg writes is atomic_write's temporary, named `.tmp`.)
         if video:
             stream_demo_wav(roster, fighters, seconds=seconds, seed=seed, path=sound)
             settings = {
@@ -55,14 +56,14 @@ def render_demo(
                 "codec": "libx264",
                 "audio_path": str(sound),
                 "audio_codec": "aac",
-                "output_params": ["-shortest"],
+                "output_params": ["-shortest", "-f", "mp4"],
             }
         else:
             settings = {
                 "fps": GIF_FPS,
                 "codec": "gif",
                 "pix_fmt_out": "pal8",
-                "output_params": ["-filter_complex", GIF_FILTER, "-loop", "0"],
+                "output_params": ["-filter_complex", GIF_FILTER, "-loop", "0", "-f", "gif"],
             }
 
         def encode(tmp: Path) -> None:

@@ -54,6 +54,8 @@ def load_toml(path: Path) -> dict[str, Any]:
         raise AssetError(f"{path}: not valid TOML (not UTF-8 text)") from None
     except RecursionError:
         raise AssetError(f"{path}: not valid TOML (nested too deep)") from None
+    except ValueError:  # an integer past Python's digit limit (4,300)
+        raise AssetError(f"{path}: not valid TOML (a number too long)") from None
 
 
 class Table:
@@ -236,6 +238,24 @@ def _show(value: object) -> str:
 CLIP_CHARS = 60
 # A field's dotted name is a file's own key: clipped only past this.
 FIELD_CHARS = 160
+
+
+# An error or warning line longer than this is cut in the middle (file names, flags and
+# reasons stay readable; the user input in it is clipped where it is quoted).
+LINE_CHARS = 400
+
+
+def one_line(message: str, limit: int = LINE_CHARS) -> str:
+    """A message made one terminal line, as every error and warning the player sees is:
+    line breaks and other white space runs become one space, any other control character
+    (an escape sequence) is escaped, and past `limit` characters the middle is cut."""
+    line = " ".join(message.split())
+    if not line.isprintable():
+        line = "".join(c if c.isprintable() else repr(c)[1:-1] for c in line)
+    if len(line) > limit:
+        half = limit // 2 - 10
+        line = f"{line[:half]} ... {line[-half:]}"
+    return line
 
 
 def clip(text: str, limit: int = CLIP_CHARS) -> str:
