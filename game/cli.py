@@ -366,9 +366,10 @@ def _rule(value: int, flag: str, name: str) -> int:
 def _output(path: Path, flag: str) -> Path:
     """A file to write, checked before any work starts (`files.write_target`): a file
     name (not `.`, `/` or empty), not a directory, a device or a symlink loop, in a folder
-    that exists and can be written in. A symlink is written through."""
+    that exists and can be written in (a temporary is made there and removed). A symlink
+    is written through."""
     try:
-        write_target(path)
+        write_target(path, probe=True)
     except OSError as exc:
         shown = clip(str(path), PATH_CHARS)
         raise CliError(f"{flag}: {shown}: {exc.strerror}") from None

@@ -77,12 +77,14 @@ def atomic_write_with(path: Path, write: Callable[[Path], None]) -> None:
         raise
 
 
-def write_target(path: Path) -> Path:
+def write_target(path: Path, *, probe: bool = False) -> Path:
     """The file a write to `path` replaces: `path` itself, or the file its symlink names
     (a dangling one's too). Raises OSError if the write could not happen: not a file name
     (`.`, `..`, `/`, empty), a symlink loop, a directory, not a regular file (a device, a
-    FIFO), a folder that does not exist or cannot be written in."""
-    if path.name in ("", ".", ".."):
+    FIFO), a folder that does not exist or cannot be written in. With `probe`, a
+    temporary file is made there and removed (what the permission bits do not say: a
+    read-only or a virtual file system)."""
+    if path.name in ("", ".", "..") or "\0" in str(path):
         raise OSError(errno.EINVAL, "is not a file name", str(path))
     # (Path.is_symlink and realpath raise OSError themselves for a name too long.)
     target = Path(os.path.realpath(path)) if path.is_symlink() else path
@@ -103,13 +105,27 @@ def write_target(path: Path) -> Path:
         raise FileNotFoundError(errno.ENOENT, "no such folder", str(folder))
     if not os.access(folder, os.W_OK | os.X_OK):
         raise PermissionError(errno.EACCES, "cannot write in that folder", str(folder))
+    if probe:
+        _probe(folder)
     return target
+
+
+def _probe(folder: Path) -> None:
+    """Make a temporary file in `folder` (named as ours are) and remove it."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".probe.", suffix=TEMPORARY_SUFFIX, dir=folder)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        reason = f"cannot write in that folder ({exc.strerror})"
+        raise OSError(exc.errno, reason, str(folder)) from None
 
 
 def check_folder(folder: Path) -> None:
     """Raises OSError unless files can be written in `folder`, or, where it does not exist
     yet, in the folder that making it would start from (a symlink loop, a file or a
-    dangling link in the way, a folder not writable)."""
+    dangling link in the way, a folder not writable: a temporary file is made there and
+    removed to be sure)."""
     probe = folder
     while True:
         try:
@@ -125,6 +141,7 @@ def check_folder(folder: Path) -> None:
             raise NotADirectoryError(errno.ENOTDIR, "is not a folder", str(probe))
         if not os.access(probe, os.W_OK | os.X_OK):
             raise PermissionError(errno.EACCES, "cannot write in that folder", str(probe))
+        _probe(probe)
         return
 
 

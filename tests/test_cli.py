@@ -546,3 +546,23 @@ def test_an_in_process_call_leaves_the_process_as_it_was(
     ):
         _run(capsys, argv)
         assert _process_state() == before, argv
+
+
+def test_a_read_only_output_folder_is_refused_before_any_work(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A folder whose permission bits say yes on a read-only file system (as /proc and
+    /sys are): the match would have run and then failed to write."""
+    import tempfile
+
+    def read_only(*args: object, **kwargs: object) -> tuple[int, str]:
+        raise OSError(30, "Read-only file system")
+
+    def no_work() -> None:
+        raise AssertionError("work started before the output was checked")
+
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    monkeypatch.setattr("game.cli._load_roster", no_work)
+    code, out, err = _run(capsys, ["sim", "--record", str(tmp_path / "m.json")])
+    assert (code, out) == (2, "") and len(err.splitlines()) == 1, err
+    assert "--record:" in err and "Read-only file system" in err, err

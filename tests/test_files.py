@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import fnmatch
 import os
 import subprocess
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+import game.files
 from game.files import (
     STALE_TEMPORARY_S,
     TEMPORARY_NAME,
@@ -217,3 +219,23 @@ def test_write_target_names_what_stops_a_write(tmp_path: Path) -> None:
         check_folder(loop / "desyncs")
     check_folder(tmp_path / "not" / "made" / "yet")  # it can be made
     assert not (tmp_path / "not").exists()
+
+
+def test_a_read_only_folder_is_found_by_making_a_temporary_there(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Permission bits do not tell a read-only or virtual file system (/proc, /sys):
+    `probe` makes (and removes) a temporary there, as the write itself would."""
+    assert write_target(tmp_path / "x.json", probe=True) == tmp_path / "x.json"
+    check_folder(tmp_path / "later")
+    assert list(tmp_path.iterdir()) == []  # the probes are gone
+
+    def read_only(*args: object, **kwargs: object) -> tuple[int, str]:
+        raise OSError(errno.EROFS, os.strerror(errno.EROFS))
+
+    monkeypatch.setattr(game.files.tempfile, "mkstemp", read_only)
+    write_target(tmp_path / "x.json")  # (without the probe: the bits say yes)
+    with pytest.raises(OSError, match=r"cannot write in that folder \(Read-only file system\)"):
+        write_target(tmp_path / "x.json", probe=True)
+    with pytest.raises(OSError, match="Read-only"):
+        check_folder(tmp_path / "later")
