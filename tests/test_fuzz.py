@@ -23,10 +23,11 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from game.app.controls import default_bindings, load_bindings
+from game.app.sound_settings import CHANNELS, Volumes, load_volumes
 from game.cli import main
 from game.controllers import CpuController
 from game.replay import ReplayError, check_fighters, load_replay, save_replay
@@ -294,6 +295,36 @@ def test_fuzz_controls_file(raw: bytes) -> None:
             assert bindings == default_bindings()
             assert str(path) in warnings[0] and "\n" not in warnings[0], warnings
             assert warnings[0].isprintable() and len(warnings[0]) <= LINE_CHARS, warnings
+        assert path.read_bytes() == raw  # never rewritten
+
+
+SOUND_LINES = st.lists(
+    st.sampled_from(["[volume]", "[volume.x]", "master", "music", '"a\\nb"', "=", " "])
+    | st.integers().map(str)
+    | st.sampled_from(["9" * 5000, "0x" + "f" * 5000, "1e999", "nan", '"\\u001b[2J"'])
+    | st.text(max_size=20),
+    max_size=12,
+).map(lambda parts: " ".join(parts).replace("] ", "]\n").encode())
+
+
+@given(raw=SOUND_LINES | st.binary(max_size=3000))
+@example(raw=b"[volume]\nmaster = " + b"9" * 5000)  # issue 22's cases, always tried
+@example(raw=b'[volume]\n"a\\nb\\u001b[2J" = 1\n')
+@example(raw=b'[volume]\n"' + b"k" * 60_000 + b'" = 1\n')
+def test_fuzz_sound_file(raw: bytes) -> None:
+    """sound.toml by the same reader: the volumes or the defaults with one line."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "sound.toml"
+        path.write_bytes(raw)
+        began = time.perf_counter()
+        volumes, warnings = load_volumes(path)
+        assert time.perf_counter() - began < EXAMPLE_SECONDS
+        assert len(warnings) <= 1
+        if warnings:
+            assert volumes == Volumes()
+            assert warnings[0].startswith(str(path)), warnings
+            assert warnings[0].isprintable() and len(warnings[0]) <= LINE_CHARS, warnings
+        assert all(0 <= volumes.of(c) <= 100 for c in CHANNELS)
         assert path.read_bytes() == raw  # never rewritten
 
 
