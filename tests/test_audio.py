@@ -429,3 +429,19 @@ def test_a_jump_and_its_landing_are_heard(roster: Roster) -> None:
     landing = ev.ShockEvent(40, 0, "landing", (0.0, -0.1, 0.0), (0.0, 0.0, 0.0))
     cues.update(41, view, [landing], [])
     assert mixer.voices[-1].clip is cues.bank.landing
+
+
+def test_a_new_match_stops_the_last_one_s_cues_but_not_the_music(roster: Roster) -> None:
+    """On the tick a match starts the menus start the match track and the cues reset:
+    the reset stops the cues of the match before (their keys come again from tick 0),
+    never the music (it faded it: the window never played the match track)."""
+    mixer = Mixer()
+    cues = SoundCues(roster, mixer)
+    session = _cpu(roster, seed=3)
+    while cues.started == 0:
+        session.advance()
+        cues.update(session.tick, session.view, *session.drain_effects())
+    mixer.play(("music", "match"), np.full(RATE, 0.1, np.float32), bus="music", loop=True)
+    cues.reset()
+    assert mixer.playing(("music", "match"))
+    assert [v.key for v in mixer.voices if v.fade_left < 0] == [("music", "match")]

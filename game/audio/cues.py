@@ -120,10 +120,15 @@ class SoundCues:
         self.bank = bank if bank is not None else SoundBank(roster)
         self.started = 0  # cues started (a test's count)
         self._swings: dict[int, ev.Swing] = {}  # each fighter's last whoosh
+        # The keys of the events this match's cues were started for (what a reset stops).
+        self._cued: set[tuple[object, ...]] = set()
 
     def reset(self) -> None:
-        """A new match: its event keys start again from tick 0, so nothing carries over."""
-        self.mixer.stop_all()
+        """A new match: its event keys start again from tick 0, so no cue carries over.
+        Only the cues: the music the menus started for the new match plays on."""
+        for key in self._cued:
+            self.mixer.stop_prefix(key)
+        self._cued.clear()
         self._swings.clear()
 
     def update(
@@ -152,6 +157,7 @@ class SoundCues:
                     key, sound.clip, gain=sound.gain, pan=pan, offset=offset, bus=sound.bus
                 ):
                     self.started += 1
+                    self._cued.add(event.key)
 
     def stop_cue(self, event: ev.Event) -> None:
         """Fade out everything `event` started (its key, and its further parts)."""
