@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from game.net import protocol as p
+from game.net.door import GuestDoor
 from game.net.fakenet import PRESETS, Damage
 from game.net.peer import DEFAULT_DELAY, DESYNC, DISCONNECTED, online_peer
 from game.net.udp import (
@@ -236,7 +237,7 @@ def net_hooks(roster: Mapping[str, FighterDef], local_port: int = 0) -> NetHooks
 
     def forget(transport: object) -> None:
         if isinstance(transport, UdpTransport):
-            transport.peer = None
+            transport.forget()
 
     def spectators(transport: object) -> SpectatorHub | None:
         if not isinstance(transport, UdpTransport):
@@ -247,7 +248,7 @@ def net_hooks(roster: Mapping[str, FighterDef], local_port: int = 0) -> NetHooks
 
     return NetHooks(
         spectators=spectators,
-        host=lambda port: UdpTransport(open_socket(port), accept=_is_guest),
+        host=lambda port: UdpTransport(open_socket(port), door=GuestDoor(monotonic_ms)),
         join=lambda address: _joining(resolve(address), local_port),
         clock=monotonic_ms,
         desync_folder=replays_dir().parent / "desyncs",
@@ -263,22 +264,11 @@ def _joining(peer: Address, local_port: int) -> UdpTransport:
 
 def _open(args: argparse.Namespace, hosting: bool) -> UdpTransport:
     if hosting:
-        return UdpTransport(open_socket(args.port), accept=_is_guest)
+        from game.net.online import monotonic_ms
+
+        return UdpTransport(open_socket(args.port), door=GuestDoor(monotonic_ms))
     peer = resolve(args.address)
     return UdpTransport(open_socket(args.port), peer=peer)
-
-
-def _is_guest(data: bytes) -> bool:
-    """A host takes as its opponent the first address that sends a guest's Sync."""
-    try:
-        _token, message = p.decode(data)
-    except p.ForeignVersion as exc:
-        # A guest of another version: the handshake tells both sides so. (Only its Sync:
-        # a spectator's Watch of another version is the hub's to answer.)
-        return exc.kind == p.SYNC
-    except p.ProtocolError:
-        return False
-    return isinstance(message, p.Sync) and message.role == p.GUEST
 
 
 def _run_headless(
@@ -317,7 +307,7 @@ def _run_headless(
         seed=seed,
         config=config,
         limit=ticks,
-        forget_peer=(lambda: setattr(transport, "peer", None)) if hosting else None,
+        forget_peer=transport.forget if hosting else None,
     )
     if hosting:
         port = transport.sock.getsockname()[1]
@@ -333,6 +323,9 @@ def _run_headless(
     try:
         shake_hands(shake, wait_ms=wait_ms, peer=lambda: transport.peer)
     except HandshakeFailed as exc:
+        turned = shake.turned_away or (transport.door.turned_away if transport.door else "")
+        if hosting and turned:  # (why no one joined: the last guest it turned away)
+            raise NetError(f"{exc} (turned away: {turned})") from None
         raise NetError(str(exc)) from None
     setup = shake.setup()
     peer: RollbackPeer = online_peer(

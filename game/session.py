@@ -154,13 +154,16 @@ class MatchSession:
         self.controllers = list(controllers)
         self.events = EventLog()
         self._ring: list[tuple[int, Snapshot] | None] = [None] * max(1, snapshot_ticks)
-        # The input log: `_inputs[t]` is what ran (or runs) at tick t, and `_known[t][p]`
-        # whether player p's input there is confirmed (given by its controller or set
-        # confirmed) or predicted. `_confirmed_through` is the first tick not confirmed
-        # for both.
+        # The input log: `_inputs[t]` is what ran (or runs) at tick t, and
+        # `_known[t - _known_from][p]` whether player p's input there is confirmed (given
+        # by its controller or set confirmed) or predicted; every tick before
+        # `_known_from` is confirmed for both (only the input log grows with the match).
+        # `_confirmed_through` is the first tick not confirmed for both.
         self._inputs: list[TickInput] = []
         self._known: list[list[bool]] = []
+        self._known_from = 0
         self._confirmed_through = 0
+        self._pairs: dict[TickInput, TickInput] = {}
         self._commands: dict[int, tuple[str, ...]] = {
             t: tuple(c) for t, c in (commands or {}).items()
         }
@@ -184,10 +187,15 @@ class MatchSession:
     @property
     def confirmed_tick(self) -> int:
         """The last tick up to which every input is confirmed for both players (-1: none)."""
-        known = self._known
-        while self._confirmed_through < len(known) and all(known[self._confirmed_through]):
-            self._confirmed_through += 1
-        return self._confirmed_through - 1
+        known, base = self._known, self._known_from
+        through = self._confirmed_through
+        while through - base < len(known) and all(known[through - base]):
+            through += 1
+        self._confirmed_through = through
+        if through - base >= SNAPSHOT_TICKS * 4:  # confirmed for good: keep no flags
+            del known[: through - base]
+            self._known_from = through
+        return through - 1
 
     @property
     def inputs(self) -> tuple[TickInput, ...]:
@@ -211,7 +219,9 @@ class MatchSession:
         return slot[1] if slot is not None and slot[0] == tick else None
 
     def is_confirmed(self, tick: int, player: int) -> bool:
-        return 0 <= tick < len(self._known) and self._known[tick][player]
+        if not 0 <= tick < len(self._inputs):
+            return False
+        return tick < self._known_from or self._known[tick - self._known_from][player]
 
     def commands(self) -> dict[int, tuple[str, ...]]:
         return dict(self._commands)
@@ -257,7 +267,7 @@ class MatchSession:
                 known[player] = False
             else:
                 pair[player] = buttons
-        self._inputs.append((pair[0], pair[1]))
+        self._inputs.append(self._pair(pair[0], pair[1]))
         self._known.append(known)
         return self._inputs[-1]
 
@@ -272,7 +282,7 @@ class MatchSession:
         """
         if not 0 <= tick < len(self._inputs):
             raise ValueError(f"tick {tick} has not run (log holds 0..{len(self._inputs) - 1})")
-        if self._known[tick][player]:
+        if self.is_confirmed(tick, player):
             if self._inputs[tick][player] != buttons:
                 raise ValueError(
                     f"p{player + 1}'s input at tick {tick} is confirmed as "
@@ -281,9 +291,10 @@ class MatchSession:
             return False
         changed = self._put(tick, player, buttons)
         if confirmed:
-            self._known[tick][player] = True
+            base = self._known_from  # (tick is past it: its input was not confirmed)
+            self._known[tick - base][player] = True
             for later in range(tick + 1, len(self._inputs)):
-                if self._known[later][player]:
+                if self._known[later - base][player]:
                     break
                 changed = self._put(later, player, buttons) or changed
         return changed
@@ -293,8 +304,15 @@ class MatchSession:
         if pair[player] == buttons:
             return False
         pair[player] = buttons
-        self._inputs[tick] = (pair[0], pair[1])
+        self._inputs[tick] = self._pair(pair[0], pair[1])
         return True
+
+    def _pair(self, p1: int, p2: int) -> TickInput:
+        """One tuple for each pair of buttons the match has seen (at most one per pair of
+        button sets), so the log holds a reference a tick, not a tuple: a long match's
+        memory grows by 8 bytes a tick, not 64."""
+        pair = (p1, p2)
+        return self._pairs.setdefault(pair, pair)
 
     def rollback_to(self, tick: int) -> None:
         """Load the state of `tick`; `advance()` then re-simulates from the input log.

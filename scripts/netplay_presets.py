@@ -54,7 +54,7 @@ def main() -> None:
             took = (run.network.now_ms - run.handshake_ms) / (args.ticks * TICK_MS)
             print(
                 f"| {name} | {seed} | {'yes' if agree else 'NO'} | "
-                f"{statistics.fmean(len(s.rollbacks) for s in stats):.0f} | "
+                f"{statistics.fmean(s.rollback_count for s in stats):.0f} | "
                 f"{max(s.longest_rollback for s in stats)} | "
                 f"{sum(s.waits for s in stats)} | "
                 f"{statistics.fmean(s.ping_ms for s in stats):.0f} | {p99:.2f} | "

@@ -4,6 +4,7 @@ with the CRC left as it was or made to fit the mutation)."""
 
 from __future__ import annotations
 
+import dataclasses
 import struct
 import zlib
 
@@ -44,6 +45,14 @@ GOOD: list[p.Message] = [
     p.WatchSetup(5, 2**63, MatchConfig(rounds_to_win=5), 0, 0xFEED, ("a", "b"), ("human", "cpu:4")),
     p.Confirmed(1_000_000, ((0, ALL_BUTTONS), (ALL_BUTTONS, 0)) * 32),
     p.WatchAck(-1),
+    p.Cookie(0xFFFF_FFFF, b"\x00\xffcookie"),
+    p.Desynced(360, 0xFFFF_FFFF_FFFF_FFFF, 0),
+    p.Bye(p.BUSY),
+    p.Bye(p.TOO_SLOW),
+]
+GOOD += [
+    dataclasses.replace(SYNC, cookie=b"87654321"),
+    p.Watch(5, b"12345678", b"abcdefgh", "0.1.0", b"\x01" * 8),
 ]
 
 
@@ -69,11 +78,13 @@ def test_each_message_round_trips(message: p.Message) -> None:
     [
         (b"", "shorter than a header"),
         (b"XX" + bytes(12), "not a Chibi Shock packet"),
-        (frame(1, b"", version=2), "protocol version 2"),
-        (frame(12, b""), "unknown message type 12"),
+        (frame(1, b"", version=p.VERSION + 1), f"protocol version {p.VERSION + 1}"),
+        (frame(14, b""), "unknown message type 14"),
+        (frame(12, b"\x00" * 11), "cookie: 11 bytes, expected 12"),
+        (frame(13, b"\xff" * 20), "desynced: tick out of range"),
         (frame(10, b"\x00\x00\x00\x00\x02\x00\x00\x00"), "3 bytes for a count of 2"),
         (frame(11, b"\xfe\xff\xff\xff"), "watch ack: tick out of range"),
-        (frame(8, body_of(GOOD[-4]) + b"!"), "bytes after the texts"),
+        (frame(8, body_of(GOOD[11]) + b"!"), "bytes after the texts"),
         (p.encode(GOOD[0])[:-1] + b"\x00", "the CRC does not match"),
         (frame(1, b"\x00\x00"), "truncated"),
         (frame(1, body_of(GOOD[1])[:-1]), "63 bytes for a count of 64"),
@@ -94,7 +105,7 @@ def test_each_message_round_trips(message: p.Message) -> None:
             "ring_half",
         ),
         (frame(7, b""), "bye: 0 bytes"),
-        (frame(7, b"\x06"), "unknown reason"),
+        (frame(7, b"\x09"), "unknown reason"),
     ],
 )
 def test_malformed_packets_are_refused_with_a_reason(data: bytes, words: str) -> None:

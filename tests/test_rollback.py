@@ -345,3 +345,86 @@ def test_effects_through_rollbacks_fire_once_per_confirmed_event(roster: Roster)
     assert shown == confirmed
     assert fired_total[1] > 0  # the rollbacks did take some back: the test saw them
     assert any(isinstance(e, Hit) for e in shown.values())
+
+
+def test_a_checksum_forged_on_one_direction_stops_both_sides_with_desync(
+    roster: Roster, tmp_path: Path
+) -> None:
+    """Side 1's checksums reach side 0 changed (a bit flipped, the CRC made to fit):
+    side 0 finds the difference, and side 1, which saw nothing wrong, is told and stops
+    with DESYNC at the same tick (not "the opponent left"); both write their dump."""
+
+    class Forged:
+        def __init__(self, inner: Transport) -> None:
+            self.inner = inner
+
+        def send(self, data: bytes) -> None:
+            self.inner.send(data)
+
+        def receive(self) -> list[bytes]:
+            out = []
+            for data in self.inner.receive():
+                token, message = p.decode(data)
+                if isinstance(message, p.Checksum):
+                    data = p.encode(p.Checksum(message.tick, message.value ^ 1), token)
+                out.append(data)
+            return out
+
+    run = _play(roster, "lan", 5, wrap=lambda side, t: Forged(t) if side == 0 else t)
+    ticks = set()
+    for side in run.sides:
+        peer = side.peer
+        assert peer.status == "desync" and peer.desync is not None, peer.status
+        ticks.add(peer.desync.tick)
+        (path,) = write_desync_dumps(peer, tmp_path, roster)
+        assert json.loads(path.read_text())["tick"] == peer.desync.tick
+    assert ticks == {60}  # the first checksum
+    told = run.sides[1].peer.desync
+    assert told is not None and told.local == told.remote  # its own sum matched: it was told
+
+
+def test_a_long_match_keeps_only_its_input_log_a_tick(
+    roster: Roster, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """What both peers keep between tick 600 and 1800 of a match over the poor network
+    (rolling back all along), measured with tracemalloc: a reference a tick for the
+    input log, and nothing else that grows with the match (the inputs planned and
+    received are dropped once used, the confirmed flags once confirmed, the rollbacks
+    kept are the last ROLLBACKS_KEPT). It was over 190 bytes a tick a side."""
+    import gc
+    import tracemalloc
+
+    from game.controllers import PatternController
+    from game.net import peer as peer_module
+    from game.net.peer import online_peer
+
+    monkeypatch.setattr(peer_module, "ROLLBACKS_KEPT", 64)
+    net = FakeNetwork.preset("poor", 3)
+    config = MatchConfig(round_seconds=3600, rounds_to_win=1)  # walking, guarding: no end
+    pads = [
+        PatternController.looping("B*6,F*6,D*3,.*7,G*2"),
+        PatternController.looping("F*5,B*5,G*4,.*3,D*2"),
+    ]
+    shakes = handshake(net, roster, FIGHTERS, seed=3, config=config)
+    peers = [
+        online_peer(shakes[s].setup(), roster, pads[s], net.endpoint(s), lambda: net.now_ms)
+        for s in (0, 1)
+    ]
+    held: dict[int, int] = {}  # tick -> bytes traced (all along: what is kept and
+    # renewed, the snapshot ring, is traced at both points)
+    tracemalloc.start()
+    try:
+        while peers[0].session.tick < 1800:
+            net.advance(TICK_MS)
+            for peer in peers:
+                peer.frame()
+            tick = peers[0].session.tick
+            if tick in (600, 1800) and tick not in held:
+                gc.collect()
+                held[tick] = tracemalloc.get_traced_memory()[0]
+    finally:
+        tracemalloc.stop()
+    grown = held[1800] - held[600]
+    assert min(p.stats.rollback_count for p in peers) > 100  # it did roll back
+    per_tick = grown / 1200 / 2
+    assert per_tick < 32, f"{per_tick:.0f} bytes a tick a side"  # (17 today, 8 the log's)

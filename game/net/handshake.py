@@ -4,9 +4,18 @@ random nonce (GGPO's five), that also carry what the two sides must agree on.
 Each side sends `Sync` (its nonce, version, digests, fighter, who plays it; the host its
 seed and rules too) every 200 ms until the peer echoes that nonce, then at once the next
 with a new nonce; it answers every `Sync` it gets with `SyncReply`. It is through when
-five of its own have been echoed and it has the peer's. Whatever differs that must not
-(the game version, the fighter data, the state encoding, both sides hosting) ends it
-with one line saying what, on both sides: each checks the other's `Sync` itself.
+five of its own have been echoed and it has the peer's. A guest that gets a `Cookie`
+for its nonce (a host on a real socket lets in only an address that echoes one: see
+`game.net.door`) sends its `Sync` again at once with it, and every one after.
+
+Whatever differs that must not (the game version, the fighter data, the state encoding,
+both sides hosting) is said in one line on both sides: each checks the other's `Sync`
+itself. The handshake ends there, but for a host that can take another guest
+(`forget_peer`: one on a real socket): it tells that guest why (a `Bye`), notes it
+(`turned_away`) and goes on hosting, as it does when its guest leaves: a stranger cannot
+stop it. Such a host also lets go of a guest that went silent, or that has not completed
+the handshake `COMPLETE_WITHIN_MS` after it came (telling it so), so one that keeps the
+handshake going without ever completing it cannot hold the slot.
 
 Once through, `setup()` says what the match is: the host plays p1 and its seed and
 rules win; each side plays the fighter it picked.
@@ -31,6 +40,10 @@ RESEND_MS = 200.0
 # A host lets go of a guest this long silent in the handshake (it may take another); a
 # guest gives up on a host that answered, then went this long silent.
 FORGET_AFTER_MS = 5000.0
+# A host that can take another lets go of a guest whose handshake has not completed this
+# long after its first packet (five round trips take a second or two, even on a poor link).
+COMPLETE_WITHIN_MS = 5000.0
+MAX_SPECTATORS = 8  # a host serves at most this many
 # What a side is told when the other refuses the match.
 THEY_REFUSED = {
     p.LEAVING: "the other side left",
@@ -44,6 +57,12 @@ THEY_REFUSED = {
     ),
     p.SAME_ROLE: "both sides are hosting, or both joining: one hosts, the other joins",
     p.NO_FIGHTER: "the other side does not have the fighter picked here",
+    p.BUSY: "this host is already playing",
+    p.FULL: f"the host has {MAX_SPECTATORS} spectators",
+    p.TOO_SLOW: (
+        f"the host let this handshake go: it did not complete in "
+        f"{COMPLETE_WITHIN_MS / 1000:g} s (a poor link?)"
+    ),
 }
 
 
@@ -97,8 +116,8 @@ class Handshake:
     ) -> None:
         """`seed`, `config` and `limit` (stop at this tick) count only for the host.
         `previous_token`: a rematch's, the last match's token (a Bye under it says the
-        other side left). `forget_peer`: a host's, to let go of a guest that went silent
-        in the handshake (another may come)."""
+        other side left). `forget_peer`: a host's, to let go of its guest (it went silent,
+        it was turned away, it took too long) so another may come."""
         if fighter not in roster:
             raise ValueError(f"no fighter {fighter!r}")
         self.transport = transport
@@ -121,6 +140,7 @@ class Handshake:
         self.theirs: p.Sync | None = None
         self.echoed = 0
         self.failure: str | None = None
+        self.turned_away = ""  # a host's: the last guest it turned away, and why
         self.dropped = 0
         self._nonce = self._new_nonce()
         self._sent_at: float | None = None
@@ -130,6 +150,7 @@ class Handshake:
         self.previous_token = previous_token
         self._forget_peer = forget_peer
         self._heard_ms: float | None = None  # the last valid packet from the peer
+        self._met_ms: float | None = None  # the first, from this peer
 
     @property
     def done(self) -> bool:
@@ -161,8 +182,14 @@ class Handshake:
                 self.dropped += 1
                 continue
             self._heard_ms = now
+            self._met_ms = now if self._met_ms is None else self._met_ms
             if self.mine.role == p.GUEST and token and isinstance(message, p.Sync | p.SyncReply):
                 self.token = token
+            if isinstance(message, p.Cookie):
+                if self.mine.role == p.GUEST and message.nonce == self._nonce:
+                    self.mine = replace(self.mine, cookie=message.cookie)
+                    resend = True  # at once: the host lets us in on this one
+                continue
             if isinstance(message, p.Sync):
                 refusal = self._mismatch(message)
                 if refusal is not None:
@@ -175,7 +202,11 @@ class Handshake:
                 or (token and token in (self.token, self.previous_token))
             ):
                 # Refused, or gone (a Bye of this handshake, or of the match before it).
-                self.failure = THEY_REFUSED[message.reason]
+                if self._forget_peer is not None:  # a host: the next guest may stay
+                    self.turned_away = f"a guest that gave up ({THEY_REFUSED[message.reason]})"
+                    self._let_go()
+                else:
+                    self.failure = THEY_REFUSED[message.reason]
                 return
             elif isinstance(message, p.SyncReply) and message.nonce == self._nonce:
                 self.echoed += 1
@@ -185,11 +216,19 @@ class Handshake:
         if resend and self.echoed < ROUND_TRIPS:
             self.transport.send(p.encode(replace(self.mine, nonce=self._nonce), self.token))
             self._sent_at = now
-        heard = self._heard_ms
+        heard, met = self._heard_ms, self._met_ms
         quiet = heard is not None and now - heard > FORGET_AFTER_MS
-        if self._forget_peer is not None and quiet and not self.done:
-            self._forget_peer()  # the guest went quiet in the handshake: wait for another
-            self.theirs, self.echoed, self._heard_ms = None, 0, None
+        slow = met is not None and now - met > COMPLETE_WITHIN_MS
+        if self._forget_peer is not None and (quiet or slow) and not self.done:
+            # The guest went quiet in the handshake, or keeps it going without completing
+            # it: wait for another.
+            if not quiet:
+                self._tell(p.TOO_SLOW)
+                self.turned_away = (
+                    f"a guest that did not complete the handshake in "
+                    f"{COMPLETE_WITHIN_MS / 1000:g} s"
+                )
+            self._let_go()
         elif quiet and self.theirs is not None and not self.done:
             # It was in this handshake with us, and went (killed, a cable: no Bye).
             other = "host" if self.mine.role == p.GUEST else "other side"
@@ -224,10 +263,26 @@ class Handshake:
         return None
 
     def _refuse(self, reason: int, line: str) -> None:
-        """Fail with `line`, and tell the peer why (three copies: one may be lost)."""
-        self.failure = line
+        """Tell the peer why (three copies: one may be lost); fail with `line`, or, a host
+        that can take another guest, note it and wait for the next."""
+        self._tell(reason)
+        if self._forget_peer is not None:
+            self.turned_away = line
+            self._let_go()
+        else:
+            self.failure = line
+
+    def _tell(self, reason: int) -> None:
         for _ in range(3):
             self.transport.send(p.encode(p.Bye(reason), self.token))
+
+    def _let_go(self) -> None:
+        """A host's: this guest is not the one; start again for the next."""
+        if self._forget_peer is not None:
+            self._forget_peer()
+        self.theirs, self.echoed, self._heard_ms, self._met_ms = None, 0, None, None
+        self._nonce = self._new_nonce()
+        self._sent_at = None
 
     def setup(self) -> Setup:
         """The match both sides will play (once `done`)."""

@@ -140,7 +140,7 @@ def summary(peer: RollbackPeer, address: Address | None) -> dict[str, object]:
         "rounds": result_rows(session.state) if confirmed == session.tick else [],
         "player": f"p{peer.local + 1}",
         "peer": show(address),
-        "rollbacks": {"count": len(stats.rollbacks), "longest": stats.longest_rollback},
+        "rollbacks": {"count": stats.rollback_count, "longest": stats.longest_rollback},
         "waits": stats.waits,
         "ping_ms": round(stats.ping_ms, 1),
         "dropped": stats.dropped + stats.refused,

@@ -18,7 +18,9 @@ Each frame (`frame()`, once per frame of the caller's loop) the peer:
    the last tick it has from the peer as the acknowledgement), so loss is covered by the
    next packet, never by a resend timer; every 100 ms a numbered quality report (how far
    ahead this side runs, a timestamp the peer echoes for the ping); every 60 ticks the
-   checksum of a *confirmed* tick, compared with the peer's for desync detection.
+   checksum of a *confirmed* tick, compared with the peer's for desync detection; a
+   difference stops this side with DESYNC and tells the peer (`Desynced`), which stops
+   too, whichever direction's checksum was wrong.
 
 Local inputs go out `delay` ticks ahead (0 to 4): what the local controller gives while
 tick t runs is this side's input for tick t + delay, so the peer has it sooner and has
@@ -29,6 +31,11 @@ down by up to 10 %, smoothly, instead of freezing.
 The peer reads time only through the `clock` it is given (ms): the fake network's
 virtual clock in tests, the monotonic clock in the game. It writes no files: a desync
 is reported (`desync`), the caller writes the dumps.
+
+What it keeps grows with the match only in the session's input log (what a replay
+needs): the inputs planned and received are dropped once the peer has them and the
+session has run them, and of its rollbacks it keeps counts and the last
+`ROLLBACKS_KEPT` (the F1 panel's last second, the benchmark's spread).
 """
 
 from __future__ import annotations
@@ -63,6 +70,8 @@ MAX_AHEAD = 64
 PING_SAMPLES = 16
 RECENT_MS = 1000.0  # "the last second" of the HUD's rollback figure
 SUMS_KEPT = 8
+ROLLBACKS_KEPT = 4096
+DROP_EVERY = 256  # inputs no longer needed are dropped this many at a time
 
 RUNNING, DONE, DISCONNECTED, DESYNC = "running", "done", "disconnected", "desync"
 
@@ -76,22 +85,35 @@ class DelayedInput:
 
     inner: Controller
     delay: int
-    planned: list[int] = field(default_factory=list)
+    planned: list[int] = field(default_factory=list)  # from tick `first` on
     # Who plays, as both sides' replays record it (the handshake's cleaned label).
     shown_as: str | None = None
+    first: int = 0  # the tick of planned[0] (those before it: the peer has them)
 
     @property
     def label(self) -> str:
         return self.shown_as if self.shown_as is not None else self.inner.label
 
+    @property
+    def end(self) -> int:
+        """The first tick not planned yet."""
+        return self.first + len(self.planned)
+
     def buttons(self, state: GameState, player: int) -> int:
         tick = state.tick
-        while len(self.planned) < tick + self.delay:
+        while self.end < tick + self.delay:
             self.planned.append(0)
-        if len(self.planned) == tick + self.delay:
+        if self.end == tick + self.delay:
             buttons = self.inner.buttons(state, player)
             self.planned.append(0 if buttons is None else buttons)
-        return self.planned[tick]
+        return self.planned[tick - self.first]
+
+    def drop_before(self, tick: int) -> None:
+        """Forget the inputs before `tick` (the last one planned is always kept)."""
+        count = min(tick - self.first, len(self.planned) - 1)
+        if count >= DROP_EVERY:
+            del self.planned[:count]
+            self.first += count
 
 
 @dataclass
@@ -100,16 +122,23 @@ class RemoteInput:
     a tick not received yet: the session predicts it)."""
 
     label: str
-    received: list[int] = field(default_factory=list)
+    received: list[int] = field(default_factory=list)  # from tick `first` on
+    first: int = 0  # the tick of received[0] (those before it are in the session's log)
 
     @property
     def next(self) -> int:
         """The first tick of the peer's not received yet."""
-        return len(self.received)
+        return self.first + len(self.received)
 
     def buttons(self, state: GameState, player: int) -> int | None:
         tick = state.tick
-        return self.received[tick] if tick < len(self.received) else None
+        return self.received[tick - self.first] if self.first <= tick < self.next else None
+
+    def drop_before(self, tick: int) -> None:
+        count = min(tick, self.next) - self.first
+        if count >= DROP_EVERY:
+            del self.received[:count]
+            self.first += count
 
 
 @dataclass(frozen=True)
@@ -128,7 +157,9 @@ class NetStats:
     packets_in: int = 0
     packets_out: int = 0
     waits: int = 0  # frames the game waited for the peer (prediction ran out)
-    rollbacks: list[Rollback] = field(default_factory=list)
+    rollbacks: deque[Rollback] = field(default_factory=lambda: deque(maxlen=ROLLBACKS_KEPT))
+    rollback_count: int = 0
+    longest_rollback: int = 0
     ping: deque[float] = field(default_factory=lambda: deque(maxlen=PING_SAMPLES))
     reports: int = 0  # quality reports received (each number once: a link duplicates)
     first_report: int | None = None
@@ -151,9 +182,10 @@ class NetStats:
         expected = self.last_report - self.first_report + 1
         return max(0.0, 1.0 - self.reports / expected)
 
-    @property
-    def longest_rollback(self) -> int:
-        return max((r.ticks for r in self.rollbacks), default=0)
+    def add_rollback(self, rollback: Rollback) -> None:
+        self.rollbacks.append(rollback)
+        self.rollback_count += 1
+        self.longest_rollback = max(self.longest_rollback, rollback.ticks)
 
     def recent_rollback_ticks(self, now_ms: float) -> int:
         """Ticks re-simulated in the last second."""
@@ -307,11 +339,18 @@ class RollbackPeer:
             self._disconnect(now)
         if self.status == RUNNING or (self.status == DONE and not self.link_lost):
             self._send(now)
+        session = self.session
+        self.local_input.drop_before(min(self.peer_ack + 1, session.tick))
+        self.remote.drop_before(session.logged)
         return ran
 
     def leave(self) -> None:
         """Tell the peer this side is going (it ends the match there at once, or, ended
-        already, knows the other side has gone); a match still on is cut short here too."""
+        already, knows the other side has gone); a match still on is cut short here too.
+        After a desync, the peer is told that again instead (it stops with DESYNC too)."""
+        if self.status == DESYNC:
+            self._tell_desync()
+            return
         for _ in range(3):  # it may be lost; three copies make that unlikely
             self._put(p.Bye())
         if self.status == RUNNING:
@@ -359,7 +398,9 @@ class RollbackPeer:
                     self.stats.ping.append(float(rtt))
             elif isinstance(message, p.Checksum):
                 self._take_sum(message)
-            elif isinstance(message, p.Sync) and not self.remote.received:
+            elif isinstance(message, p.Desynced):
+                self._take_desync(message)
+            elif isinstance(message, p.Sync) and not self.remote.next:
                 # The peer is still in its handshake (it missed our replies): answer.
                 # (Once its inputs come, a Sync is the next match's: not ours to answer.)
                 self._put(p.SyncReply(message.nonce))
@@ -374,18 +415,19 @@ class RollbackPeer:
                     self._disconnect(now)
 
     def _take_inputs(self, message: p.Inputs) -> int | None:
-        received = self.remote.received
+        remote = self.remote
+        received = remote.received
         first, buttons = message.first_tick, message.buttons
-        nxt = len(received)
+        nxt = remote.next
         # Refuse, whole, what no honest peer sends: a gap after what we have (it always
         # sends from our acknowledgement on), a confirmed input changed, ticks far past
         # ours, an acknowledgement of inputs we never sent.
         overlap = buttons[: max(0, nxt - first)]
         if (
             first > nxt
-            or tuple(received[first : first + len(overlap)]) != overlap
+            or self._had(first, len(overlap)) != overlap
             or first + len(buttons) > self.session.tick + MAX_AHEAD
-            or message.ack >= len(self.local_input.planned)
+            or message.ack >= self.local_input.end
         ):
             self.stats.refused += 1
             return None
@@ -400,6 +442,15 @@ class RollbackPeer:
                 if changed and tick < session.tick and earliest is None:
                     earliest = tick
         return earliest
+
+    def _had(self, first: int, count: int) -> tuple[int, ...]:
+        """The peer's inputs received for ticks first.. first + count - 1 (those dropped
+        from `remote.received` from the session's log, where they are)."""
+        remote, player = self.remote, self.remote_player
+        logged = self.session.input_range(first, min(first + count, remote.first))
+        start = max(first, remote.first) - remote.first
+        kept = remote.received[start : start + count - len(logged)]
+        return tuple(pair[player] for pair in logged) + tuple(kept)
 
     def _take_quality(self, message: p.Quality) -> None:
         self._remote_advantage = message.frame_advantage
@@ -432,7 +483,7 @@ class RollbackPeer:
         session.rollback_to(tick)
         session.resimulate(until, stop_when_over=True)
         cost = (time.perf_counter() - start) * 1000.0
-        self.stats.rollbacks.append(Rollback(now, until - tick, cost))
+        self.stats.add_rollback(Rollback(now, until - tick, cost))
 
     # -- the link ----------------------------------------------------------------------
 
@@ -462,7 +513,7 @@ class RollbackPeer:
     def _measure_advantage(self) -> None:
         # Where the peer is now: the tick it ran when it planned its last input we have,
         # plus the half round trip since.
-        if not self.remote.received:
+        if not self.remote.next:
             return
         remote_now = self.remote.next - 1 - self.remote_delay + self.stats.ping_ms / 2 / TICK_MS
         local = self.session.tick - remote_now
@@ -493,18 +544,40 @@ class RollbackPeer:
             if local is not None and local[0] != value and self.desync is None:
                 self.desync = Desync(tick, local[0], value, local[1])
                 self.status = DESYNC
+                self._tell_desync()
+
+    def _tell_desync(self) -> None:
+        """The peer stops too: it may have seen nothing wrong (the checksum that went
+        wrong was the one it sent, or it was changed on the way here)."""
+        desync = self.desync
+        if desync is not None:
+            for _ in range(3):  # it may be lost; three copies make that unlikely
+                self._put(p.Desynced(desync.tick, desync.local, desync.remote))
+
+    def _take_desync(self, message: p.Desynced) -> None:
+        """The peer found the checksums of a tick differ: stop at that tick too, with
+        this side's state there for the dump (a tick this side never checked, or no
+        longer has, is refused: no honest peer sends it)."""
+        local = self._local_sums.get(message.tick)
+        if local is None:
+            self.stats.refused += 1
+            return
+        if self.desync is None:
+            self.desync = Desync(message.tick, local[0], message.checksum, local[1])
+            self.status = DESYNC
 
     # -- sending ---------------------------------------------------------------------
 
     def _send(self, now: float) -> None:
-        planned = self.local_input.planned
+        local = self.local_input
+        planned = local.planned
         ack = self.remote.next - 1
         start = self.peer_ack + 1
-        if start < len(planned):
-            chunk = planned[start : start + p.MAX_INPUTS]
-            self._put(p.Inputs(start, tuple(chunk), ack))
+        if start < local.end:
+            at = start - local.first  # (never negative: what it lacks is kept)
+            self._put(p.Inputs(start, tuple(planned[at : at + p.MAX_INPUTS]), ack))
         elif planned:  # all acknowledged: the last one again, as a keep-alive and an ack
-            self._put(p.Inputs(len(planned) - 1, (planned[-1],), ack))
+            self._put(p.Inputs(local.end - 1, (planned[-1],), ack))
         if now - self._quality_at >= QUALITY_EVERY_MS:
             self._quality_at = now
             advantage = round(self._local_advantage)

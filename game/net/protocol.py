@@ -19,13 +19,20 @@ can do is be counted and dropped.
 - `Sync`: the handshake's request, a fresh random nonce each time, and what the two sides
   must agree on before a match (the game version, the digests of the fighter data and
   of the state encoding) and what each side brings to it (its fighter, who plays it;
-  the host also the match's seed and rules, which win). `SyncReply` echoes the nonce.
-- `Watch`: a spectator asks the host to watch (with its version and digests);
+  the host also the match's seed and rules, which win), and the host's cookie once it
+  has one (zeros before). `SyncReply` echoes the nonce.
+- `Cookie`: a host's answer to a `Sync` or a `Watch` from an address that has not shown
+  yet that it receives there (DTLS's HelloVerifyRequest): the request's nonce and a
+  cookie of that address, smaller than the request; only a request that echoes it
+  takes a slot (`game.net.cookie`).
+- `Watch`: a spectator asks the host to watch (with its version, digests and cookie);
   `WatchSetup` answers with the match (seed, rules, fighters, who plays them), then
   `Confirmed` carries confirmed input pairs only (a spectator never predicts), up to 64
   ticks from the spectator's last `WatchAck`, so loss is covered as for the players.
+- `Desynced`: the checksums of a tick differ (this side's, and the one it received): the
+  other side stops with DESYNC too, whichever direction was wrong.
 - `Bye`: this side is leaving (the match ends for the other at once, not after 5 s),
-  or refuses the match, and why (`REFUSALS`).
+  or refuses the match, and why (`LEAVING` ... `TOO_SLOW`).
 
 A packet with our magic but another protocol version raises `ForeignVersion` (with its
 message type), so the handshake can say "the other side runs a different version"
@@ -44,7 +51,7 @@ from game.sim.inputs import ALL_BUTTONS
 from game.sim.state import CONFIG_RANGES, MatchConfig
 
 MAGIC = b"CS"
-VERSION = 1
+VERSION = 2  # 2: the host's cookie (Sync, Watch, Cookie), Desynced, more refusals
 MAX_INPUTS = 64  # GGPO's redundancy: up to 64 unacknowledged ticks a packet
 MAX_TICK = (1 << 31) - 1
 MAX_DELAY = 4  # input delay, ticks
@@ -56,17 +63,22 @@ _QUALITY = struct.Struct("<bII")  # frame advantage, timestamp (ms), report numb
 _QUALITY_REPLY = struct.Struct("<I")
 _CHECKSUM = struct.Struct("<IQ")
 # nonce, role, input delay, seed, round seconds, rounds to win, kids, ring half size, the
-# tick limit (0: none), the fighter data digest, the state encoding digest; then three
-# short strings (version, fighter, label), each a length byte and that many printable
-# ASCII bytes.
-_SYNC = struct.Struct("<IBBQHBBdI8s8s")
+# tick limit (0: none), the fighter data digest, the state encoding digest, the host's
+# cookie (zeros: none yet); then three short strings (version, fighter, label), each a
+# length byte and that many printable ASCII bytes.
+_SYNC = struct.Struct("<IBBQHBBdI8s8s8s")
 _SYNC_REPLY = struct.Struct("<I")
 MAX_TEXT = 32
 HOST, GUEST = 0, 1
 
 INPUTS, QUALITY, QUALITY_REPLY, CHECKSUM, SYNC, SYNC_REPLY, BYE = 1, 2, 3, 4, 5, 6, 7
-WATCH, WATCH_SETUP, CONFIRMED, WATCH_ACK = 8, 9, 10, 11
-_WATCH = struct.Struct("<I8s8s")  # nonce, data digest, encoding digest; then the version
+WATCH, WATCH_SETUP, CONFIRMED, WATCH_ACK, COOKIE, DESYNCED = 8, 9, 10, 11, 12, 13
+# nonce, data digest, encoding digest, the host's cookie (zeros: none yet); then the version
+_WATCH = struct.Struct("<I8s8s8s")
+_COOKIE = struct.Struct("<I8s")  # the request's nonce, the cookie
+_DESYNCED = struct.Struct("<IQQ")  # tick, this side's checksum, the one it received
+COOKIE_BYTES = 8
+NO_COOKIE = bytes(COOKIE_BYTES)
 # nonce, seed, round seconds, rounds to win, kids, ring half size, tick limit, the match's
 # session token; then four texts: the fighters and who plays them.
 _WATCH_SETUP = struct.Struct("<IQHBBdII")
@@ -125,6 +137,7 @@ class Sync:
     version: str
     fighter: str
     label: str
+    cookie: bytes = NO_COOKIE  # the host's, echoed (8 bytes)
 
 
 @dataclass(frozen=True)
@@ -132,8 +145,11 @@ class SyncReply:
     nonce: int
 
 
-# Why a side sends `Bye`: it leaves, or the handshake found the two games differ.
+# Why a side sends `Bye`: it leaves, the handshake found the two games differ, or the
+# host cannot take this one (it plays a match already, it has all the spectators it
+# serves, the handshake took too long).
 LEAVING, DIFFERENT_VERSION, DIFFERENT_DATA, DIFFERENT_ENCODING, SAME_ROLE, NO_FIGHTER = range(6)
+BUSY, FULL, TOO_SLOW = 6, 7, 8
 
 
 @dataclass(frozen=True)
@@ -147,6 +163,20 @@ class Watch:
     data_digest: bytes
     encoding_digest: bytes
     version: str
+    cookie: bytes = NO_COOKIE
+
+
+@dataclass(frozen=True)
+class Cookie:
+    nonce: int  # the request's, echoed
+    cookie: bytes  # 8 bytes: the host's proof of the address it sent it to
+
+
+@dataclass(frozen=True)
+class Desynced:
+    tick: int
+    checksum: int  # the sender's at `tick`
+    theirs: int  # what reached the sender as the other side's
 
 
 @dataclass(frozen=True)
@@ -183,6 +213,8 @@ Message = (
     | WatchSetup
     | Confirmed
     | WatchAck
+    | Cookie
+    | Desynced
 )
 
 
@@ -221,12 +253,15 @@ def _body(message: Message) -> tuple[int, bytes]:
             message.limit,
             message.data_digest,
             message.encoding_digest,
+            message.cookie,
         )
         return SYNC, body + _pack_texts(message.version, message.fighter, message.label)
     if isinstance(message, SyncReply):
         return SYNC_REPLY, _SYNC_REPLY.pack(message.nonce)
     if isinstance(message, Watch):
-        body = _WATCH.pack(message.nonce, message.data_digest, message.encoding_digest)
+        body = _WATCH.pack(
+            message.nonce, message.data_digest, message.encoding_digest, message.cookie
+        )
         return WATCH, body + _pack_texts(message.version)
     if isinstance(message, WatchSetup):
         body = _WATCH_SETUP.pack(
@@ -245,6 +280,10 @@ def _body(message: Message) -> tuple[int, bytes]:
         return CONFIRMED, _CONFIRMED.pack(message.first_tick, count) + flat
     if isinstance(message, WatchAck):
         return WATCH_ACK, _WATCH_ACK.pack(message.tick)
+    if isinstance(message, Cookie):
+        return COOKIE, _COOKIE.pack(message.nonce, message.cookie)
+    if isinstance(message, Desynced):
+        return DESYNCED, _DESYNCED.pack(message.tick, message.checksum, message.theirs)
     return BYE, bytes([message.reason])
 
 
@@ -338,15 +377,15 @@ def _message(kind: int, body: bytes) -> Message:
         _exact(body, _SYNC_REPLY, "sync reply")
         return SyncReply(_SYNC_REPLY.unpack(body)[0])
     if kind == BYE:
-        if len(body) != 1 or body[0] > NO_FIGHTER:
+        if len(body) != 1 or body[0] > TOO_SLOW:
             raise ProtocolError(f"bye: {len(body)} bytes, or an unknown reason")
         return Bye(body[0])
     if kind == WATCH:
         if len(body) < _WATCH.size:
             raise ProtocolError("watch: truncated")
-        nonce, data, encoding = _WATCH.unpack_from(body)
+        nonce, data, encoding, cookie = _WATCH.unpack_from(body)
         (version,) = _unpack_texts(body, _WATCH.size, 1, "watch")
-        return Watch(nonce, data, encoding, version)
+        return Watch(nonce, data, encoding, version, cookie)
     if kind == WATCH_SETUP:
         if len(body) < _WATCH_SETUP.size:
             raise ProtocolError("watch setup: truncated")
@@ -374,13 +413,23 @@ def _message(kind: int, body: bytes) -> Message:
         if tick < -1:
             raise ProtocolError("watch ack: tick out of range")
         return WatchAck(tick)
+    if kind == COOKIE:
+        _exact(body, _COOKIE, "cookie")
+        nonce, cookie = _COOKIE.unpack(body)
+        return Cookie(nonce, cookie)
+    if kind == DESYNCED:
+        _exact(body, _DESYNCED, "desynced")
+        tick, mine, theirs = _DESYNCED.unpack(body)
+        if tick > MAX_TICK:
+            raise ProtocolError("desynced: tick out of range")
+        return Desynced(tick, mine, theirs)
     raise ProtocolError(f"unknown message type {kind}")
 
 
 def _decode_sync(body: bytes) -> Sync:
     if len(body) < _SYNC.size:
         raise ProtocolError("sync: truncated")
-    nonce, role, delay, seed, seconds, rounds, kids, ring, limit, data, encoding = (
+    nonce, role, delay, seed, seconds, rounds, kids, ring, limit, data, encoding, cookie = (
         _SYNC.unpack_from(body)
     )
     if role not in (HOST, GUEST):
@@ -392,7 +441,18 @@ def _decode_sync(body: bytes) -> Sync:
     if limit > MAX_TICK:
         raise ProtocolError("sync: tick limit out of range")
     return Sync(
-        nonce, role, delay, seed, config, limit, data, encoding, texts[0], texts[1], texts[2]
+        nonce,
+        role,
+        delay,
+        seed,
+        config,
+        limit,
+        data,
+        encoding,
+        texts[0],
+        texts[1],
+        texts[2],
+        cookie,
     )
 
 

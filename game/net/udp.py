@@ -2,16 +2,18 @@
 
 Everything from any other address is dropped and counted, as is anything bigger than
 our largest message could be. A host does not know its peer's address until it hears
-from it: it takes the first address whose datagram `accept` likes (a guest's `Sync`),
-and from then on only that one.
+from it: while it has none, each `Sync` knocks at its `door` (`game.net.door`), which
+lets in only an address that has shown it receives there (it echoed a cookie); from
+then on only that one, until `forget()`.
 """
 
 from __future__ import annotations
 
 import socket
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
+from game.net.door import GuestDoor
 from game.sim.tables import clip
 
 DEFAULT_PORT = 7500
@@ -28,14 +30,13 @@ class NetError(ValueError):
 class UdpTransport:
     sock: socket.socket
     peer: Address | None = None
-    accept: Callable[[bytes], bool] = lambda data: False
+    door: GuestDoor | None = None  # a host's: who may become the peer
     # What comes from other addresses goes here if set (a host's spectators), else is
     # counted and dropped.
     others: Callable[[bytes, Address], None] | None = None
-    foreign: int = 0  # from another address (or not accepted while waiting)
+    foreign: int = 0  # from another address (or not let in while waiting)
     oversized: int = 0
     send_errors: int = 0
-    _seen: set[Address] = field(default_factory=set)
 
     def send(self, data: bytes) -> None:
         if self.peer is None:
@@ -65,8 +66,13 @@ class UdpTransport:
             if len(data) > MAX_DATAGRAM:
                 self.oversized += 1
                 continue
-            if self.peer is None and self.accept(data):
-                self.peer = address
+            if self.peer is None and self.door is not None:
+                let_in = self.door.knock(data, address, self.send_to)
+                if let_in:
+                    self.peer = address
+                elif let_in is not None:  # a Sync turned away (answered if due)
+                    self.foreign += 1
+                    continue
             if address != self.peer:
                 if self.others is not None:
                     self.others(data, address)
@@ -75,6 +81,13 @@ class UdpTransport:
                 continue
             got.append(data)
         return got
+
+    def forget(self) -> None:
+        """A host lets go of its guest (it may take another); the door keeps that one out
+        for a while, so it cannot hold the slot by coming back."""
+        if self.peer is not None and self.door is not None:
+            self.door.bar(self.peer)
+        self.peer = None
 
     def close(self) -> None:
         self.sock.close()
