@@ -7,8 +7,11 @@
 - `netplay synctest --ticks N --distance D`: every tick roll back D ticks and
   re-simulate; exit status 1 at the first tick that comes out differently.
 
-Errors are one line, as everywhere on the command line; a lost link, a refused match or
-a desync end the run with its own line and exit status 1.
+Errors are one line, as everywhere on the command line. Exit status, the same for
+host, join and watch: 0, the match was played (or watched) to its end; 1, a match began
+and was cut short (the link lost: the other side left or went silent, the host while
+watching; or a desync), with its JSON and one line; 2, no match was played (a bad
+argument, no answer, no one joined, a refused handshake or Watch), one line.
 """
 
 from __future__ import annotations
@@ -394,7 +397,7 @@ def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -
 
     from game.net.online import monotonic_ms
     from game.net.peer import TICK_MS
-    from game.net.spectate import DONE, Spectator
+    from game.net.spectate import DONE, GONE, Spectator
     from game.replay import save_replay
     from game.sim.state import checksum, result_rows
 
@@ -405,11 +408,11 @@ def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -
         due += TICK_MS
         time.sleep(max(0.0, (due - monotonic_ms()) / 1000.0))
     session = spectator.session
-    if spectator.status != DONE or session is None:
-        raise NetError(f"watching {show(transport.peer)}: {spectator.failure}")
+    if session is None or spectator.status not in (DONE, GONE):
+        raise NetError(f"watching {show(transport.peer)}: {spectator.failure}")  # (2)
     for _ in range(3):  # the host may stop serving: tell it we are through
         transport.send(p.encode(p.Bye(), spectator.token))
-    if record is not None:
+    if record is not None and spectator.status == DONE:  # (as a player's: a whole match)
         try:
             save_replay(record, session.to_replay())
         except OSError as exc:
@@ -428,4 +431,7 @@ def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -
             }
         )
     )
+    if spectator.status == GONE:  # cut short, as a player's lost link is: status 1
+        print(f"chibi-shock: {spectator.failure} ({show(transport.peer)})", file=sys.stderr)
+        return 1
     return 0

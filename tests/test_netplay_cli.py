@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import socket
 import subprocess
 import sys
 import threading
@@ -14,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from game.net.proxy import DamageProxy
+from game.sim.fighters import FighterDef
 
 ROOT = Path(__file__).resolve().parent.parent
 TICKS = 600  # 10 s at 60 Hz
@@ -171,3 +173,124 @@ def test_the_netplay_benchmark_reports_rollbacks_and_frame_costs() -> None:
     assert result["rollback_ticks"]["max"] <= 8
     for key in ("rollback_cost_ms", "netplay_frame_ms"):
         assert 0 < result[key]["p50"] <= result[key]["p99"] <= result[key]["max"]
+
+
+def _answers(sock: socket.socket, count: int, seconds: float = 20.0) -> list[object]:
+    """The next `count` datagrams that come to `sock`, decoded (waited for, up to a
+    generous deadline)."""
+    import select
+    import time
+
+    from game.net import protocol as p
+
+    got: list[object] = []
+    end = time.monotonic() + seconds
+    while len(got) < count and time.monotonic() < end:
+        ready, _, _ = select.select([sock], [], [], 0.1)
+        if ready:
+            got.append(p.decode(sock.recv(2048))[1])
+    return got
+
+
+def test_strangers_cannot_stop_a_headless_host_and_a_guest_still_plays(
+    shipped_roster: dict[str, FighterDef],
+) -> None:
+    """One 12-byte Sync of another protocol version used to end hosting (exit 2 in 0.1 s);
+    so did a Sync of another game version, fighter data or an unknown fighter. Now each
+    is answered (a cookie first: only an address that echoes it is heard out, then told
+    why) and the host goes on: a real guest then plays the match to its end."""
+    import dataclasses
+    import struct
+    import zlib
+
+    from game.net import protocol as p
+    from game.net.handshake import Handshake
+
+    host = _game(
+        "netplay", "host", "--headless", "--port", "0", "--input", "cpu:6",
+        "--ticks", "120", "--wait", "60",
+    )  # fmt: skip
+    socks: list[socket.socket] = []
+    try:
+        port = _port_of(host)
+
+        def stranger() -> socket.socket:
+            sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            sock.bind(("127.0.0.1", 0))
+            sock.connect(("127.0.0.1", port))
+            socks.append(sock)
+            return sock
+
+        raw = stranger()
+        for version in (p.VERSION - 1, p.VERSION, p.VERSION + 1):
+            head = struct.pack("<2sBBI", b"CS", version, p.SYNC, 0)
+            raw.send(head + struct.pack("<I", zlib.crc32(head)))  # 12 bytes
+        shake = Handshake(
+            _Nowhere(), lambda: 0.0, shipped_roster, role=p.GUEST, fighter="tetsu", label="x",
+            delay=2,
+        )  # fmt: skip
+        for change, reason in (
+            ({"version": "9.9.9"}, p.DIFFERENT_VERSION),
+            ({"data_digest": b"\x00" * 8}, p.DIFFERENT_DATA),
+            ({"fighter": "nobody"}, p.NO_FIGHTER),
+        ):
+            sync = dataclasses.replace(shake.mine, nonce=11, **change)  # type: ignore[arg-type]
+            sock = stranger()
+            sock.send(p.encode(sync))
+            (cookie,) = _answers(sock, 1)
+            assert isinstance(cookie, p.Cookie)
+            sock.send(p.encode(dataclasses.replace(sync, cookie=cookie.cookie)))
+            assert p.Bye(reason) in _answers(sock, 3)
+        assert host.poll() is None  # still hosting
+        guest = _game("netplay", "join", f"127.0.0.1:{port}", "--headless", "--input", "cpu:4")
+        guest_out, guest_err = guest.communicate(timeout=60)
+        host_out, host_err = host.communicate(timeout=30)
+    finally:
+        host.kill()
+        for sock in socks:
+            sock.close()
+    assert guest.returncode == host.returncode == 0, guest_err + host_err
+    a, b = json.loads(host_out), json.loads(guest_out)
+    assert a["status"] == b["status"] == "done" and a["ticks"] == b["ticks"] == 120
+    assert a["checksum"] == b["checksum"]
+    assert a["dropped"] >= 3  # the 12-byte ones, counted
+
+
+class _Nowhere:
+    def send(self, data: bytes) -> None:
+        pass
+
+    def receive(self) -> list[bytes]:
+        return []
+
+
+def test_a_spectator_whose_host_leaves_exits_1_as_the_players_do() -> None:
+    """Exit 1 is a match cut short, for a spectator too (it was 2, the status for no
+    match at all): a host that sends 30 ticks and leaves."""
+    from game.net import protocol as p
+    from game.sim.state import MatchConfig
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as host:
+        host.bind(("127.0.0.1", 0))
+        watcher = _game("netplay", "watch", f"127.0.0.1:{host.getsockname()[1]}", "--headless")
+        try:
+            import select
+
+            ready, _, _ = select.select([host], [], [], 30)
+            assert ready
+            data, address = host.recvfrom(2048)
+            watch = p.decode(data)[1]
+            assert isinstance(watch, p.Watch)
+            setup = p.WatchSetup(
+                watch.nonce, 0, MatchConfig(), 0, 0x99, ("bonbon", "tetsu"), ("a", "b")
+            )
+            host.sendto(p.encode(setup, 0x99), address)
+            host.sendto(p.encode(p.Confirmed(0, ((0, 0),) * 30), 0x99), address)
+            host.sendto(p.encode(p.Bye(), 0x99), address)
+            out, err = watcher.communicate(timeout=60)
+        finally:
+            watcher.kill()
+    assert watcher.returncode == 1, err
+    assert err.strip().splitlines()[-1].startswith("chibi-shock: the host left")
+    result = json.loads(out)
+    assert result["status"] == "gone" and result["ticks"] == 30

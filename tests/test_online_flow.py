@@ -523,3 +523,91 @@ def test_a_guest_that_gave_up_while_the_host_picked_does_not_hold_up_the_next(
     finally:
         for flow in (host, first, second):
             flow.leave_online()
+
+
+def test_strangers_packets_do_not_end_hosting_in_the_window(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """Real UDP: a 12-byte Sync of another protocol version and a Sync of another game
+    version (its cookie echoed) once showed NO MATCH; now the host says whom it turned
+    away and goes on waiting, and a guest then plays."""
+    import dataclasses
+    import socket
+    import struct
+    import time
+    import zlib
+
+    from game.cli_netplay import net_hooks
+    from game.net import protocol as p
+    from game.net.handshake import Handshake
+
+    port = _free_port()
+    host = Flow(roster, net=net_hooks(roster), host_port=port)
+    guest = Flow(roster, net=net_hooks(roster))
+    flows = [host]
+    stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    stranger.bind(("127.0.0.1", 0))
+    stranger.setblocking(False)
+
+    def run(seconds: float, done: object = lambda: False) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end and not (callable(done) and done()):
+            for flow in flows:
+                flow.tick([NONE, NONE])
+            time.sleep(1 / 120)
+
+    def answers() -> list[p.Message]:
+        got = []
+        while True:
+            try:
+                got.append(p.decode(stranger.recv(2048))[1])
+            except BlockingIOError:
+                return got
+
+    try:
+        host.screen, host.cursor = "online", 0
+        host.tick([PUNCH, NONE])  # HOST
+        host.tick([NONE, NONE])
+        host.tick([PUNCH, NONE])  # the fighter: waiting for an opponent
+        host.tick([NONE, NONE])
+        assert host.screen == "connecting"
+        head = struct.pack("<2sBBI", b"CS", p.VERSION + 1, p.SYNC, 0)
+        stranger.sendto(head + struct.pack("<I", zlib.crc32(head)), ("127.0.0.1", port))
+        mine = Handshake(
+            _Silent(), lambda: 0.0, roster, role=p.GUEST, fighter="kiko", label="x", delay=2
+        ).mine
+        sync = dataclasses.replace(mine, version="9.9.9")
+        stranger.sendto(p.encode(sync), ("127.0.0.1", port))
+        cookies: list[p.Message] = []
+        run(5, lambda: bool(cookies.extend(answers()) or cookies))
+        (cookie,) = cookies
+        assert isinstance(cookie, p.Cookie)
+        stranger.sendto(
+            p.encode(dataclasses.replace(sync, cookie=cookie.cookie)), ("127.0.0.1", port)
+        )
+        run(5, lambda: host.online is not None and bool(host.online.hint))
+        assert host.screen == "connecting" and host.online is not None
+        assert not host.online.failure  # no NO MATCH
+        assert "DIFFERENT VERSION" in host.online.hint
+        assert p.Bye(p.DIFFERENT_VERSION) in answers()
+        guest.screen, guest.address_for = "address", "join"
+        guest.address = f"127.0.0.1:{port}"
+        guest.key_named("enter")
+        flows.append(guest)
+        run(0.1)
+        guest.tick([PUNCH, NONE])
+        guest.tick([NONE, NONE])
+        run(10, lambda: host.screen == guest.screen == "match")
+        assert host.screen == guest.screen == "match"
+    finally:
+        stranger.close()
+        for flow in (host, guest):
+            flow.leave_online()
+
+
+class _Silent:
+    def send(self, data: bytes) -> None:
+        pass
+
+    def receive(self) -> list[bytes]:
+        return []
