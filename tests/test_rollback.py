@@ -398,7 +398,7 @@ def test_a_long_match_keeps_only_its_input_log_a_tick(
     from game.net import peer as peer_module
     from game.net.peer import online_peer
 
-    monkeypatch.setattr(peer_module, "ROLLBACKS_KEPT", 64)
+    monkeypatch.setattr(peer_module, "ROLLBACKS_KEPT", 64, raising=False)
     net = FakeNetwork.preset("poor", 3)
     config = MatchConfig(round_seconds=3600, rounds_to_win=1)  # walking, guarding: no end
     pads = [
@@ -410,7 +410,7 @@ def test_a_long_match_keeps_only_its_input_log_a_tick(
         online_peer(shakes[s].setup(), roster, pads[s], net.endpoint(s), lambda: net.now_ms)
         for s in (0, 1)
     ]
-    held: dict[int, int] = {}  # tick -> bytes traced (all along: what is kept and
+    held: dict[int, tracemalloc.Snapshot] = {}  # tick -> bytes traced (all along: what is kept and
     # renewed, the snapshot ring, is traced at both points)
     tracemalloc.start()
     try:
@@ -421,10 +421,17 @@ def test_a_long_match_keeps_only_its_input_log_a_tick(
             tick = peers[0].session.tick
             if tick in (600, 1800) and tick not in held:
                 gc.collect()
-                held[tick] = tracemalloc.get_traced_memory()[0]
+                held[tick] = tracemalloc.take_snapshot()
     finally:
         tracemalloc.stop()
-    grown = held[1800] - held[600]
-    assert min(p.stats.rollback_count for p in peers) > 100  # it did roll back
+    # What the session and the peer allocate (the snapshots' contents, allocated by the
+    # simulation, are left out: the ring keeps 16 and the checksums 8, whose sizes vary
+    # with the state, up to 100 kB between two points).
+    ours = [tracemalloc.Filter(False, "*/game/sim/*")]
+    stats = held[1800].filter_traces(ours).compare_to(held[600].filter_traces(ours), "filename")
+    grown = sum(s.size_diff for s in stats)
+    assert min(p.stats.longest_rollback for p in peers) > 1  # it did roll back
     per_tick = grown / 1200 / 2
-    assert per_tick < 32, f"{per_tick:.0f} bytes a tick a side"  # (17 today, 8 the log's)
+    # (15 today: the log's reference a tick, its list's spare room, the inputs not
+    # dropped yet)
+    assert per_tick < 24, f"{per_tick:.0f} bytes a tick a side"

@@ -41,8 +41,9 @@ RESEND_MS = 200.0
 # guest gives up on a host that answered, then went this long silent.
 FORGET_AFTER_MS = 5000.0
 # A host that can take another lets go of a guest whose handshake has not completed this
-# long after its first packet (five round trips take a second or two, even on a poor link).
-COMPLETE_WITHIN_MS = 5000.0
+# long after its first packet: five round trips take 1.3 s on the fake network's `poor`
+# preset, 3.2 s on `terrible` (500 ms round trips, 15 % loss), 4.3 s at worst in 40 tries.
+COMPLETE_WITHIN_MS = 6000.0
 MAX_SPECTATORS = 8  # a host serves at most this many
 # What a side is told when the other refuses the match.
 THEY_REFUSED = {

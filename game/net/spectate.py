@@ -50,7 +50,6 @@ from game.sim.fighters import FighterDef
 from game.sim.state import MAX_MATCH_TICKS, GameState, MatchConfig
 
 Address = tuple[str, int]
-__all__ = ["MAX_SPECTATORS", "Spectator", "SpectatorHub"]
 CATCH_UP_AFTER = 6  # ticks buffered: past this a spectator runs two ticks a frame
 ASK_FOR_MS = 10_000.0
 # What a spectator that has not acknowledged anything yet may be sent: this many times
