@@ -363,9 +363,10 @@ def tick_connecting(flow: Flow, live: list[Pad], presses: list[MenuPress]) -> No
         link.failure = "THE OTHER SIDE DID NOT COME BACK FOR A REMATCH"
     elif shake.done:
         _start_online_match(flow)
-    elif link.role == p.HOST and shake.turned_away:
-        # Still waiting: a guest that came was turned away (the line says why).
-        link.hint = _screen_text(f"turned away {shake.turned_away}", wrapped=True)
+    elif link.role == p.HOST:
+        # Still waiting; a guest that came may have been turned away (the line says why).
+        turned = shake.turned_away
+        link.hint = _screen_text(f"turned away {turned}", wrapped=True) if turned else ""
     elif not link.rematch and link.role == p.GUEST:
         # No answer yet: it goes on trying (the host may still be picking its fighter),
         # and after 10 s says what to check; KICK gives up.
