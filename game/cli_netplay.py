@@ -7,8 +7,11 @@
 - `netplay synctest --ticks N --distance D`: every tick roll back D ticks and
   re-simulate; exit status 1 at the first tick that comes out differently.
 
-Errors are one line, as everywhere on the command line; a lost link, a refused match or
-a desync end the run with its own line and exit status 1.
+Errors are one line, as everywhere on the command line. Exit status, the same for
+host, join and watch: 0, the match was played (or watched) to its end; 1, a match began
+and was cut short (the link lost: the other side left or went silent, the host while
+watching; or a desync), with its JSON and one line; 2, no match was played (a bad
+argument, no answer, no one joined, a refused handshake or Watch), one line.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from game.net import protocol as p
+from game.net.door import GuestDoor
 from game.net.fakenet import PRESETS, Damage
 from game.net.peer import DEFAULT_DELAY, DESYNC, DISCONNECTED, online_peer
 from game.net.udp import (
@@ -248,7 +252,7 @@ def net_hooks(roster: Mapping[str, FighterDef], local_port: int = 0) -> NetHooks
 
     def forget(transport: object) -> None:
         if isinstance(transport, UdpTransport):
-            transport.peer = None
+            transport.forget()
 
     def spectators(transport: object) -> SpectatorHub | None:
         if not isinstance(transport, UdpTransport):
@@ -259,7 +263,7 @@ def net_hooks(roster: Mapping[str, FighterDef], local_port: int = 0) -> NetHooks
 
     return NetHooks(
         spectators=spectators,
-        host=lambda port: UdpTransport(open_socket(port), accept=_is_guest),
+        host=lambda port: UdpTransport(open_socket(port), door=GuestDoor(monotonic_ms)),
         join=lambda address: _joining(resolve(address), local_port),
         clock=monotonic_ms,
         desync_folder=replays_dir().parent / "desyncs",
@@ -275,22 +279,11 @@ def _joining(peer: Address, local_port: int) -> UdpTransport:
 
 def _open(args: argparse.Namespace, hosting: bool) -> UdpTransport:
     if hosting:
-        return UdpTransport(open_socket(args.port), accept=_is_guest)
+        from game.net.online import monotonic_ms
+
+        return UdpTransport(open_socket(args.port), door=GuestDoor(monotonic_ms))
     peer = resolve(args.address)
     return UdpTransport(open_socket(args.port), peer=peer)
-
-
-def _is_guest(data: bytes) -> bool:
-    """A host takes as its opponent the first address that sends a guest's Sync."""
-    try:
-        _token, message = p.decode(data)
-    except p.ForeignVersion as exc:
-        # A guest of another version: the handshake tells both sides so. (Only its Sync:
-        # a spectator's Watch of another version is the hub's to answer.)
-        return exc.kind == p.SYNC
-    except p.ProtocolError:
-        return False
-    return isinstance(message, p.Sync) and message.role == p.GUEST
 
 
 def _run_headless(
@@ -329,7 +322,7 @@ def _run_headless(
         seed=seed,
         config=config,
         limit=ticks,
-        forget_peer=(lambda: setattr(transport, "peer", None)) if hosting else None,
+        forget_peer=transport.forget if hosting else None,
     )
     if hosting:
         port = transport.sock.getsockname()[1]
@@ -345,6 +338,9 @@ def _run_headless(
     try:
         shake_hands(shake, wait_ms=wait_ms, peer=lambda: transport.peer)
     except HandshakeFailed as exc:
+        turned = shake.turned_away or (transport.door.turned_away if transport.door else "")
+        if hosting and turned:  # (why no one joined: the last guest it turned away)
+            raise NetError(f"{exc} (turned away: {turned})") from None
         raise NetError(str(exc)) from None
     setup = shake.setup()
     peer: RollbackPeer = online_peer(
@@ -417,7 +413,7 @@ def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -
 
     from game.net.online import monotonic_ms
     from game.net.peer import TICK_MS
-    from game.net.spectate import DONE, Spectator
+    from game.net.spectate import DONE, GONE, Spectator
     from game.replay import save_replay
     from game.sim.state import checksum, result_rows
 
@@ -428,11 +424,11 @@ def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -
         due += TICK_MS
         time.sleep(max(0.0, (due - monotonic_ms()) / 1000.0))
     session = spectator.session
-    if spectator.status != DONE or session is None:
-        raise NetError(f"watching {show(transport.peer)}: {spectator.failure}")
+    if session is None or spectator.status not in (DONE, GONE):
+        raise NetError(f"watching {show(transport.peer)}: {spectator.failure}")  # (2)
     for _ in range(3):  # the host may stop serving: tell it we are through
         transport.send(p.encode(p.Bye(), spectator.token))
-    if record is not None:
+    if record is not None and spectator.status == DONE:  # (as a player's: a whole match)
         try:
             save_replay(record, session.to_replay())
         except OSError as exc:
@@ -451,4 +447,7 @@ def _watch_headless(transport: UdpTransport, roster: Any, record: Path | None) -
             }
         )
     )
+    if spectator.status == GONE:  # cut short, as a player's lost link is: status 1
+        print(f"chibi-shock: {spectator.failure} ({show(transport.peer)})", file=sys.stderr)
+        return 1
     return 0
