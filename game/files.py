@@ -10,8 +10,9 @@ does).
 
 A temporary file is named `.NAME.XXXXXXXX.tmp` (NAME the target's, X eight of mkstemp's
 random characters). Only a SIGKILL (or a power cut) can leave one behind: the next write
-into that folder removes those of that pattern older than `STALE_TEMPORARY_S`, which no
-write in progress is.
+of that same file removes those of its name older than `STALE_TEMPORARY_S`, which no
+write in progress is. Only its own: a folder the player points an output at may hold
+other programs' temporaries named alike (`.notes.txt.a1b2c3d4.tmp`), never ours to remove.
 
 `write_target(path)` says what a write to `path` would replace, or raises the OSError that
 would stop it (a symlink loop, a folder, a device, no such folder, a folder not writable),
@@ -35,6 +36,8 @@ NEW_FILE_MODE = 0o666  # before the umask, as open() would create it
 TEMPORARY_SUFFIX = ".tmp"
 # What mkstemp(prefix=".NAME.", suffix=".tmp") makes: its 8 random characters are these.
 TEMPORARY_NAME = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")
+_RANDOM_PART = re.compile(r"[a-z0-9_]{8}\.tmp")  # the rest of one, after ".NAME."
+PROBE_PREFIX = ".chibi-shock-probe."  # write_target's probe: a temporary made and removed
 # A temporary file this old is no write in progress: one a kill left behind.
 STALE_TEMPORARY_S = 3600.0
 
@@ -63,7 +66,7 @@ def atomic_write_with(path: Path, write: Callable[[Path], None]) -> None:
         mode = stat.S_IMODE(path.stat().st_mode)
     except FileNotFoundError:
         mode = NEW_FILE_MODE & ~_umask()
-    remove_stale_temporaries(directory)
+    remove_stale_temporaries(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TEMPORARY_SUFFIX, dir=directory)
     try:
         os.close(fd)
@@ -113,7 +116,7 @@ def write_target(path: Path, *, probe: bool = False) -> Path:
 def _probe(folder: Path) -> None:
     """Make a temporary file in `folder` (named as ours are) and remove it."""
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".probe.", suffix=TEMPORARY_SUFFIX, dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=PROBE_PREFIX, suffix=TEMPORARY_SUFFIX, dir=folder)
         os.close(fd)
         os.unlink(tmp)
     except OSError as exc:
@@ -145,13 +148,17 @@ def check_folder(folder: Path) -> None:
         return
 
 
-def remove_stale_temporaries(folder: Path, now: float | None = None) -> None:
-    """Remove the temporaries a killed write left in `folder` (plain files named as ours
-    are, older than STALE_TEMPORARY_S); anything else, and any failure, is left alone."""
+def remove_stale_temporaries(target: Path, now: float | None = None) -> None:
+    """Remove the temporaries a killed write of `target` left beside it (plain files named
+    `.NAME.XXXXXXXX.tmp` with NAME `target`'s own name, or our probe's, older than
+    STALE_TEMPORARY_S); anything else, and any failure, is left alone."""
     now = time.time() if now is None else now
-    with contextlib.suppress(OSError), os.scandir(folder) as entries:
+    names = (f".{target.name}.", PROBE_PREFIX)
+    with contextlib.suppress(OSError), os.scandir(target.parent) as entries:
         for entry in entries:
-            if not TEMPORARY_NAME.fullmatch(entry.name):
+            name = entry.name
+            prefix = next((p for p in names if name.startswith(p)), None)
+            if prefix is None or not _RANDOM_PART.fullmatch(name[len(prefix) :]):
                 continue
             with contextlib.suppress(OSError):
                 info = entry.stat(follow_symlinks=False)

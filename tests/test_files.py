@@ -144,27 +144,31 @@ def test_the_temporary_is_named_as_the_readme_and_gitignore_say(
 
 
 def test_a_write_removes_the_stale_temporaries_a_kill_left_in_its_folder(tmp_path: Path) -> None:
-    """A SIGKILL leaves its temporary; the next write in that folder removes those of our
-    pattern older than an hour, and nothing else."""
+    """A SIGKILL leaves its temporary; the next write of that file removes those of its
+    name older than an hour, and nothing else: not another file's, nor another program's
+    named alike (the folder may be any the player writes to)."""
     hours_ago = time.time() - 2 * STALE_TEMPORARY_S
-    stale = [".match.json.k3j_9x0a.tmp", ".shot.png.abcdefgh.tmp"]
+    stale = [".new.json.k3j_9x0a.tmp", ".new.json.abcdefgh.tmp", ".chibi-shock-probe.a1b2c3d4.tmp"]
     kept = [
-        ".match.json.fresh123.tmp",  # a write in progress (another process's)
+        ".new.json.fresh123.tmp",  # a write in progress (another process's)
         ".notes.tmp",  # not our pattern
-        "match.json.abcdefgh.tmp",
-        ".match.json.ABCDEFGH.tmp",
+        "new.json.abcdefgh.tmp",
+        ".new.json.ABCDEFGH.tmp",
+        ".thesis.docx.a1b2c3d4.tmp",  # another program's, named alike
+        ".shot.png.abcdefgh.tmp",  # another file's: its own next write cleans it
+        ".probe.abcdefgh.tmp",
         "keep.json",
     ]
     for name in stale + kept:
         (tmp_path / name).write_bytes(b"old")
     for name in stale + kept[1:]:
         os.utime(tmp_path / name, (hours_ago, hours_ago))
-    old_dir = tmp_path / ".dir.abcdefgh.tmp"  # a folder of that name is not ours
+    old_dir = tmp_path / ".new.json.abcdefg0.tmp"  # a folder of that name is not ours
     old_dir.mkdir()
     os.utime(old_dir, (hours_ago, hours_ago))
     atomic_write(tmp_path / "new.json", b"new")
     left = sorted(p.name for p in tmp_path.iterdir())
-    assert left == sorted([*kept, ".dir.abcdefgh.tmp", "new.json"]), left
+    assert left == sorted([*kept, old_dir.name, "new.json"]), left
 
 
 def test_a_killed_write_leaves_a_temporary_the_next_write_removes(tmp_path: Path) -> None:
