@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -47,6 +48,7 @@ if TYPE_CHECKING:
     from game.sim.fighters import FighterDef
 
 DEFAULT_FIGHTER = "bonbon"
+MAX_WAIT_S = 24 * 3600  # --wait: a day at most
 DEFAULT_SYNCTEST_TICKS = 600
 
 
@@ -206,6 +208,9 @@ def cmd_netplay(args: argparse.Namespace) -> int:
     if not 0 <= args.delay <= p.MAX_DELAY:
         raise CliError(f"--delay: 0 to {p.MAX_DELAY} ticks, got {args.delay}")
     ticks = None if args.ticks is None else _positive(args.ticks, "--ticks", MAX_MATCH_TICKS)
+    wait = getattr(args, "wait", None)
+    if wait is not None and not (math.isfinite(wait) and 0 < wait <= MAX_WAIT_S):
+        raise CliError(f"--wait: a number of seconds above 0, at most {MAX_WAIT_S}, got {wait}")
     hosting = args.mode == "host"
     seed, config = 0, MatchConfig()
     if hosting:

@@ -62,7 +62,7 @@ MAX_COMMANDS = 10_000
 DIGEST_HEX = 16  # the fighters' digests and the state checksum: 64-bit, in hexadecimal
 
 
-_HEX = re.compile(r"[0-9a-fA-F]*")
+_HEX = re.compile(r"[0-9a-fA-F]*")  # (digests and the checksum are compared lower-cased)
 
 
 class ReplayError(ValueError):
@@ -217,13 +217,13 @@ def load_replay(path: Path) -> Replay:
     return Replay(
         seed=seed,
         fighters=(fighters[0], fighters[1]),
-        fighter_digests=(digests[0], digests[1]),
-        derived_digests=(derived[0], derived[1]),
+        fighter_digests=(digests[0].lower(), digests[1].lower()),
+        derived_digests=(derived[0].lower(), derived[1].lower()),
         config=config,
         players=(players[0], players[1]),
         inputs=inputs,
         commands=tuple(commands),
-        checksum=checksum,
+        checksum=checksum.lower(),
     )
 
 

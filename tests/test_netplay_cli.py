@@ -150,6 +150,9 @@ def test_the_sync_test_rolls_back_every_tick_and_finds_nothing_different() -> No
         (["host", "--headless", "--port", "70000"], "--port: 70000 is not a port"),
         (["synctest", "--distance", "9"], "--distance: 1 to 8 ticks"),
         (["join", "127.0.0.1:9", "--headless", "--wait", "0.5"], "no answer from 127.0.0.1:9"),
+        (["host", "--headless", "--wait", "nan"], "--wait: a number of seconds above 0"),
+        (["host", "--headless", "--wait", "-5"], "--wait: a number of seconds above 0"),
+        (["join", "127.0.0.1:9", "--headless", "--wait", "inf"], "--wait: a number of seconds"),
     ],
 )
 def test_bad_netplay_arguments_are_one_line(args: list[str], words: str) -> None:

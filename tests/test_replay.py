@@ -534,6 +534,21 @@ def test_a_replay_of_150_000_commands_at_one_tick_is_refused_at_once(
     assert "commands: 150000 commands, more than a match logs (10000)" in line
 
 
+def test_upper_case_hex_digests_and_checksum_replay_as_their_lower_case(
+    tmp_path: Path, recorded: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Hex is hex in either case: an upper-cased checksum once failed as 'not
+    deterministic' (exit 1), upper-cased digests as 'the fighter has changed'."""
+
+    def shout(data: dict[str, Any]) -> None:
+        data["checksum"] = data["checksum"].upper()
+        for name in ("fighter_digests", "derived_digests"):
+            data[name] = [d.upper() for d in data[name]]
+
+    code, _, err = _replay(capsys, _tampered(tmp_path, recorded, shout))
+    assert code == 0, err
+
+
 def test_the_command_log_is_linear_in_the_commands() -> None:
     """20,000 commands at one tick took 2.4 s (a tuple rebuilt per command); now a few ms."""
     replay = Replay(

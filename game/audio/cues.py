@@ -39,6 +39,7 @@ COUNTER_GAIN = 1.25
 # A swing that another of the same fighter's follows this soon was a move turning into
 # another (P, then P+K a tick later): its whoosh gives way.
 SWING_TURN_TICKS = 3
+CUES = "cues"  # the mixer group of every voice the cues start (a new match stops them)
 
 
 @dataclass(frozen=True)
@@ -120,15 +121,11 @@ class SoundCues:
         self.bank = bank if bank is not None else SoundBank(roster)
         self.started = 0  # cues started (a test's count)
         self._swings: dict[int, ev.Swing] = {}  # each fighter's last whoosh
-        # The keys of the events this match's cues were started for (what a reset stops).
-        self._cued: set[tuple[object, ...]] = set()
 
     def reset(self) -> None:
         """A new match: its event keys start again from tick 0, so no cue carries over.
         Only the cues: the music the menus started for the new match plays on."""
-        for key in self._cued:
-            self.mixer.stop_prefix(key)
-        self._cued.clear()
+        self.mixer.stop_group(CUES)
         self._swings.clear()
 
     def update(
@@ -154,10 +151,15 @@ class SoundCues:
                 key = event.key if sound.part == 0 else (*event.key, sound.part)
                 offset = late - sound.delay_ticks * TICK_FRAMES
                 if self.mixer.play(
-                    key, sound.clip, gain=sound.gain, pan=pan, offset=offset, bus=sound.bus
+                    key,
+                    sound.clip,
+                    gain=sound.gain,
+                    pan=pan,
+                    offset=offset,
+                    bus=sound.bus,
+                    group=CUES,
                 ):
                     self.started += 1
-                    self._cued.add(event.key)
 
     def stop_cue(self, event: ev.Event) -> None:
         """Fade out everything `event` started (its key, and its further parts)."""

@@ -49,6 +49,7 @@ class Voice:
     fade_left: int = -1  # frames of fade-out still to go; -1 = not fading
     fade_total: int = 1  # the whole fade's frames (the ramp runs fade_left / fade_total)
     loop: bool = False  # music: from its end straight back to its start
+    group: str = ""  # who started it (the match's cues: "cues"), to stop them all at once
 
 
 def pan_gains(gain: float, pan: float) -> tuple[float, float]:
@@ -83,6 +84,7 @@ class Mixer:
         offset: int = 0,
         bus: str = "effects",
         loop: bool = False,
+        group: str = "",
     ) -> bool:
         """Start `clip` `offset` frames in (a cue confirmed late joins where it would be;
         a negative offset starts it that many frames from now). False if the offset is
@@ -90,7 +92,7 @@ class Mixer:
         if offset >= len(clip):
             return False
         left, right = pan_gains(gain, pan)
-        voice = Voice(key, clip, offset, left, right, bus, loop=loop)
+        voice = Voice(key, clip, offset, left, right, bus, loop=loop, group=group)
         with self._lock:
             if len(self.voices) >= self.voice_count:
                 # Never the music: it never nears an end.
@@ -119,10 +121,11 @@ class Mixer:
                 if ours and voice.fade_left < 0:
                     voice.fade_left = voice.fade_total = self._fade
 
-    def stop_all(self) -> None:
+    def stop_group(self, group: str) -> None:
+        """Fade out every voice started with `group` (a new match: the last one's cues)."""
         with self._lock:
             for voice in self.voices:
-                if voice.fade_left < 0:
+                if voice.group == group and voice.fade_left < 0:
                     voice.fade_left = voice.fade_total = self._fade
 
     def playing(self, key: Hashable) -> bool:
