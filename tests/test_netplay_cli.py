@@ -218,8 +218,10 @@ def test_strangers_cannot_stop_a_headless_host_and_a_guest_still_plays(
         port = _port_of(host)
 
         def stranger() -> socket.socket:
+            # Each a machine of its own (all of 127/8 is loopback): the host keeps the
+            # machine of a guest it let go out for a while, the real guest's included.
             sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-            sock.bind(("127.0.0.1", 0))
+            sock.bind((f"127.0.0.{20 + len(socks)}", 0))
             sock.connect(("127.0.0.1", port))
             socks.append(sock)
             return sock

@@ -567,7 +567,7 @@ def test_strangers_packets_do_not_end_hosting_in_the_window(
     guest = Flow(roster, net=net_hooks(roster))
     flows = [host]
     stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    stranger.bind(("127.0.0.1", 0))
+    stranger.bind(("127.0.0.2", 0))  # another machine: one let go keeps it out
     stranger.setblocking(False)
 
     def run(seconds: float, done: object = lambda: False) -> None:

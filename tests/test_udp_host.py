@@ -217,12 +217,16 @@ def test_a_window_joins_and_watches_from_the_port_given(
             transport.close()
 
 
-class _Stranger:
-    """A raw socket at the host: it sends what the test writes, and keeps what comes."""
+STRANGER_IP = "127.0.0.2"  # (all of 127.0.0.0/8 is this machine's loopback)
 
-    def __init__(self, port: int) -> None:
+
+class _Stranger:
+    """A raw socket at the host: it sends what the test writes, and keeps what comes. It
+    is another machine than the real guest's (127.0.0.2: the host bars machines)."""
+
+    def __init__(self, port: int, machine: str = STRANGER_IP) -> None:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.bind(("127.0.0.1", 0))
+        self.sock.bind((machine, 0))
         self.sock.setblocking(False)
         self.to = ("127.0.0.1", port)
         self.sent = 0
@@ -239,6 +243,10 @@ class _Stranger:
 
     def take(self) -> list[p.Message]:
         """What came since the last call, decoded."""
+        return [p.decode(d)[1] for d in self.take_raw()]
+
+    def take_raw(self) -> list[bytes]:
+        """What came since the last call, as it came."""
         new: list[bytes] = []
         while True:
             try:
@@ -246,7 +254,7 @@ class _Stranger:
             except BlockingIOError:
                 break
         self.got += new
-        return [p.decode(d)[1] for d in new]
+        return new
 
     def close(self) -> None:
         self.sock.close()
@@ -301,8 +309,9 @@ def test_nothing_a_stranger_sends_stops_a_host_or_takes_its_slot(
             ({"fighter": "nobody"}, p.NO_FIGHTER),
             ({"role": p.HOST}, p.SAME_ROLE),
         ]
-        for change, reason in cases:
-            stranger = _Stranger(port)
+        for i, (change, reason) in enumerate(cases):
+            # Each from a machine of its own: one let go keeps its machine out a while.
+            stranger = _Stranger(port, f"127.0.0.{10 + i}")
             strangers.append(stranger)
             sync = dataclasses.replace(good, **change)
             request = p.encode(sync)
@@ -421,6 +430,50 @@ def test_a_ghost_guest_cannot_hold_the_slot_against_a_real_one(
         assert held[-1] + BAR_MS > now[0]
     finally:
         for side in (host_side, real_side, dumb, smart):
+            side.close()
+
+
+def test_a_ghost_proving_port_after_port_cannot_hold_the_slot(
+    roster: Mapping[str, FighterDef],
+) -> None:
+    """A cookie proves only that a port receives: one machine proving twelve ports could
+    take the slot from each in turn, COMPLETE_WITHIN_MS at a time, for ever (the real
+    guest never got in). The host bars the machine it let go, so the real guest, on
+    another machine, gets in; and it plays under a token the ghost never saw."""
+    from game.net.online import JOIN_WAIT_MS
+
+    now = [0.0]
+    host_side, host = _host(roster, now)
+    port = host_side.sock.getsockname()[1]
+    ghosts = [_Stranger(port) for _ in range(12)]
+    cookies = [p.NO_COOKIE] * len(ghosts)
+    real_side, real = _guest(roster, now, port, "bonbon")
+    seen_tokens: set[int] = set()
+    try:
+        sync = _guest_sync(roster)
+        next_send = 0.0
+        while not (host.done and real.done) and now[0] < 30_000:
+            if now[0] >= next_send:
+                for ghost, cookie in zip(ghosts, cookies, strict=True):
+                    ghost.send(p.encode(dataclasses.replace(sync, cookie=cookie)))
+                next_send += 200.0
+            if now[0] >= 1000.0:
+                real.poll()
+            host.poll()
+            _settle()
+            for i, ghost in enumerate(ghosts):
+                for data in ghost.take_raw():
+                    token, message = p.decode(data)
+                    seen_tokens.add(token)
+                    if isinstance(message, p.Cookie):
+                        cookies[i] = message.cookie
+            now[0] += FRAME_MS
+        assert host.done and real.done
+        assert host_side.peer == real_side.sock.getsockname()
+        assert now[0] - 1000.0 < JOIN_WAIT_MS - 3000.0  # in, with time to spare
+        assert host.token not in seen_tokens
+    finally:
+        for side in (host_side, real_side, *ghosts):
             side.close()
 
 

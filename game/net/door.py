@@ -9,8 +9,10 @@ as another version) when the `Bye` is no larger than it, and nothing is kept.
 
 A guest the handshake let go (it differed, it went silent, it did not complete in
 time) is not let in again for `BAR_MS`, so one that keeps coming back cannot hold the
-slot against the next: at most `MAX_BARRED` addresses are remembered, the oldest
-forgotten first.
+slot against the next. Barred is its machine (the IP address), not only its port: a
+cookie proves only that a port receives, and one machine proving port after port
+could otherwise hold the slot for ever, `COMPLETE_WITHIN_MS` at a time. At most
+`MAX_BARRED` machines are remembered, the oldest forgotten first.
 """
 
 from __future__ import annotations
@@ -28,9 +30,8 @@ class GuestDoor:
     def __init__(self, clock: Callable[[], float], cookies: CookieJar | None = None) -> None:
         self.clock = clock
         self.cookies = cookies or CookieJar(clock)
-        self._barred: dict[Address, float] = {}  # address -> until (ms)
+        self._barred: dict[str, float] = {}  # a machine's IP address -> until (ms)
         self.turned_away = ""  # the last guest turned away here, and why
-        self.knocks = 0  # Syncs that did not come in
 
     def knock(
         self, data: bytes, address: Address, answer: Callable[[bytes, Address], None]
@@ -42,7 +43,6 @@ class GuestDoor:
         except p.ForeignVersion as exc:
             if exc.kind != p.SYNC:
                 return None  # (a spectator's Watch of another version: the hub's to answer)
-            self.knocks += 1
             refusal = p.encode(p.Bye(p.DIFFERENT_VERSION))
             if no_larger(refusal, data):
                 answer(refusal, address)
@@ -55,7 +55,6 @@ class GuestDoor:
             return None
         if not isinstance(message, p.Sync):
             return None
-        self.knocks += 1
         if self._is_barred(address):
             return False
         if not self.cookies.fits(message.cookie, address):
@@ -66,15 +65,17 @@ class GuestDoor:
         return True
 
     def bar(self, address: Address) -> None:
-        """Let go of `address`: it is not let in again for `BAR_MS`."""
-        self._barred.pop(address, None)
-        self._barred[address] = self.clock() + BAR_MS
+        """Let go of `address`: its machine is not let in again for `BAR_MS`."""
+        machine = address[0]
+        self._barred.pop(machine, None)
+        self._barred[machine] = self.clock() + BAR_MS
         while len(self._barred) > MAX_BARRED:
             del self._barred[next(iter(self._barred))]  # the oldest
 
     def _is_barred(self, address: Address) -> bool:
-        until = self._barred.get(address)
+        machine = address[0]
+        until = self._barred.get(machine)
         if until is not None and self.clock() >= until:
-            del self._barred[address]
+            del self._barred[machine]
             return False
         return until is not None

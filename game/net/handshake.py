@@ -284,6 +284,9 @@ class Handshake:
         self.theirs, self.echoed, self._heard_ms, self._met_ms = None, 0, None, None
         self._nonce = self._new_nonce()
         self._sent_at = None
+        # A new token: the one let go has seen this one, and must not be able to speak
+        # into the next guest's match under it.
+        self.token = self._rng.getrandbits(32) | 1
 
     def setup(self) -> Setup:
         """The match both sides will play (once `done`)."""
