@@ -497,8 +497,8 @@ class Flow:
         if not waiting and self.message:
             self.message = ""
         press = first_press(presses)
-        if self.confirming and not waiting:
-            if self.answered(press):
+        if self.confirming:  # (answered once the pad is back; the menu under it holds)
+            if not waiting and self.answered(press):
                 self.to_title()
             return []
         self.cursor = move_cursor(self.cursor, press, len(PAUSE_ITEMS))
