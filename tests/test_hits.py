@@ -138,9 +138,9 @@ def test_punch_and_kick_a_tick_apart_count_as_pressed_together(
         hold(state, first, 0, 1)
         hold(state, first | second, 0, 1)
         assert state.world.component(state.fighters[0], Action).name == "double_palm_punch"
-    # Three ticks apart is two moves: the first one stays.
+    # Four ticks apart is two moves: the first one stays (tests/test_chords.py has more).
     state = fight_state(roster, distance=2.0)
-    hold(state, PUNCH, 0, 3)
+    hold(state, PUNCH, 0, 4)
     hold(state, PUNCH | KICK, 0, 1)
     assert state.world.component(state.fighters[0], Action).name == "jab_punch"
 

@@ -158,14 +158,14 @@ def test_hitstop_does_not_use_the_buffer_up(roster: dict[str, FighterDef]) -> No
 
 
 def test_the_latest_press_is_the_one_that_comes_out(roster: dict[str, FighterDef]) -> None:
-    """P, then K three ticks later, during a recovery: the kick comes out (not P+K);
-    P and K a tick apart are still pressed together, the P+K move."""
+    """P, then K four ticks later, during a recovery: the kick comes out (not P+K);
+    P and K up to three ticks apart are still pressed together, the P+K move."""
     kick = roster["kiko"].moves["front_kick"].duration
     state = fight_state(roster, distance=2.5)
-    _, trail = run(state, {0: KICK, kick - 6: PUNCH, kick - 3: KICK}, ticks=kick + 2)
+    _, trail = run(state, {0: KICK, kick - 7: PUNCH, kick - 3: KICK}, ticks=kick + 2)
     assert trail[kick][:2] == ("front_kick", 1)
     state = fight_state(roster, distance=2.5)
-    _, trail = run(state, {0: KICK, kick - 4: PUNCH, kick - 3: KICK}, ticks=kick + 2)
+    _, trail = run(state, {0: KICK, kick - 6: PUNCH, kick - 3: KICK}, ticks=kick + 2)
     assert trail[kick][:2] == ("double_palm_punch", 1)
 
 

@@ -74,9 +74,9 @@ def test_punch_and_guard_a_tick_apart_count_as_pressed_together(
     assert of_type(events, ev.Throw)
 
 
-def test_punch_then_guard_three_ticks_apart_is_a_jab(roster: dict[str, FighterDef]) -> None:
+def test_punch_then_guard_four_ticks_apart_is_a_jab(roster: dict[str, FighterDef]) -> None:
     state = fight_state(roster, distance=0.6)
-    events = hold(state, PUNCH, 0, 3) + hold(state, THROW, 0, 1) + hold(state, 0, 0, 20)
+    events = hold(state, PUNCH, 0, 4) + hold(state, THROW, 0, 1) + hold(state, 0, 0, 20)
     assert not of_type(events, ev.Throw)
     assert [h.move for h in of_type(events, ev.Hit)] == ["jab_punch"]
 

@@ -52,17 +52,21 @@ class Motion:
 class Controls:
     """This tick's held buttons, last tick's, and the press buffer.
 
-    `buffered` holds the attack buttons of the last press, kept for `buffer_ticks` more
-    ticks of the fighter's own time, so a press made a few frames before a move ends (or a
-    string's window opens) still comes out (a standard input buffer); `attack_tick` is
-    the tick of that press (P and K a tick apart are pressed together) and
-    `buffered_stick` the directions held with it: a buffered D+K is a D+K move when it
-    comes out even if the stick is back at neutral by then. `stick_ticks` are the last
-    ticks up, down, back and forward were held (a motion: D, then F+P); `tap_ticks` the
-    last fresh presses of up and down, and `tapped` the direction of a double tap made on
-    `tapped_tick` (a sidestep), kept as a press is.
-    `punch_tick` and `guard_tick` are the ticks P and G were last pressed: P and G pressed
-    together (a tick apart counts) are a throw, or a throw escape.
+    `buffered` holds the buttons of the last press waiting to come out, kept for
+    `buffer_ticks` more ticks of the fighter's own time, so a press made a few frames
+    before a move ends (or a string's window opens) still comes out (a standard input
+    buffer); `attack_tick` is the tick of the last P or K press and `buffered_stick` the
+    directions held with it: a buffered D+K is a D+K move when it comes out even if the
+    stick is back at neutral by then. `stick_ticks` are the last ticks up, down, back and
+    forward were held (a motion: D, then F+P); `tap_ticks` the last fresh presses of up
+    and down, and `tapped` the direction of a double tap made on `tapped_tick` (a
+    sidestep), kept as a press is.
+    The chord: `chord` is every P, K and G pressed from `chord_tick` (its first press) to
+    CHORD_TICKS after it, pressed together (P+K, P+G, K+G); `chord_used` the part of it
+    a move that came out has taken (it is not buffered again when the chord grows).
+    `buffered` holds G only as part of a chord with P or K (G alone is a guard, held).
+    `punch_tick`, `kick_tick` and `guard_tick` are the ticks P, K and G were last
+    pressed: P and G pressed within CHORD_TICKS of each other are a throw escape.
     """
 
     held: int = 0
@@ -83,11 +87,17 @@ class Controls:
     showcase_tick: int = NEVER
     attack_tick: int = NEVER
     punch_tick: int = NEVER
+    kick_tick: int = NEVER
     guard_tick: int = NEVER
+    chord: int = 0
+    chord_tick: int = NEVER
+    chord_used: int = 0
 
     def clear_buffer(self) -> None:
-        """The buffered press came out (or must not): nothing waits."""
+        """The buffered press came out (or must not): nothing waits, and the chord's
+        buttons so far are spent."""
         self.buffered = self.buffer_ticks = self.buffered_stick = 0
+        self.chord_used = self.chord
 
 
 @dataclass(slots=True)

@@ -97,7 +97,8 @@ from game.sim.kinds import (
     WALK,
 )
 from game.sim.state import GameState
-from game.sim.systems.moves import MOTION_TICKS, THROW_PAIR_TICKS
+from game.sim.systems.input import CHORD_BUTTONS, CHORD_TICKS
+from game.sim.systems.moves import MOTION_TICKS
 
 PLAN_WINDOW_TICKS = 14
 EDGE_MARGIN_M = 0.6
@@ -369,7 +370,7 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     buttons = _decide(state, player, level)
     controls = state.world.component(state.fighters[player], Controls)
     fighter = state.fighter_def(state.fighters[player])
-    buttons = _apart_from_throw(buttons, controls, state.tick)
+    buttons = _apart_from_chord(buttons, controls, state.tick)
     return _apart_from_motion(buttons, controls, fighter, state.tick)
 
 
@@ -393,17 +394,22 @@ def _apart_from_motion(buttons: int, controls: Controls, fighter: FighterDef, ti
     return buttons
 
 
-def _apart_from_throw(buttons: int, controls: Controls, tick: int) -> int:
-    """P and G pressed a tick apart are a throw (or an escape) by the rules: a punch
-    pressed just after a guard was, or a guard just after a punch, waits a tick, so a
-    guard dropped for a jab never turns into a throw. P and G pressed together (a throw
-    it chose) are left as they are."""
-    fresh = buttons & ~controls.held
-    punch, guard = fresh & inputs.PUNCH, fresh & inputs.GUARD
-    if punch and not guard and tick - controls.guard_tick <= THROW_PAIR_TICKS:
-        return buttons & ~inputs.PUNCH
-    if guard and not punch and tick - controls.punch_tick <= THROW_PAIR_TICKS:
-        return buttons & ~inputs.GUARD
+def _apart_from_chord(buttons: int, controls: Controls, tick: int) -> int:
+    """P, K and G pressed up to CHORD_TICKS apart are a chord by the rules (P+K, a throw
+    or an escape, K+G): a press of one of them soon after another was pressed waits
+    until that chord's window is past, so a guard dropped for a jab never turns into a
+    throw, nor a kick after a jab into P+K. Buttons pressed together (a chord it chose)
+    are left as they are."""
+    fresh = buttons & ~controls.held & CHORD_BUTTONS
+    if not fresh:
+        return buttons
+    last_presses = (
+        (inputs.PUNCH, controls.punch_tick),
+        (inputs.KICK, controls.kick_tick),
+        (inputs.GUARD, controls.guard_tick),
+    )
+    if any(not fresh & bit and tick - last <= CHORD_TICKS for bit, last in last_presses):
+        return buttons & ~fresh
     return buttons
 
 

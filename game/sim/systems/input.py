@@ -1,5 +1,13 @@
-"""201: read the controls: this tick's held buttons, the press buffer, and when P and G
-were last pressed (P+G: a throw), and the last attack press.
+"""201: read the controls: this tick's held buttons, the press buffer, the chord (P, K
+and G pressed up to CHORD_TICKS apart count as pressed together: P+K, P+G, K+G), when
+P, K and G were last pressed, and the last attack press.
+
+The chord window opens on its first press and lasts CHORD_TICKS ticks: every P, K or G
+pressed inside it joins the chord. A press buffered while the fighter is busy therefore
+comes out as the chord (P, then K two ticks later, is P+K); a move that already came
+out of the chord's first button turns into the chord's move when the next arrives
+(`moves._upgrade_to_chord`). It is all plain state in `Controls`: saved, rolled back and
+checksummed with the rest.
 
 The buffer keeps a press for INPUT_BUFFER_TICKS ticks of the fighter's own time: it does
 not run down while the fighter is frozen in hitstop, so a press made during a blow's
@@ -21,8 +29,10 @@ from game.sim.inputs import TickInput
 from game.sim.kinds import RULES
 from game.sim.state import GameState
 
-# Buttons pressed this many ticks apart or closer count as pressed together.
-PAIR_TICKS = 1
+# Buttons pressed this many ticks apart or closer count as pressed together (a chord).
+CHORD_TICKS = 3
+# The buttons that make chords (G only with P or K: G alone is a held guard).
+CHORD_BUTTONS = inputs.PUNCH | inputs.KICK | inputs.GUARD
 # Kids mode: one attack button pressed this many times in a row, each within
 # KIDS_REPEAT_TICKS of the last, plays the fighter's showcase combo.
 KIDS_PRESSES = 3
@@ -42,7 +52,8 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
         if not fighting:
             # Presses made before FIGHT! (or after the round is decided) do not carry over.
             c.clear_buffer()
-            c.punch_tick = c.guard_tick = c.attack_tick = NEVER
+            c.punch_tick = c.kick_tick = c.guard_tick = c.attack_tick = NEVER
+            c.chord, c.chord_tick, c.chord_used = 0, NEVER, 0
             c.stick_ticks = (NEVER, NEVER, NEVER, NEVER)
             c.tap_ticks, c.tapped, c.tapped_tick = (NEVER, NEVER), 0, NEVER
             c.repeat, c.repeats, c.showcase_tick = 0, 0, NEVER
@@ -69,23 +80,43 @@ def read_input(state: GameState, tick_input: TickInput, events: list[Event]) -> 
             )
         if fresh & inputs.PUNCH:
             c.punch_tick = state.tick
+        if fresh & inputs.KICK:
+            c.kick_tick = state.tick
         if fresh & inputs.GUARD:
             c.guard_tick = state.tick
-        pressed = fresh & inputs.ATTACKS
-        if pressed:
-            # The latest press is the one that comes out; P and K a tick apart are
-            # pressed together (P+K).
-            together = state.tick - c.attack_tick <= PAIR_TICKS
-            c.buffered = c.buffered | pressed if together else pressed
-            c.buffered_stick = c.held & inputs.DIRECTIONS
-            c.buffer_ticks = INPUT_BUFFER_TICKS
-            c.attack_tick = state.tick
-        elif c.buffered and not freeze.in_hitstop(state.tick):
+        pressed = fresh & CHORD_BUTTONS
+        buffered = _press(c, state.tick, pressed) if pressed else False
+        if not buffered and c.buffered and not freeze.in_hitstop(state.tick):
             # Kept through the INPUT_BUFFER_TICKS ticks after its own, then let go.
             if c.buffer_ticks:
                 c.buffer_ticks -= 1
             else:
                 c.clear_buffer()
+
+
+def _press(c: Controls, tick: int, pressed: int) -> bool:
+    """P, K or G pressed this tick: into the chord, and into the buffer. The latest press
+    is the one that comes out, with the rest of its chord not yet spent (P, then K two
+    ticks later: P+K; four ticks later: K); a G press joins a buffered P or K of its
+    chord, or waits in the chord for one (G, then P two ticks later: P+G). Whether the
+    press went into the buffer."""
+    joins = tick - c.chord_tick <= CHORD_TICKS
+    if joins:
+        c.chord |= pressed
+    else:
+        c.chord, c.chord_tick, c.chord_used = pressed, tick, 0
+    stick = c.held & inputs.DIRECTIONS
+    if pressed & inputs.ATTACKS:
+        c.buffered = c.chord & ~c.chord_used | pressed
+        c.attack_tick = tick
+    elif joins and c.buffered:
+        c.buffered |= pressed  # G joining a buffered P or K
+    else:
+        return False
+    # The direction held with the chord's last press (else with an earlier one).
+    c.buffered_stick = stick or (c.buffered_stick if joins else 0)
+    c.buffer_ticks = INPUT_BUFFER_TICKS
+    return True
 
 
 def _kids(tick: int, c: Controls, fighter: FighterDef, free: bool) -> int:

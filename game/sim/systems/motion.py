@@ -278,6 +278,10 @@ def _push_apart(state: GameState) -> None:
     d = geometry.floor_distance(ta.x, ta.z, tb.x, tb.z)
     if d < reach:
         rest = reach - d
+        if d > 1e-9:
+            # Along the line between them now: a clamp may have turned it off the first
+            # one, and the rest along that would leave them a hair too close.
+            nx, nz = (tb.x - ta.x) / d, (tb.z - ta.z) / d
         at_edge_a = max(abs(ta.x), abs(ta.z)) >= half_size
         t, sign = (tb, 1.0) if at_edge_a else (ta, -1.0)
         t.x += nx * rest * sign

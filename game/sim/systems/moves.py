@@ -11,17 +11,16 @@ from game.sim import actions, inputs
 from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
 from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Event, Swing
-from game.sim.fighters import DIRECTION_KEYS, THROW_BUTTONS, FighterDef
+from game.sim.fighters import DIRECTION_KEYS, FighterDef
 from game.sim.inputs import TickInput
-from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES
+from game.sim.kinds import AIRBORNE, ATTACK, DOWN, IDLE, JUMP, RULES, THROW
 from game.sim.state import GameState
+from game.sim.systems.input import CHORD_BUTTONS, CHORD_TICKS
 
 # What a command is looked up under: on the ground or in the air (a bool), or the move a
 # string's next move follows (its name).
 Context = TypeVar("Context", bool, str)
 
-# P and G pressed this many ticks apart or closer count as pressed together.
-THROW_PAIR_TICKS = 1
 # A motion's first direction counts if held this many ticks before the press, or fewer.
 MOTION_TICKS = 12
 
@@ -108,8 +107,8 @@ def _getup_choice(fighter: FighterDef, controls: Controls) -> str:
 
 
 def throw_pressed(controls: Controls) -> bool:
-    """P and G pressed together (a tick apart counts): a throw, or a throw escape."""
-    return abs(controls.punch_tick - controls.guard_tick) <= THROW_PAIR_TICKS
+    """P and G pressed together (up to CHORD_TICKS apart): a throw escape."""
+    return abs(controls.punch_tick - controls.guard_tick) <= CHORD_TICKS
 
 
 def _choose(
@@ -130,22 +129,8 @@ def _choose(
         if action.frame == frame and held & command.buttons == command.buttons:
             actions.start_move(action, fighter, variant)
             return
-    if kind is ATTACK and action.frame <= 2 and controls.guard_tick == tick:
-        # P then G a tick later: the punch that came out first turns into the throw.
-        begun = fighter.moves[action.name].command
-        punch = begun is not None and not begun.air and begun.buttons == inputs.PUNCH
-        name = _lookup_throw(commands, held) if punch and throw_pressed(controls) else None
-        if name is not None:
-            actions.start_move(action, fighter, name)
-            controls.clear_buffer()
-            return
-    if buffered & inputs.PUNCH and RULES[kind].can_act and throw_pressed(controls):
-        name = _lookup_throw(commands, held)
-        if name is not None:
-            actions.start_move(action, fighter, name)
-            controls.clear_buffer()
-            return
-
+    if _upgrade_to_chord(controls, action, fighter, tick):
+        return
     if buffered and kind is ATTACK and action.connected:
         # A string: the next move's command inside its window, once this one connected.
         name = _lookup_follow_up(fighter, action, stick, buffered)
@@ -159,16 +144,6 @@ def _choose(
             actions.start_move(action, fighter, name)
             controls.clear_buffer()
         return
-    if buffered and kind is ATTACK and action.frame <= 2:
-        # P and K a tick apart still count as pressed together: the single-button move
-        # that came out first turns into the P+K move.
-        begun = fighter.moves[action.name].command
-        if begun is not None and not begun.air and begun.buttons | buffered == inputs.ATTACKS:
-            combo = _lookup(commands, False, stick, inputs.ATTACKS, exact=True)
-            if combo is not None and combo != action.name:
-                actions.start_move(action, fighter, combo)
-                controls.clear_buffer()
-        return
     if kind is JUMP and motion.grounded and not held & inputs.UP:
         # Up let go before the take-off: no jump (a tap of up, a sidestep's first half).
         actions.enter(action, IDLE)
@@ -176,7 +151,15 @@ def _choose(
     if not RULES[kind].can_act:
         return
     if buffered:
-        name = _lookup_motion(fighter, controls) or _lookup(commands, False, stick, buffered)
+        # A chord with G (P+G: a throw) before a motion that its P or K would finish.
+        chord = (
+            _lookup(commands, False, stick, buffered, exact=True)
+            if buffered & inputs.GUARD
+            else None
+        )
+        name = (
+            chord or _lookup_motion(fighter, controls) or _lookup(commands, False, stick, buffered)
+        )
         if name is not None:
             actions.start_move(action, fighter, name)
             controls.clear_buffer()
@@ -207,6 +190,43 @@ def _choose(
         actions.start_move(action, fighter, name)
 
 
+def _upgrade_to_chord(controls: Controls, action: Action, fighter: FighterDef, tick: int) -> bool:
+    """The chord's later button arrives after its first one's move came out: that move
+    turns into the chord's (P, then K up to CHORD_TICKS later: P+K; P, then G: the
+    throw) on the tick the button arrives, if the move began inside the chord's window
+    (so it is on its first CHORD_TICKS + 1 frames, winding up) and has touched nothing.
+    A string's move turns only into another move of the same string (P, P+K mashed
+    into a string is still the string), a motion's or an air move never. Whether it
+    turned."""
+    chord = controls.chord
+    if not controls.held & ~controls.previous & chord or action.connected:
+        return False
+    if action.kind is not ATTACK and action.kind is not THROW:
+        return False
+    if tick - action.frame + 1 < controls.chord_tick:
+        return False  # begun before the chord's first press
+    move = fighter.moves[action.name]
+    begun = move.command
+    if begun is None or begun.air or begun.motion or move.hold is not None or move.rising:
+        return False
+    if begun.buttons & ~chord or begun.buttons == chord:
+        return False  # not a part of this chord
+    stick = _direction_key(controls.buffered_stick or controls.held) or begun.direction
+    tries = [chord]
+    if chord & inputs.GUARD and chord & inputs.ATTACKS != begun.buttons:
+        tries.append(chord & inputs.ATTACKS)  # P+K+G has no move: P+K
+    for buttons in tries:
+        if move.follows is not None:
+            name = _lookup(fighter.follow_ups, move.follows.after, stick, buttons, exact=True)
+        else:
+            name = _lookup(fighter.commands, False, stick, buttons, exact=True)
+        if name is not None and name != action.name:
+            actions.start_move(action, fighter, name)
+            controls.clear_buffer()
+            return True
+    return False
+
+
 def _lookup_motion(fighter: FighterDef, controls: Controls) -> str | None:
     """The move of a motion just made: its buttons pressed with its direction held, its
     first direction held within MOTION_TICKS before the press (D, then F+P)."""
@@ -232,15 +252,6 @@ def _lookup_follow_up(
     return name if follows.first <= action.frame <= follows.last else None
 
 
-def _lookup_throw(commands: dict[tuple[bool, str, int], str], held: int) -> str | None:
-    """The throw for the held direction (B+P+G), else the plain P+G one."""
-    direction = _direction_key(held)
-    name = commands.get((False, direction, THROW_BUTTONS))
-    if name is None and direction:
-        name = commands.get((False, "", THROW_BUTTONS))
-    return name
-
-
 def _direction_key(held: int) -> str:
     if held & inputs.DOWN:
         return "D"
@@ -262,11 +273,16 @@ def _lookup(
     exact: bool = False,
 ) -> str | None:
     """The move for these buttons in this context (on the ground or in the air, or after
-    a string's move): with the held direction first, then without it."""
-    buttons &= inputs.ATTACKS
-    tries = [buttons] if exact or buttons != inputs.ATTACKS else [buttons, inputs.PUNCH]
-    if not exact and buttons == inputs.ATTACKS:
-        tries.append(inputs.KICK)
+    a string's move): with the held direction first, then without it. Unless `exact`, a
+    chord without a move of its own falls back to its parts: P+G (no throw) to P, K+G
+    to K, P+K to P, then K."""
+    buttons &= CHORD_BUTTONS
+    tries = [buttons]
+    attacks = buttons & inputs.ATTACKS
+    if not exact and attacks != buttons:
+        tries.append(attacks)
+    if not exact and attacks == inputs.ATTACKS:
+        tries += [inputs.PUNCH, inputs.KICK]
     for b in tries:
         name = commands.get((context, direction, b))
         if name is None and direction:
