@@ -4,6 +4,7 @@ fake queries, the fixed-timestep clock, and the latency from a press to the simu
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import fields
 from pathlib import Path
 from types import SimpleNamespace
@@ -14,6 +15,7 @@ import pytest
 from game.app.controls import (
     ACTIONS,
     DEFAULT_KEYS,
+    WINDOW_KEYS,
     Bindings,
     controls_path,
     default_bindings,
@@ -36,8 +38,11 @@ from game.app.devices import (
 )
 from game.app.flow import Flow, Side
 from game.app.loop import MAX_TICKS_PER_FRAME, FixedStep
+from game.app.menus import TITLE_ITEMS
+from game.app.press_queue import MAX_PENDING, ControlQueue
+from game.app.window_input import WindowInput
 from game.sim import inputs
-from game.sim.components import Action
+from game.sim.components import Action, Controls
 from game.sim.constants import ROUND_INTRO_TICKS, TICK_SECONDS
 from game.sim.fighters import FighterDef
 from game.sim.kinds import ActionKind
@@ -176,6 +181,10 @@ MALFORMED = {
     ),
     "unknown section": (P1_HEAD + '[mouse]\nfire = ["left"]\n', 6, "mouse"),
     "unknown player": (P1_HEAD + '[keyboard.p3]\npunch = ["J"]\n', 6, "keyboard.p3"),
+    # The window's own keys (fullscreen, mute, the network panel) are nobody's action.
+    "window key m": (P1_HEAD + 'punch = ["M"]\n', 6, "keyboard.p1.punch"),
+    "window key f11": (P2_HEAD + 'kick = ["K", "F11"]\n', 6, "keyboard.p2.kick"),
+    "window key f1": (P1_HEAD + 'start = ["f1"]\n', 6, "keyboard.p1.start"),
 }
 
 
@@ -616,3 +625,217 @@ def test_enter_and_space_confirm_in_menus_but_never_fight() -> None:
         assert menu_press(pad, NEUTRAL_PAD).confirm
         assert not menu_press(pad, pad).confirm  # an edge, as punch is
         assert to_buttons(pad, 0) == 0
+
+
+# -- queued input: every press counts, and the window's keys stay the window's -----------
+
+
+def test_no_default_binding_takes_a_window_key() -> None:
+    bound = {k for player in DEFAULT_KEYS for names in player.values() for k in names}
+    assert bound.isdisjoint(WINDOW_KEYS)
+    assert all(f"KEY_{name}" in dir(glfw) for name in WINDOW_KEYS)
+
+
+def test_the_queue_hands_out_one_change_per_control_per_tick() -> None:
+    queue = ControlQueue()
+    for down in (True, False, True, False):  # two taps between two ticks
+        queue.push("a", down)
+    queue.push("b", True)  # after both taps: it must not come before them
+    seen = []
+    for _ in range(5):
+        queue.tick()
+        seen.append((queue.is_down("a"), queue.is_down("b")))
+    assert seen == [(True, False), (False, False), (True, False), (False, True), (False, True)]
+
+
+def test_the_queue_merges_what_it_cannot_hand_out_in_time() -> None:
+    queue = ControlQueue()
+    for _ in range(MAX_PENDING):
+        queue.push("a", True)
+        queue.push("a", False)
+    queue.push("b", True)
+    queue.tick()
+    # Never more than MAX_PENDING events behind: the oldest taps were merged.
+    ticks = 1
+    while not queue.is_down("b"):
+        queue.tick()
+        ticks += 1
+    assert ticks <= MAX_PENDING
+
+
+class _Window:
+    """The window's input loop without the window: key events and pad states arrive
+    between frames; each frame runs the ticks its time makes due, and each tick hands the
+    queued input to the flow, as `GameWindow.run` does."""
+
+    def __init__(self, flow: Flow, bindings: Bindings | None = None) -> None:
+        self.flow = flow
+        self.pads: dict[int, SimpleNamespace] = {}
+        self.input = WindowInput(bindings or default_bindings(), self.pads.get, slots=2)
+        self.clock = FixedStep()
+        self.commands: list[str] = []
+
+    def frame(self, seconds: float, keys: Sequence[tuple[int, int, int]] = ()) -> None:
+        for key, action, mods in keys:
+            command = self.input.key(key, action, mods)
+            if command is not None:
+                self.commands.append(command)
+        due = self.clock.advance(seconds)
+        self.input.poll()
+        for _ in range(due):
+            self.input.poll()
+            for item in self.input.take_typed():
+                self.flow.key_named(item) if len(item) > 1 else self.flow.type_text(item)
+            self.flow.tick(self.input.read_pads(), key=self.input.take_any_key())
+
+
+def _taps(key: int, times: int, mods: int = 0) -> list[tuple[int, int, int]]:
+    return [(key, action, mods) for _ in range(times) for action in (glfw.PRESS, glfw.RELEASE)]
+
+
+SLOW_FRAME_S = 0.1  # six ticks' time (five run: the catch-up cap)
+FAST_FRAME_S = TICK_SECONDS
+
+
+@pytest.mark.parametrize("taps", [1, 2, 3])
+def test_taps_inside_one_slow_frame_each_move_the_cursor(
+    roster: dict[str, FighterDef], taps: int
+) -> None:
+    window = _Window(Flow(roster))
+    window.frame(FAST_FRAME_S)
+    window.frame(SLOW_FRAME_S, _taps(glfw.KEY_S, taps))
+    window.frame(SLOW_FRAME_S)
+    assert window.flow.screen == "title" and window.flow.cursor == taps
+
+
+def test_a_gamepad_press_between_two_ticks_still_counts(roster: dict[str, FighterDef]) -> None:
+    """Seen down by the poll of a frame that runs no tick, and up by the next poll: the
+    tick still gets the press (the title's 1P VS CPU opens character select)."""
+    window = _Window(Flow(roster))
+    window.frame(FAST_FRAME_S)
+    window.pads[0] = _state()
+    window.frame(FAST_FRAME_S)
+    window.pads[0] = _state((glfw.GAMEPAD_BUTTON_X,))
+    window.frame(TICK_SECONDS / 4)
+    assert window.clock.accumulator < TICK_SECONDS  # that frame ran no tick
+    window.pads[0] = _state()
+    window.frame(FAST_FRAME_S)
+    assert window.flow.screen == "select"
+
+
+def _window_fight(roster: dict[str, FighterDef], bindings: Bindings | None = None) -> _Window:
+    flow = Flow(roster)
+    flow.start_match(
+        [Side(cpu=False, device=0, ready=True), Side(cpu=True, device=-1, fighter=1, ready=True)]
+    )
+    window = _Window(flow, bindings)
+    while flow.match is not None and flow.match.match.phase != "fight":
+        window.frame(FAST_FRAME_S)
+    return window
+
+
+def _moves(window: _Window, frames: int, seconds: float) -> list[str]:
+    names = []
+    for _ in range(frames):
+        window.frame(seconds)
+        names.append(_action(window.flow, 0).name)
+    return names
+
+
+def test_a_double_tap_inside_one_slow_frame_still_sidesteps(roster: dict[str, FighterDef]) -> None:
+    window = _window_fight(roster)
+    window.frame(SLOW_FRAME_S, _taps(glfw.KEY_W, 2))
+    names = [_action(window.flow, 0).name, *_moves(window, 3, SLOW_FRAME_S)]
+    assert "sidestep_in" in names
+
+
+def test_punch_and_kick_tapped_inside_one_slow_frame_are_p_plus_k(
+    roster: dict[str, FighterDef],
+) -> None:
+    window = _window_fight(roster)
+    window.frame(SLOW_FRAME_S, _taps(glfw.KEY_F, 1) + _taps(glfw.KEY_G, 1))
+    assert _action(window.flow, 0).name == "double_palm_punch"
+
+
+def test_two_punches_tapped_inside_one_slow_frame_are_two_presses(
+    roster: dict[str, FighterDef],
+) -> None:
+    """The second tap reaches the simulation as a press of its own (two ticks later), not
+    merged into the first: the fighter's controls saw two punch presses."""
+    window = _window_fight(roster)
+    assert window.flow.match is not None
+    controls = window.flow.match.world.component(window.flow.match.fighters[0], Controls)
+    start = window.flow.match.tick
+    window.frame(SLOW_FRAME_S, _taps(glfw.KEY_F, 2))
+    assert controls.punch_tick == start + 2  # the second press, on the third tick
+    assert _action(window.flow, 0).name == "jab_punch"
+
+
+ALT_ENTER = (glfw.KEY_ENTER, glfw.PRESS, glfw.MOD_ALT)
+ALT_ENTER_UP = (glfw.KEY_ENTER, glfw.RELEASE, glfw.MOD_ALT)
+
+
+@pytest.mark.parametrize(
+    ("keys", "command"),
+    [
+        ([ALT_ENTER, ALT_ENTER_UP], "fullscreen"),
+        (_taps(glfw.KEY_F11, 1), "fullscreen"),
+        (_taps(glfw.KEY_M, 1), "mute"),
+        (_taps(glfw.KEY_F1, 1), "panel"),
+    ],
+)
+def test_the_window_keys_never_reach_the_menus(
+    roster: dict[str, FighterDef], keys: list[tuple[int, int, int]], command: str
+) -> None:
+    """On the title (1P VS CPU under the cursor, then QUIT) and in pause, the window's keys
+    do what the window does with them and nothing else; Enter alone still confirms."""
+    window = _Window(Flow(roster))
+    for key, action, mods in keys:
+        window.input.key(key, action, mods)
+    assert not window.input.take_any_key()  # not even the key that ends the attract mode
+    assert window.input.take_typed() == (["f1"] if command == "panel" else [])  # F1: the flow's
+    window.frame(FAST_FRAME_S, keys)
+    window.frame(SLOW_FRAME_S)
+    assert window.commands == [command]
+    assert window.flow.screen == "title"
+    window.flow.cursor = TITLE_ITEMS.index("QUIT")
+    window.frame(FAST_FRAME_S, keys)
+    window.frame(SLOW_FRAME_S)
+    assert not window.flow.quit and window.flow.screen == "title"
+    window.frame(FAST_FRAME_S, _taps(glfw.KEY_ENTER, 1))
+    window.frame(SLOW_FRAME_S)
+    assert window.flow.quit  # Enter alone: the menu's
+
+    window = _window_fight(roster)
+    window.frame(FAST_FRAME_S, _taps(glfw.KEY_ESCAPE, 1))
+    window.frame(SLOW_FRAME_S)
+    assert window.flow.screen == "pause" and window.flow.cursor == 0  # on RESUME
+    window.frame(FAST_FRAME_S, keys)
+    window.frame(SLOW_FRAME_S)
+    assert window.flow.screen == "pause"
+
+
+def test_alt_enter_never_reaches_the_fight_even_with_enter_bound(
+    roster: dict[str, FighterDef], tmp_path: Path
+) -> None:
+    path = _write(tmp_path / "controls.toml", '[keyboard.p1]\npunch = ["ENTER"]\n')
+    bindings, warnings = load_bindings(path)
+    assert warnings == []
+    window = _window_fight(roster, bindings)
+    window.frame(FAST_FRAME_S, [ALT_ENTER])
+    window.frame(FAST_FRAME_S, [ALT_ENTER_UP])
+    assert window.commands == ["fullscreen"]
+    assert _action(window.flow, 0).kind is not ActionKind.ATTACK
+    window.frame(FAST_FRAME_S, [(glfw.KEY_ENTER, glfw.PRESS, 0)])
+    assert _action(window.flow, 0).name == "jab_punch"  # Enter alone: player 1's punch
+
+
+def test_the_address_field_gets_no_enter_from_alt_enter(roster: dict[str, FighterDef]) -> None:
+    window = _Window(Flow(roster))
+    window.flow.screen, window.flow.address = "address", "127.0.0.1:7500"
+    window.frame(FAST_FRAME_S, [ALT_ENTER, ALT_ENTER_UP])
+    window.frame(FAST_FRAME_S)
+    assert window.flow.screen == "address" and window.flow.message == ""  # no join tried
+    window.frame(FAST_FRAME_S, _taps(glfw.KEY_ENTER, 1))
+    window.frame(FAST_FRAME_S)
+    assert window.flow.message == "ONLINE PLAY IS OFF IN THIS RUN"  # Enter alone joins

@@ -36,6 +36,16 @@ PAD_BUTTONS = {
     "guide": glfw.GAMEPAD_BUTTON_GUIDE,
 }
 
+# Keys the window keeps for itself (README, Controls): they never reach a menu or a
+# fighter, so no action may be bound to one. Alt+Enter (fullscreen too) is Enter with Alt:
+# Enter alone stays a menu key.
+WINDOW_KEYS = {
+    "F11": "fullscreen",
+    "M": "sound on / off",
+    "F1": "the network panel",
+}
+WINDOW_KEY_CODES = {getattr(glfw, f"KEY_{name}"): what for name, what in WINDOW_KEYS.items()}
+
 DEFAULT_KEYS: tuple[dict[str, tuple[str, ...]], dict[str, tuple[str, ...]]] = (
     {
         "up": ("W",),
@@ -106,6 +116,8 @@ def default_text() -> str:
         "# Chibi Shock controls. Keys are glfw key names without KEY_ (W, LEFT, KP_1,",
         "# LEFT_SHIFT...); gamepad buttons: a, b, x, y, left_bumper, right_bumper, back,",
         "# start, guide. Each action takes a list; left/right are screen directions.",
+        "# F11 (and Alt+Enter), M and F1 are the window's own keys (fullscreen, sound",
+        "# on / off, the network panel): no action can have one.",
         "",
     ]
     for player, names in zip(("p1", "p2"), DEFAULT_KEYS, strict=True):
@@ -162,6 +174,13 @@ def _parse(data: dict[str, object], text: str) -> Bindings:
                 code = key_code(key)
                 if code is None:
                     raise BadField(section, action, f"unknown key {clip(key)!r}")
+                if code in WINDOW_KEY_CODES:
+                    raise BadField(
+                        section,
+                        action,
+                        f"{key.upper()} is the window's key for {WINDOW_KEY_CODES[code]} "
+                        f"(keys kept by the window: {', '.join(WINDOW_KEYS)})",
+                    )
                 resolved.append(code)
             codes[action] = tuple(resolved)
             labels[action] = tuple(v.upper() for v in values)

@@ -42,7 +42,7 @@ def measure_latency(
         now = clock()
         return code in punch_keys and any(t <= now < t + HOLD_S for t in instants)
 
-    window.keyboard[0] = KeyboardHalf("latency probe", is_down, bindings.keys[0])
+    window.input.keyboard[0] = KeyboardHalf("latency probe", is_down, bindings.keys[0])
     flow = Flow(roster)
     flow.start_match(
         [Side(cpu=False, device=0, ready=True), Side(cpu=False, device=1, fighter=1, ready=True)]

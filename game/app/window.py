@@ -1,8 +1,9 @@
 """The game window: glfw, an OpenGL 3.3 core context, the fixed-step loop, drawing.
 
 Each frame: the accumulator (`loop.FixedStep`) says how many 60 Hz ticks are due; before
-each tick the window polls glfw and reads every device, so input is sampled once per tick
-and acts in that tick; after a tick that stepped the match, its view is extracted. Then
+each tick the window polls glfw and hands each device's queued presses and releases to
+the tick (`window_input`: every press counts, however slow the frame), so input acts in
+the tick it reaches; after a tick that stepped the match, its view is extracted. Then
 the frame is drawn between the last two views (alpha), letterboxed to 16:9, and the loop
 sleeps to its own frame cap (software GL ignores vsync).
 """
@@ -22,12 +23,13 @@ import moderngl
 from PIL import Image
 
 from game.app.controls import Bindings
-from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardHalf, Pad
+from game.app.devices import GamepadState, Pad
 from game.app.flow import Flow
 from game.app.loop import FixedStep
 from game.app.screens import draw_screen, letterbox
 from game.app.sound_settings import Volumes
 from game.app.ui_sound import Glance, UiSound
+from game.app.window_input import NAMED_KEYS, WindowInput
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
 from game.audio.output import Output, open_output
@@ -42,15 +44,6 @@ from game.sim.view import MatchView
 log = logging.getLogger(__name__)
 
 FRAME_CAP_HZ = 60
-# Keys the flow hears by name (the JOIN address field, F1's network panel).
-NAMED_KEYS = {
-    glfw.KEY_BACKSPACE: "backspace",
-    glfw.KEY_ENTER: "enter",
-    glfw.KEY_KP_ENTER: "enter",
-    glfw.KEY_ESCAPE: "escape",
-    glfw.KEY_F1: "f1",
-}
-GAMEPAD_SLOTS = 16  # glfw.JOYSTICK_1 .. JOYSTICK_16; device index = 2 + jid
 
 
 class WindowError(RuntimeError):
@@ -76,7 +69,6 @@ class GameWindow:
         self.bindings = bindings
         self.options = options
         self._errors: list[str] = []
-        self._key_went_down = False
         glfw.set_error_callback(lambda code, text: self._errors.append(_text(text)))
         if not glfw.init():
             reason = self._errors[-1] if self._errors else "glfw could not start"
@@ -99,62 +91,38 @@ class GameWindow:
         self._windowed = (100, 100, options.size[0], options.size[1])
         glfw.make_context_current(window)
         glfw.swap_interval(1)
+        self.input = WindowInput(bindings, _gamepad_state)
         glfw.set_key_callback(window, self._on_key)
         glfw.set_char_callback(window, self._on_char)
-        self._typed: list[str] = []  # characters and named keys for the address field
-        # A tap shorter than a tick (down and up between two polls) still counts once:
-        # with sticky keys, glfw reports PRESS until the key has been read.
-        glfw.set_input_mode(window, glfw.STICKY_KEYS, glfw.TRUE)
         self.ctx = moderngl.create_context()
         self.renderer = Renderer(self.ctx, roster)
         self.menu_overlay = OverlayRenderer(self.ctx, self.renderer.overlay.atlas)
-        keys = bindings.keys
-        self.keyboard = [
-            KeyboardHalf("keyboard (player 1 keys)", self._key_down, keys[0], MENU_CONFIRM_KEYS),
-            KeyboardHalf("keyboard (player 2 keys)", self._key_down, keys[1]),
-        ]
         # Sound: the cues follow the match's event log; the device pulls from the mixer on
         # its own thread. Without a device the mixer still runs (and is silent).
         self.mixer = Mixer()
         self.sound = SoundCues(roster, self.mixer)
         self.ui_sound = UiSound(self.mixer)  # the menus' sounds and the music
         self.output: Output | None = open_output(self.mixer) if options.sound else None
-        self.gamepads = [
-            Gamepad(jid, f"gamepad {jid + 1}", _gamepad_state, bindings.pad)
-            for jid in range(GAMEPAD_SLOTS)
-        ]
 
     # -- input ----------------------------------------------------------------------------
 
-    def _key_down(self, code: int) -> bool:
-        return bool(glfw.get_key(self.window, code) == glfw.PRESS)
-
     def _on_key(self, window: object, key: int, scancode: int, action: int, mods: int) -> None:
-        if action == glfw.REPEAT and key == glfw.KEY_BACKSPACE:
-            self._typed.append("backspace")  # held: it rubs out, as in any text field
-            return
-        if action != glfw.PRESS:
-            return
-        self._key_went_down = True  # any key, bound or not: ends the attract mode
-        named = NAMED_KEYS.get(key)
-        if named is not None:
-            self._typed.append(named)
-        if key == glfw.KEY_F11 or (key == glfw.KEY_ENTER and mods & glfw.MOD_ALT):
+        command = self.input.key(key, action, mods)
+        if command == "fullscreen":
             self.toggle_fullscreen()
-        elif key == glfw.KEY_M:
+        elif command == "mute":
             self.mixer.muted = not self.mixer.muted
 
     def _on_char(self, window: object, codepoint: int) -> None:
-        self._typed.append(chr(codepoint))
+        self.input.char(codepoint)
 
     def _hand_typing(self, flow: Flow) -> None:
         """What was typed since the last tick, to the flow (the JOIN address)."""
-        for item in self._typed:
+        for item in self.input.take_typed():
             if item in NAMED_KEYS.values():
                 flow.key_named(item)
             else:
                 flow.type_text(item)
-        self._typed.clear()
 
     def toggle_fullscreen(self) -> None:
         monitor = glfw.get_window_monitor(self.window)
@@ -174,9 +142,7 @@ class GameWindow:
 
     def read_pads(self) -> list[Pad | None]:
         """Device 0 and 1: the two keyboard halves; 2 + n: gamepad n (None if absent)."""
-        pads: list[Pad | None] = [k.read() for k in self.keyboard]
-        pads.extend(p.read() for p in self.gamepads)
-        return pads
+        return self.input.read_pads()
 
     # -- the loop -------------------------------------------------------------------------
 
@@ -223,18 +189,19 @@ class GameWindow:
             step.tick_seconds = peer.frame_ms() / 1000.0 if peer is not None else TICK_SECONDS
             if due == 0:
                 glfw.poll_events()
+                self.input.poll()  # a pad's press seen now still reaches the next tick
             for _ in range(due):
                 glfw.poll_events()
+                self.input.poll()
                 self._hand_typing(flow)
                 pads = self.read_pads()
                 tick_before = flow.session.tick if flow.session is not None else -1
                 glance = Glance.of(flow)
-                flow.tick(pads, key=self._key_went_down)
+                flow.tick(pads, key=self.input.take_any_key())
                 if flow.volumes is not applied:  # set at start, or on the SOUND screen
                     applied = flow.volumes
                     applied.apply(self.mixer)
                 self.ui_sound.update(glance, flow)
-                self._key_went_down = False
                 session = flow.session
                 if session is not shown:
                     # A new match (or none): no effects carried over from the last one.
