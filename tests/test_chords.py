@@ -153,6 +153,19 @@ def test_a_fighter_without_a_k_plus_g_move_kicks(roster: dict[str, FighterDef]) 
     assert names[2] == "front_kick"
 
 
+def test_three_buttons_without_a_move_are_the_two_that_have_one(
+    roster: dict[str, FighterDef],
+) -> None:
+    """P, then K and G together two ticks later: no P+K+G move, so P+K; P+G first, then K:
+    the throw stays (P+K is not made of it)."""
+    state = fight_state(roster, distance=FAR_M)
+    names, _ = press_apart(state, PUNCH, KICK | GUARD, 2)
+    assert names[2] == "double_palm_punch"
+    state = fight_state(roster, distance=FAR_M)
+    names, _ = press_apart(state, PUNCH | GUARD, KICK, 2)
+    assert names[:5] == ["throw"] * 5
+
+
 def test_a_chord_does_not_take_over_a_move_that_has_struck(
     roster: dict[str, FighterDef],
 ) -> None:

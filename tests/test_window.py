@@ -198,9 +198,10 @@ def test_game_window_plays_a_match_from_the_title(display: str, tmp_path: Path) 
     assert colors > 500
 
 
-def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize("keys", ["F11", "alt+Return"])
+def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path, keys: str) -> None:
     game = start_game(display, tmp_path, quit_after=6)
-    xdotool(display, "key", "F11")
+    xdotool(display, "key", keys)
     finish(game)
     # The screen is 1280x720: full screen, the frame read back is that size.
     assert Image.open(tmp_path / "frame.png").size == (1280, 720)

@@ -213,8 +213,9 @@ def _upgrade_to_chord(controls: Controls, action: Action, fighter: FighterDef, t
         return False  # not a part of this chord
     stick = _direction_key(controls.buffered_stick or controls.held) or begun.direction
     tries = [chord]
-    if chord & inputs.GUARD and chord & inputs.ATTACKS != begun.buttons:
-        tries.append(chord & inputs.ATTACKS)  # P+K+G has no move: P+K
+    attacks = chord & inputs.ATTACKS
+    if attacks not in (chord, begun.buttons) and not begun.buttons & ~attacks:
+        tries.append(attacks)  # a jab, then G and K: P+K+G has no move, P+K has
     for buttons in tries:
         if move.follows is not None:
             name = _lookup(fighter.follow_ups, move.follows.after, stick, buttons, exact=True)
