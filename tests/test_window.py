@@ -358,9 +358,11 @@ def test_title_left_idle_plays_attract_matches_silent_then_quits(
     logging.getLogger(__name__).info("idle on the title and in attract for %.0f s", idle_s)
 
 
-def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize("keys", ["F11", "alt+Return"])
+def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path, keys: str) -> None:
     game = start_game(display, tmp_path)
-    game.tap("F11")
+    game.wait_for("screen=title cursor=0 ")
+    game.tap(keys)
     # The screen is 1280x720: full screen, the window is that size.
     deadline = time.monotonic() + WAIT_S
     while time.monotonic() < deadline:
@@ -370,6 +372,8 @@ def test_f11_makes_the_window_fill_the_screen(display: str, tmp_path: Path) -> N
         time.sleep(0.1)
     else:
         pytest.fail(f"the window never filled the screen: {shown.stdout.strip()}")
+    # The window's key went nowhere else: Alt+Enter did not choose 1P VS CPU.
+    assert game.status.startswith("status screen=title cursor=0 "), game.status
     quit_from_title(game)
 
 
