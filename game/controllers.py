@@ -1,6 +1,7 @@
 """Controllers without a device: the CPU, a replay's recorded inputs, a player who does
-nothing, a scripted pattern. Each gives one player's buttons for the tick a state is about
-to run (the `session.Controller` protocol); devices live in `game.app`.
+nothing, a scripted pattern, seeded random presses. Each gives one player's buttons for
+the tick a state is about to run (the `session.Controller` protocol); devices live in
+`game.app`.
 
 A pattern as the command line writes it (`pattern:P*2,.*8`) is a loop of steps, each a
 button set and how many ticks it is held: letters U D B F (directions, relative to
@@ -10,8 +11,9 @@ facing: F towards the opponent) and P K G, or `.` for nothing, then `*TICKS`.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from game.random_presses import RandomPresses
 from game.sim.cpu import LEVEL_ALIASES, LEVELS, cpu_input, level_named
 from game.sim.inputs import (
     TickInput,
@@ -93,6 +95,31 @@ class LoopingPattern:
                 return buttons
             at -= ticks
         raise AssertionError("unreachable: `at` is less than the loop's length")
+
+
+# A random side's seed, as wide as a match's.
+MAX_RANDOM_SEED = (1 << 64) - 1
+
+
+@dataclass
+class RandomController:
+    """Seeded random presses (`random:SEED`): a button set held 3 to 24 ticks, then
+    another, a pure function of the seed and the tick (`game.random_presses`)."""
+
+    seed: int
+    presses: RandomPresses = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.seed <= MAX_RANDOM_SEED:
+            raise ValueError(f"seed must be 0 to {MAX_RANDOM_SEED}, got {self.seed}")
+        self.presses = RandomPresses(self.seed)
+
+    @property
+    def label(self) -> str:
+        return f"random:{self.seed}"
+
+    def buttons(self, state: GameState, player: int) -> int:
+        return self.presses(state.tick)
 
 
 @dataclass

@@ -12,7 +12,13 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from game.controllers import CpuController, IdleController, PatternController
+from game.controllers import (
+    MAX_RANDOM_SEED,
+    CpuController,
+    IdleController,
+    PatternController,
+    RandomController,
+)
 from game.session import Controller, MatchSession
 from game.sim import events as ev
 from game.sim.cpu import LEVEL_ALIASES, LEVELS
@@ -20,13 +26,14 @@ from game.sim.inputs import TickInput
 from game.sim.state import GameState, checksum, result_rows
 from game.sim.tables import clip
 
-SIDE_VALUES = "cpu, cpu:1 ... cpu:8, cpu:easy|normal|hard, idle or pattern:PATTERN"
+SIDE_VALUES = "cpu, cpu:1 ... cpu:8, cpu:easy|normal|hard, idle, pattern:PATTERN or random:SEED"
 
 
 def controller_for(spec: str) -> Controller:
     """A command-line side that is not a device: `cpu` (level 4, normal), `cpu:LEVEL`
-    (1 to 8, or easy / normal / hard), `idle`, or `pattern:PATTERN` (see
-    `controllers.parse_pattern`). Every command that takes a side parses it here. Raises
+    (1 to 8, or easy / normal / hard), `idle`, `pattern:PATTERN` (see
+    `controllers.parse_pattern`) or `random:SEED` (seeded random presses, SEED 0 to
+    2^64 - 1). Every command that takes a side parses it here. Raises
     ValueError with one line saying what is wrong."""
     if spec == "idle":
         return IdleController()
@@ -43,6 +50,11 @@ def controller_for(spec: str) -> Controller:
             return PatternController.looping(spec[8:])
         except ValueError as exc:
             raise ValueError(f"bad pattern {clip(spec[8:])!r}: {exc}") from None
+    if spec.startswith("random:"):
+        seed = spec[7:]
+        if len(seed) <= 20 and seed.isascii() and seed.isdecimal() and int(seed) <= MAX_RANDOM_SEED:
+            return RandomController(int(seed))
+        raise ValueError(f"random: expected a seed 0 to 2^64 - 1, got {clip(seed)!r}")
     raise ValueError(f"expected {SIDE_VALUES}, got {clip(spec)!r}")
 
 
