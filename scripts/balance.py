@@ -45,12 +45,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from game.controllers import CpuController, PatternController, parse_pattern  # noqa: E402
-from game.runner import run_match  # noqa: E402
+from game.controllers import CpuController, parse_pattern  # noqa: E402
+from game.runner import controller_for, run_match  # noqa: E402
 from game.session import Controller, MatchSession  # noqa: E402
 from game.sim import events as ev  # noqa: E402
 from game.sim.cpu import LEVEL_ALIASES, LEVELS  # noqa: E402
 from game.sim.fighters import FighterDef, load_roster  # noqa: E402
+from game.sim.state import MatchConfig  # noqa: E402
 
 REASONS = ("ko", "double_ko", "ring_out", "time")
 MAX_TICKS = 20_000  # far above any match: rounds are timed
@@ -88,19 +89,23 @@ class Game:
     ring_outs: tuple[int, int]
     moves: Counter[str] = field(default_factory=Counter)
     round_winners: tuple[int | None, ...] = ()  # per round: 0, 1, or None for a draw
+    damage: tuple[int, int] = (0, 0)  # dealt by
 
 
 def play(
-    roster: Mapping[str, FighterDef], fighters: tuple[str, str], levels: tuple[str, str], seed: int
+    roster: Mapping[str, FighterDef],
+    fighters: tuple[str, str],
+    levels: tuple[str, str],
+    seed: int,
+    config: MatchConfig | None = None,
 ) -> Game:
-    """One match; a side's level is a CPU level, or `pattern:...` for a pattern."""
+    """One match; a side's level is a CPU level, or a side value that is not a CPU
+    (`pattern:...`, `random:SEED`); `config` sets the rules (Kids mode, round length)."""
     sides: list[Controller] = [
-        PatternController.looping(level[8:])
-        if level.startswith("pattern:")
-        else CpuController(level)
+        CpuController(level) if level in LEVELS or level in LEVEL_ALIASES else controller_for(level)
         for level in levels
     ]
-    session = MatchSession(roster, fighters, sides, seed=seed, views=False)
+    session = MatchSession(roster, fighters, sides, seed=seed, config=config, views=False)
     run = run_match(session, max_ticks=MAX_TICKS)
     state = session.state
     moves: Counter[str] = Counter(
@@ -110,6 +115,10 @@ def play(
         raise RuntimeError(f"seed {seed} {fighters} {levels}: no end in {MAX_TICKS} ticks")
     winner = {"p1": 0, "p2": 1}.get(state.match.winner or "draw")
     s = run.stats
+    damage = [0, 0]
+    for e in session.events.all_events():
+        if isinstance(e, ev.Hit):
+            damage[e.attacker] += e.damage
     return Game(
         levels,
         fighters,
@@ -123,6 +132,7 @@ def play(
         (s.ring_outs[0], s.ring_outs[1]),
         moves,
         tuple({"p1": 0, "p2": 1}.get(r.winner) for r in state.match.results),
+        (damage[0], damage[1]),
     )
 
 
@@ -411,6 +421,12 @@ def summary(games: Sequence[Game]) -> list[dict[str, object]]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    args_given = sys.argv[1:] if argv is None else list(argv)
+    if any(a.split("=")[0] in ("--search", "--evaluations") for a in args_given):
+        # The pattern search is a mode of its own, with its own flags: balance_search.py.
+        import balance_search  # noqa: PLC0415
+
+        return balance_search.main(args_given)
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0] if __doc__ else None)
     parser.add_argument(
         "--sections", default=",".join(SECTIONS), help=f"which tables: {','.join(SECTIONS)}"
