@@ -16,6 +16,9 @@ a fighter, a move or the CPU. It prints three sections (`--sections`):
   fighters, how rounds end, and what a match holds (hits, blocks, shocks, ring-outs,
   which moves land).
 
+`--search MINUTES` (or `--evaluations N`) is another mode: the pattern search of
+`scripts/balance_search.py` (its flags), which looks for the patterns no one thought of.
+
 These are measurements, not tests: the unit suite checks only what must always hold
 (every match ends, the same seed gives the same match, the CPU is pure); whether level 6
 beats level 4 often enough is read here, on today's numbers.

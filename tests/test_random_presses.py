@@ -3,7 +3,6 @@ holds a button set 3 to 24 ticks, then another, and never reads the clock."""
 
 from __future__ import annotations
 
-import ast
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -18,6 +17,7 @@ from game.session import MatchSession
 from game.sim import inputs
 from game.sim.fighters import FighterDef
 from game.sim.state import MatchConfig
+from tests.test_imports import FORBIDDEN, imported_modules
 
 TICKS = 3000
 
@@ -34,17 +34,19 @@ def holds(presses: list[int]) -> list[int]:
 
 
 def test_the_same_seed_presses_the_same_whatever_is_asked_first() -> None:
-    forward = [RandomPresses(7)(t) for t in range(TICKS)]
+    first = RandomPresses(7)
+    forward = [first(t) for t in range(TICKS)]
     # A fresh one asked backwards (as a rollback asks older ticks) agrees.
     later = RandomPresses(7)
     backward = [later(t) for t in reversed(range(TICKS))][::-1]
     assert forward == backward
-    assert forward == [RandomController(7).presses(t) for t in range(TICKS)]
+    assert forward == list(map(RandomController(7).presses, range(TICKS)))
 
 
 def test_each_set_is_held_3_to_24_ticks_then_another() -> None:
     for seed in range(20):
-        presses = [RandomPresses(seed)(t) for t in range(TICKS)]
+        of_seed = RandomPresses(seed)
+        presses = [of_seed(t) for t in range(TICKS)]
         runs = holds(presses)[:-1]  # the last run is cut short by the end of the sample
         assert min(runs) >= MIN_HOLD_TICKS
         assert max(runs) <= MAX_HOLD_TICKS
@@ -57,10 +59,10 @@ def test_each_set_is_held_3_to_24_ticks_then_another() -> None:
 
 
 def test_different_seeds_press_differently() -> None:
-    seen = {tuple(RandomPresses(seed)(t) for t in range(600)) for seed in range(10)}
+    seen = {tuple(map(RandomPresses(seed), range(600))) for seed in range(10)}
     assert len(seen) == 10
     # Punch, kick, guard and moving all come up.
-    presses = [RandomPresses(3)(t) for t in range(TICKS)]
+    presses = list(map(RandomPresses(3), range(TICKS)))
     for bit in (inputs.PUNCH, inputs.KICK, inputs.GUARD, inputs.FORWARD, inputs.BACK):
         assert any(b & bit for b in presses)
 
@@ -72,18 +74,8 @@ def test_it_never_reads_the_clock(monkeypatch: pytest.MonkeyPatch) -> None:
     for name in ("time", "monotonic", "perf_counter", "time_ns", "monotonic_ns"):
         monkeypatch.setattr(time, name, no_clock)
     assert [RandomPresses(11)(t) for t in range(200)] == [RandomPresses(11)(t) for t in range(200)]
-    tree = ast.parse(Path(random_presses.__file__).read_text(encoding="utf-8"))
-    imported = {
-        alias.name.split(".")[0]
-        for node in ast.walk(tree)
-        if isinstance(node, ast.Import)
-        for alias in node.names
-    } | {
-        node.module.split(".")[0]
-        for node in ast.walk(tree)
-        if isinstance(node, ast.ImportFrom) and node.module
-    }
-    assert not imported & {"time", "random", "datetime", "os"}
+    source = Path(random_presses.__file__)
+    assert not imported_modules(source) & FORBIDDEN, sorted(imported_modules(source) & FORBIDDEN)
 
 
 def test_a_random_side_plays_a_match_again_the_same(roster: Mapping[str, FighterDef]) -> None:
@@ -104,4 +96,4 @@ def test_a_random_side_plays_a_match_again_the_same(roster: Mapping[str, Fighter
     first = play()
     assert first == play()
     assert len(first) > 300
-    assert [p1 for p1, _ in first] == [RandomPresses(7)(t) for t in range(len(first))]
+    assert [p1 for p1, _ in first] == list(map(RandomPresses(7), range(len(first))))
