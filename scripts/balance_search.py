@@ -411,12 +411,13 @@ def run(
             f"({result.climb.wins}/{result.climb.matches} on the climbing seeds)"
         )
 
+    progress(f"the best patterns over {fresh_matches} fresh seeds")
     rows = []
     for c in climbs:
         cell = c.cell
         fresh = score(rules, fixed_side(c.best), cell.fighter, cell.kids, cell.level, fresh_seeds)
         rows.append(Row("search", "best found", cell.fighter, cell.kids, cell.level, c.best, fresh))
-    progress("fixed rows")
+    progress("the fixed rows")
     for level in MASH_LEVELS:
 
         def random_side(k: int) -> str:
