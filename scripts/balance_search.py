@@ -412,10 +412,20 @@ def run(
         )
 
     progress(f"the best patterns over {fresh_matches} fresh seeds")
+    # A pattern played again on the same seeds plays the same matches (a cell's best is
+    # often a known bad pattern's row): each is played once.
+    played: dict[tuple[str, str | None, bool, str, tuple[int, ...]], Score] = {}
+
+    def replay(text: str, fighter: str | None, kids: bool, level: str, seeds: list[int]) -> Score:
+        key = (text, fighter, kids, level, tuple(seeds))
+        if key not in played:
+            played[key] = score(rules, fixed_side(text), fighter, kids, level, seeds)
+        return played[key]
+
     rows = []
     for c in climbs:
         cell = c.cell
-        fresh = score(rules, fixed_side(c.best), cell.fighter, cell.kids, cell.level, fresh_seeds)
+        fresh = replay(c.best, cell.fighter, cell.kids, cell.level, fresh_seeds)
         rows.append(Row("search", "best found", cell.fighter, cell.kids, cell.level, c.best, fresh))
     progress("the fixed rows")
     for level in MASH_LEVELS:
@@ -435,14 +445,14 @@ def run(
             )
         )
         for name, text in MASHES:
-            fresh = score(rules, fixed_side(text), None, False, level, fixed_seeds)
+            fresh = replay(text, None, False, level, fixed_seeds)
             rows.append(Row("fixed", name, "all", False, level, text, fresh))
     for name, text, fighter, kids in KNOWN_BAD:
         for who in [fighter] if fighter is not None else list(rules.fighters):
             if who not in rules.fighters:
                 continue
             for level in levels:
-                fresh = score(rules, fixed_side(text), who, kids, level, fresh_seeds)
+                fresh = replay(text, who, kids, level, fresh_seeds)
                 rows.append(Row("known bad", name, who, kids, level, text, fresh))
     return climbs, rows
 
