@@ -39,6 +39,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import subprocess
 import sys
 from collections import Counter
 from collections.abc import Mapping, Sequence
@@ -426,10 +427,10 @@ def summary(games: Sequence[Game]) -> list[dict[str, object]]:
 def main(argv: Sequence[str] | None = None) -> int:
     args_given = sys.argv[1:] if argv is None else list(argv)
     if any(a.split("=")[0] in ("--search", "--evaluations") for a in args_given):
-        # The pattern search is a mode of its own, with its own flags: balance_search.py.
-        import balance_search  # noqa: PLC0415
-
-        return balance_search.main(args_given)
+        # The pattern search is a mode of its own, with its own flags, in a script of its
+        # own (which imports this one: run, not imported, so no import circle).
+        search = Path(__file__).resolve().with_name("balance_search.py")
+        return subprocess.run([sys.executable, str(search), *args_given], check=False).returncode
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0] if __doc__ else None)
     parser.add_argument(
         "--sections", default=",".join(SECTIONS), help=f"which tables: {','.join(SECTIONS)}"

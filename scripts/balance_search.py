@@ -516,6 +516,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for flag in ("climb_matches", "fresh_matches", "fixed_matches", "rounds_to_win"):
         if getattr(args, flag) < 1:
             parser.error(f"--{flag.replace('_', '-')}: must be at least 1")
+    if not 0 <= args.seed <= 1 << 63:
+        parser.error("--seed: must be 0 to 2^63")
     if not lo <= args.round_seconds <= hi:
         parser.error(f"--round-seconds: must be {lo:.0f} to {hi:.0f}")
     if args.evaluations is not None and args.evaluations < 1:
