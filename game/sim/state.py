@@ -97,8 +97,8 @@ class MatchState:
     wins: tuple[int, int] = (0, 0)
     results: tuple[RoundResult, ...] = ()
     winner: str | None = None
-    # Attacks (and throws) each side has started this round: at time-over with equal
-    # health, a side that started none loses to one that did.
+    # Attacks (and throws) each side has started this round: a record for tests and
+    # tables. It decides nothing (time-over goes by health alone: match_rules).
     attacks_started: tuple[int, int] = (0, 0)
 
 

@@ -1,5 +1,6 @@
 """The match rules: the round intro, the timer, KO, ring-out and time-over, round wins,
-the next round and the match's end. The RNG advances here, once a tick.
+the next round and the match's end (always: a drawn round is a round for both). The RNG
+advances here, once a tick.
 """
 
 from __future__ import annotations
@@ -37,18 +38,16 @@ def apply_match_rules(state: GameState, tick_input: TickInput, events: list[Even
     state.rng = advance_rng(state.rng)
 
 
-def _time_over_winner(healths: list[Health], attacks_started: tuple[int, int]) -> str:
-    """More health (as a share of each fighter's maximum) wins. Equal health is a draw
-    only if both sides fought: one that started no attack loses to one that did, so a
-    round cannot be won or drawn by holding guard."""
+def time_over_winner(healths: list[Health]) -> str:
+    """More health, as a share of each fighter's maximum (compared exactly, in integers),
+    wins; exactly equal is a draw. Nothing else counts: not the damage dealt, not who
+    attacked, so a round cannot be won by one blow blocked and a walk back, nor by
+    holding guard (as in Virtua Fighter)."""
     left = healths[0].hp * healths[1].max_hp
     right = healths[1].hp * healths[0].max_hp
-    if left != right:
-        return PLAYER_NAMES[0 if left > right else 1]
-    fought = (attacks_started[0] > 0, attacks_started[1] > 0)
-    if fought[0] != fought[1]:
-        return PLAYER_NAMES[0 if fought[0] else 1]
-    return DRAW
+    if left == right:
+        return DRAW
+    return PLAYER_NAMES[0 if left > right else 1]
 
 
 def _judge_round(state: GameState, events: list[Event]) -> None:
@@ -71,11 +70,15 @@ def _judge_round(state: GameState, events: list[Event]) -> None:
         winner = DRAW if out[0] and out[1] else PLAYER_NAMES[1 if out[0] else 0]
     elif match.timer_ticks <= 0:
         reason = "time"
-        winner = _time_over_winner(healths, match.attacks_started)
+        winner = time_over_winner(healths)
     else:
         return
     fought = state.config.round_ticks - match.timer_ticks
     match.results = (*match.results, RoundResult(match.round, winner, reason, fought))
+    # A drawn round (time-over at equal health, a double KO, both out) is a round for
+    # both, as in Virtua Fighter. So every round gives somebody a win and a match ends
+    # within 2 * rounds_to_win - 1 rounds, however often it draws; both reaching
+    # rounds_to_win together (a draw at match point for both) is a drawn match.
     w1, w2 = match.wins
     if winner in (DRAW, PLAYER_NAMES[0]):
         w1 += 1
