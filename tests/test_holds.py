@@ -10,7 +10,9 @@ from pathlib import Path
 import pytest
 
 from game.sim import inputs
+from game.sim.actions import move_age
 from game.sim.components import Action
+from game.sim.cpu import FELT_FRAMES, as_seen
 from game.sim.events import Hit, Swing
 from game.sim.fighters import FighterDef, load_fighter, load_roster
 from game.sim.tables import AssetError
@@ -161,3 +163,58 @@ def test_a_held_move_swings_once(tmp_path: Path) -> None:
         events += hold(state, 0, 0, 30)
         swings = [e for e in events if isinstance(e, Swing) and e.player == 0]
         assert [s.move for s in swings] == ["straight_punch"], held_ticks
+
+
+def test_one_watching_counts_a_held_move_from_its_press(tmp_path: Path) -> None:
+    """A charge held on is one move from its press: `move_age` counts through the turn
+    (the variant's own `frame` starts again at 1, its frame data unchanged), and so does
+    the CPU's view of it (`as_seen`), which shows the plain move still winding up until
+    the turn is FELT_FRAMES old, then the variant."""
+    roster = _roster(tmp_path)
+    kiko = roster["kiko"]
+    state = fight_state(roster, ("kiko", "tetsu"), 2.5)
+    for ticks in range(1, 25):
+        hold(state, inputs.FORWARD | inputs.PUNCH, 0, 1)
+        action = state.world.component(state.fighters[0], Action)
+        seen = as_seen(action, kiko)
+        assert move_age(action) == move_age(seen) == ticks
+        if ticks < 5:
+            assert (action.name, action.frame) == ("straight_punch", ticks)
+            assert seen is action
+            continue
+        assert (action.name, action.frame) == ("straight_held", ticks - 4)
+        if action.frame < FELT_FRAMES:
+            startup = kiko.moves["straight_punch"].attack.startup_frames
+            assert (seen.name, seen.frame) == ("straight_punch", min(ticks, startup))
+        else:
+            assert seen is action
+    # Let go, a new move: counted from its own first frame again.
+    hold(state, 0, 0, 40)
+    hold(state, inputs.PUNCH, 0, 1)
+    action = state.world.component(state.fighters[0], Action)
+    assert (action.name, move_age(action)) == ("jab_punch", 1)
+
+
+def _held_blocked(roster: dict[str, FighterDef], level: str, seeds: int) -> int:
+    """Kiko's held straight thrown at the CPU (Tetsu, standing in its reach): in how
+    many of `seeds` tries the CPU blocked it."""
+    from game.sim.cpu import LEVELS, cpu_input
+    from game.sim.events import Block
+    from game.sim.rng import seed_state
+    from game.sim.step import step
+
+    blocked = 0
+    for seed in range(seeds):
+        state = fight_state(roster, ("kiko", "tetsu"), 0.8)
+        state.rng = seed_state(seed)
+        for tick in range(40):
+            kiko = inputs.FORWARD | inputs.PUNCH if tick < 20 else 0
+            events = step(state, (kiko, cpu_input(state, 1, LEVELS[level])))
+            blocked += any(isinstance(e, Block) and e.move == "straight_held" for e in events)
+    return blocked
+
+
+def test_the_cpu_sees_a_held_move_from_its_press(tmp_path: Path) -> None:
+    """Level 8 sees a move 10 ticks old: the held straight (live 14 ticks after the
+    press) it sees in time to block, as it would were the turn not a new start."""
+    assert _held_blocked(_roster(tmp_path), "8", 10) >= 8

@@ -20,6 +20,14 @@ def _start(action: Action, name: str, kind: ActionKind, duration: int, cause: st
     action.duration = duration
     action.connected = False
     action.cause = cause
+    action.held_frames = 0
+
+
+def move_age(action: Action) -> int:
+    """Frames since the action began as one watching it counts them: its frame, and for
+    a held variant the frames its plain move ran before the turn (a charge held on is
+    one move from its press, not a new one on the frame it turned)."""
+    return action.frame + action.held_frames
 
 
 def enter(action: Action, kind: ActionKind, duration: int = 0, cause: str = "") -> None:

@@ -117,6 +117,10 @@ class Action:
     connected: bool = False
     # Built-in states remember the move that put the fighter in them (hitstun, down).
     cause: str = ""
+    # A held variant: the ticks its plain move ran before it turned (hold_frame - 1), so
+    # one watching counts the blow from its press (`actions.move_age`); `frame` counts
+    # the variant's own frame data from the turn. 0 for any other action.
+    held_frames: int = 0
 
 
 @dataclass(slots=True)

@@ -17,7 +17,9 @@ at once, as the posture the move left; a landing too, the end of a jump begun lo
 before. A blow that touched it (blocked, or struck) it knows from the blow's
 FELT_FRAMES-th frame: it felt it. Nothing it reads about the opponent is fresher than
 that, so a rollback correcting up to 8 ticks of a remote player's input leaves its
-choices as they were.
+choices as they were. A held move (a charge) it counts from its press, as a person
+would (`actions.move_age`), not from the frame it turned into its held variant; until
+the turn is FELT_FRAMES old it looks like the plain move still winding up (`as_seen`).
 
 How it decides, by the move data (AttackData frame data, and how far each move reaches
 against each stance, worked out once per fighter pair from the hitboxes and hurt
@@ -50,7 +52,8 @@ volumes):
   it is live (a counter-hit), and wait out a jump close by rather than start a blow under
   it;
 - lying down, choose how to get up: in place, a roll, or a rising attack in reach;
-- behind on health late in the round, press in and strike;
+- late in the round, when time-over would not give it the round (behind on health, or
+  level with a fighter walking away), press in and strike (`presses_late`);
 - never press P a tick after G or G a tick after P unless it means a throw.
 
 The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
@@ -67,7 +70,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from game.sim import inputs, rng
-from game.sim.actions import stance
+from game.sim.actions import move_age, stance
 from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
 from game.sim.constants import GROUND_FRICTION_PER_TICK, INPUT_BUFFER_TICKS, TICK_HZ
 from game.sim.fighters import (
@@ -96,8 +99,9 @@ from game.sim.kinds import (
     THROWN,
     WALK,
 )
-from game.sim.state import GameState
+from game.sim.state import DRAW, PLAYER_NAMES, GameState
 from game.sim.systems.input import CHORD_BUTTONS, CHORD_TICKS
+from game.sim.systems.match_rules import time_over_winner
 from game.sim.systems.moves import MOTION_TICKS
 
 PLAN_WINDOW_TICKS = 14
@@ -157,7 +161,8 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _SIDESTEP,
     _STEP_SIDE,
     _HOLD_ON,
-) = range(25)
+    _LATE,
+) = range(26)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -173,8 +178,10 @@ PUNISH_SLACK_TICKS = 2
 HOLD_SHARE = 0.3
 # How much it keeps to quick blows when it must strike now.
 HURRY_CAUTION = 0.8
-# With this little of the round left and less health than the opponent (time-over's
-# measure), it stops waiting: no blind guarding or stepping back, it presses in.
+# With this little of the round left it stops waiting for the clock (no blind guarding
+# or stepping back: it presses in) when time-over would not give it the round: behind on
+# health (time-over's measure), or level with a fighter it sees backing away (a draw
+# played for by walking off). `CpuLevel.late_press` says how often.
 LATE_TICKS = 12 * TICK_HZ
 # Coming out of hitstun or a get-up, it decides this many ticks before it can act
 # whether to come out guarding (G held as the stun ends raises the shield at once).
@@ -224,6 +231,10 @@ class CpuLevel:
     # Share of the linear strings it blocked part of that it steps aside from (the rest
     # it guards): the next blow, a straight one, misses a sidestep.
     sidestep_chance: float
+    # Share of plan windows late in a round (LATE_TICKS) it presses in when behind on
+    # health; level on health against a fighter backing away, this squared (a beginner
+    # waits for the clock more often).
+    late_press: float
 
 
 def _level(number: int) -> CpuLevel:
@@ -252,6 +263,7 @@ def _level(number: int) -> CpuLevel:
         blind_chance=between(0.5, 0.1),
         command_chance=between(0.15, 1.0),
         sidestep_chance=between(0.0, 0.7),
+        late_press=between(0.4, 1.0),
     )
 
 
@@ -425,16 +437,23 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     world = state.world
     me, them = state.fighters[player], state.fighters[1 - player]
     my_action = world.component(me, Action)
-    their_action = world.component(them, Action)
     fighter = state.fighter_def(me)
     opponent = state.fighter_def(them)
+    # The move as it looks: a held variant counts from its press (`move_age`), and one
+    # turned less than FELT_FRAMES ago still looks like the move it was held on from.
+    their_action = as_seen(world.component(them, Action), opponent)
     held_before = world.component(me, Controls).held
     tm, tt = world.component(me, Transform), world.component(them, Transform)
     their_motion = world.component(them, Motion)
-    seen = their_action.frame >= level.reaction_frames
+    seen = move_age(their_action) >= level.reaction_frames
     # Where it sees them: where they stood before a move it has not seen yet.
     seen_x, seen_z, airborne = _seen_place(
-        their_action, opponent, tt, their_motion, level.reaction_frames, level.jump_sight_frames
+        world.component(them, Action),
+        opponent,
+        tt,
+        their_motion,
+        level.reaction_frames,
+        level.jump_sight_frames,
     )
     distance = floor_distance(tm.x, tm.z, seen_x, seen_z)
     their_shield = world.component(them, Shield)
@@ -461,10 +480,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         return rng.draw(start, player, salt, started)
 
     def their_move_chance(salt: int) -> float:
-        # Drawn when the opponent's current action began: one answer per move.
-        started = state.tick - their_action.frame
-        start = (state.rng - their_action.frame * rng.GOLDEN) & rng.MASK64
-        return rng.draw(start, player, salt, started)
+        # Drawn when the opponent's current action began: one answer per move (a held
+        # variant's is its press's, so a guard chosen against it holds through the turn).
+        age = move_age(their_action)
+        start = (state.rng - age * rng.GOLDEN) & rng.MASK64
+        return rng.draw(start, player, salt, state.tick - age)
 
     # A jump still crouching to spring: up held through it (let go, there is no jump).
     if my_action.kind is JUMP and world.component(me, Motion).grounded:
@@ -638,7 +658,9 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             if on_landing is not None and window_chance(_PUNISH, 2 * PLAN_WINDOW_TICKS) < easy:
                 return _press(on_landing, held_before)
     crouching = world.component(me, Shield).crouching
-    losing_on_time = _behind_late(state, player)
+    pressing_late = presses_late(
+        state, player, level, their_action, seen, window_chance(_LATE, PLAN_WINDOW_TICKS)
+    )
     # Their string may go on from a blow it just blocked: guard its next blow (one answer
     # per move of theirs), standing or crouching as its next moves need; between a mid
     # and a low, a guess, or what they keep ending with (the habit read, below).
@@ -646,7 +668,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     string_guard = (
         string_move is not None
         and going_on
-        and not losing_on_time
+        and not pressing_late
         and can_guard
         and my_action.kind in (BLOCKSTUN, GUARD)
         and world.component(me, Struck).move in opponent.string_of(string_move)
@@ -692,7 +714,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         return 0
     if (
         my_action.kind is GUARD
-        and not losing_on_time
+        and not pressing_late
         and (my_action.frame <= level.reaction_frames or felt)
         and distance <= danger
         and my_move_chance(_HOLD) < level.guard_chance
@@ -721,7 +743,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         and (knows_all or not _hard_command(m))
     ]
     poke_range = max((mine[(m.name, where)] for m in _ground_attacks(fighter)), default=0.0)
-    if losing_on_time:
+    if pressing_late:
         # Behind as the clock runs out: press in and strike. Slow blows get stuffed:
         # quick ones, from a crouch where it can (under a high; a low must be guarded low).
         quick = [m for m in pokes if m.stance == "crouch"] or pokes
@@ -1009,19 +1031,35 @@ def _expectation(level: CpuLevel, streak: int) -> float:
     return 1.0 - (1.0 - level.read_chance) ** (streak - HABIT_STREAK + 1)
 
 
-def _behind_late(state: GameState, player: int) -> bool:
-    """Whether `player` would lose a time-over now, with little of the round left. Not
-    while either is reeling or blocking: a blow just landed or blocked is news it takes
-    in once both are free (by then the blow is older than online play corrects)."""
+def presses_late(
+    state: GameState, player: int, level: CpuLevel, their_action: Action, seen: bool, roll: float
+) -> bool:
+    """The late push, a tactic of its own: with LATE_TICKS or less of the round left,
+    whether `player` stops waiting and presses in (this plan window, `roll` drawn once
+    for it). Behind on health (time-over's rule, `match_rules.time_over_winner`) at its
+    `late_press` rate; level on health against a fighter it sees walking away at that
+    rate squared (a draw is no win; a beginner waits more); ahead, never. Not while
+    either is reeling or blocking: a blow just landed or blocked is news it takes in
+    once both are free (by then the blow is older than online play corrects)."""
     if state.match.timer_ticks > LATE_TICKS:
         return False
+    world = state.world
     for entity in state.fighters:
-        kind = state.world.component(entity, Action).kind
+        kind = world.component(entity, Action).kind
         if RULES[kind].reeling or kind is BLOCKSTUN:
             return False
-    mine = state.world.component(state.fighters[player], Health)
-    theirs = state.world.component(state.fighters[1 - player], Health)
-    return mine.hp * theirs.max_hp < theirs.hp * mine.max_hp
+    healths = [world.component(e, Health) for e in state.fighters]
+    verdict = time_over_winner(healths)
+    if verdict == PLAYER_NAMES[player]:
+        return False
+    if verdict != DRAW:
+        return roll < level.late_press
+    opponent = state.fighter_def(state.fighters[1 - player])
+    move = opponent.moves.get(their_action.name)
+    backing = (
+        seen and their_action.kind is WALK and move is not None and move.walk.speed_per_tick < 0.0
+    )
+    return backing and roll < level.late_press**2
 
 
 def _throw_option(fighter: FighterDef, distance: float, roll: float, held: int) -> int | None:
@@ -1138,6 +1176,30 @@ def punish_value(fighter: FighterDef, move: Move, level: CpuLevel) -> float:
     return value
 
 
+def as_seen(action: Action, fighter: FighterDef) -> Action:
+    """The opponent's action as the CPU reads it. A held variant turned less than
+    FELT_FRAMES ago looks like the plain move it was held on from, still winding up (a
+    charge: its frame held at the plain move's last startup frame, its age from the
+    press kept by `move_age`): whether the buttons were still held on the hold frame is
+    as fresh as that frame, and nothing the CPU reads is fresher than FELT_FRAMES (a
+    corrected online input must not change its choices). Older, it is the variant,
+    counted from the press by `move_age`. Anything else: as it is."""
+    move = fighter.moves.get(action.name)
+    if move is None or move.hold is None or action.frame >= FELT_FRAMES:
+        return action
+    plain = fighter.moves[move.hold.of]
+    age = move_age(action)
+    frame = min(age, plain.attack.startup_frames)
+    return Action(
+        name=plain.name,
+        kind=plain.kind,
+        frame=frame,
+        duration=plain.duration,
+        connected=action.connected,
+        held_frames=age - frame,
+    )
+
+
 def _seen_place(
     action: Action,
     fighter: FighterDef,
@@ -1152,7 +1214,7 @@ def _seen_place(
     `reaction_frames` old (a jump, `jump_reaction` old), and a rollback that corrects
     fewer ticks of a remote player's input than that leaves its choices as they were."""
     in_air = not motion.grounded and action.kind in (JUMP, ATTACK)
-    if action.frame >= (jump_reaction if action.kind is JUMP else reaction):
+    if move_age(action) >= (jump_reaction if action.kind is JUMP else reaction):
         return t.x, t.z, in_air
     moved = 0.0
     move = fighter.moves.get(action.name)
@@ -1170,6 +1232,10 @@ def _seen_place(
         return t.x - motion.vx * airtime, t.z - motion.vz * airtime, False
     if action.kind is ATTACK and motion.grounded:
         moved = move.attack.lunge_per_tick * min(action.frame, move.attack.last_active)
+        if move.hold is not None:
+            # A held variant: its plain move's lunge before the turn too.
+            plain = fighter.moves[move.hold.of].attack
+            moved += plain.lunge_per_tick * min(action.held_frames, plain.last_active)
     elif action.kind is WALK:
         moved = move.walk.speed_per_tick * action.frame
     elif action.kind is JUMP:

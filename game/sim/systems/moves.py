@@ -128,6 +128,8 @@ def _choose(
         assert command is not None  # an attack always has one
         if action.frame == frame and held & command.buttons == command.buttons:
             actions.start_move(action, fighter, variant)
+            # Its own frames count from the turn; the blow began at the press.
+            action.held_frames = frame - 1
             return
     if _upgrade_to_chord(controls, action, fighter, tick):
         return
