@@ -684,8 +684,7 @@ class _Window:
         self.input.poll()
         for _ in range(due):
             self.input.poll()
-            for item in self.input.take_typed():
-                self.flow.key_named(item) if len(item) > 1 else self.flow.type_text(item)
+            self.input.hand_typing(self.flow)
             self.flow.tick(self.input.read_pads(), key=self.input.take_any_key())
 
 
@@ -793,7 +792,8 @@ def test_the_window_keys_never_reach_the_menus(
     for key, action, mods in keys:
         window.input.key(key, action, mods)
     assert not window.input.take_any_key()  # not even the key that ends the attract mode
-    assert window.input.take_typed() == (["f1"] if command == "panel" else [])  # F1: the flow's
+    # F1 and M: the flow's, by name (its network panel; SOUND OFF / ON).
+    assert window.input.take_typed() == {"panel": ["f1"], "mute": ["mute"]}.get(command, [])
     window.frame(FAST_FRAME_S, keys)
     window.frame(SLOW_FRAME_S)
     assert window.commands == [command]
@@ -839,3 +839,22 @@ def test_the_address_field_gets_no_enter_from_alt_enter(roster: dict[str, Fighte
     window.frame(FAST_FRAME_S, _taps(glfw.KEY_ENTER, 1))
     window.frame(FAST_FRAME_S)
     assert window.flow.message == "ONLINE PLAY IS OFF IN THIS RUN"  # Enter alone joins
+
+
+def test_m_in_the_window_mutes_through_the_flow_and_types_in_an_address(
+    roster: dict[str, FighterDef],
+) -> None:
+    """M is the window's key: it reaches no keyboard half, and the flow hears it by name
+    (SOUND OFF / ON). It once reached the flow as the text "mute": nothing muted, and on
+    the JOIN address it would have typed those letters."""
+    window = _Window(Flow(roster))
+    window.frame(FAST_FRAME_S, _taps(glfw.KEY_M, 1))
+    window.frame(SLOW_FRAME_S)
+    assert window.commands == ["mute"]
+    assert window.flow.muted and window.flow.notice == "SOUND OFF"
+    window.flow.screen, window.flow.address, window.flow.address_fresh = "address", "", False
+    window.frame(FAST_FRAME_S, [(glfw.KEY_M, glfw.PRESS, 0)])
+    window.input.char(ord("m"))  # (glfw's char callback follows the key's)
+    window.frame(FAST_FRAME_S, [(glfw.KEY_M, glfw.RELEASE, 0)])
+    window.frame(SLOW_FRAME_S)
+    assert window.flow.address == "m" and window.flow.muted  # a letter there, not a mute

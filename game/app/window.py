@@ -30,7 +30,7 @@ from game.app.screens import draw_screen, letterbox
 from game.app.sound_settings import Volumes
 from game.app.status import StatusReport
 from game.app.ui_sound import Glance, UiSound
-from game.app.window_input import NAMED_KEYS, WindowInput
+from game.app.window_input import WindowInput
 from game.audio.cues import SoundCues
 from game.audio.mixer import Mixer
 from game.audio.output import Output, SilentOutput, open_output
@@ -118,19 +118,9 @@ class GameWindow:
         command = self.input.key(key, action, mods)
         if command == "fullscreen":
             self.toggle_fullscreen()
-        elif command == "mute":
-            self.input.typed.append("mute")  # the flow's (not while typing an address)
 
     def _on_char(self, window: object, codepoint: int) -> None:
         self.input.char(codepoint)
-
-    def _hand_typing(self, flow: Flow) -> None:
-        """What was typed since the last tick, to the flow (the JOIN address)."""
-        for item in self.input.take_typed():
-            if item in NAMED_KEYS.values():
-                flow.key_named(item)
-            else:
-                flow.type_text(item)
 
     def toggle_fullscreen(self) -> None:
         monitor = glfw.get_window_monitor(self.window)
@@ -202,7 +192,7 @@ class GameWindow:
             for _ in range(due):
                 glfw.poll_events()
                 self.input.poll()
-                self._hand_typing(flow)
+                self.input.hand_typing(flow)
                 pads = self.read_pads()
                 tick_before = flow.session.tick if flow.session is not None else -1
                 glance = Glance.of(flow)

@@ -25,6 +25,7 @@ import glfw
 
 from game.app.controls import Bindings
 from game.app.devices import MENU_CONFIRM_KEYS, Gamepad, GamepadState, KeyboardHalf, Pad
+from game.app.flow import Flow
 from game.app.press_queue import ControlQueue
 
 GAMEPAD_SLOTS = 16  # glfw.JOYSTICK_1 .. JOYSTICK_16; device index = 2 + jid
@@ -36,6 +37,10 @@ NAMED_KEYS = {
     glfw.KEY_ESCAPE: "escape",
     glfw.KEY_F1: "f1",
 }
+# What the flow hears by name from the typed list (`Flow.key_named`): those keys, and M's
+# mute (which the flow ignores while an address is typed: there M is a letter).
+MUTE = "mute"
+NAMED_ITEMS = frozenset({*NAMED_KEYS.values(), MUTE})
 PAD_FIELDS = tuple(f.name for f in fields(Pad))
 
 
@@ -130,6 +135,8 @@ class WindowInput:
             self._kept.add(key)
             if command == "panel":
                 self.typed.append(NAMED_KEYS[key])
+            elif command == "mute":
+                self.typed.append(MUTE)  # the flow's: it says SOUND OFF / ON
             return command
         self.any_key = True
         named = NAMED_KEYS.get(key)
@@ -159,6 +166,15 @@ class WindowInput:
     def take_typed(self) -> list[str]:
         typed, self.typed = self.typed, []
         return typed
+
+    def hand_typing(self, flow: Flow) -> None:
+        """What was typed since the last tick, to the flow: named keys by name, the rest
+        as text (the JOIN address)."""
+        for item in self.take_typed():
+            if item in NAMED_ITEMS:
+                flow.key_named(item)
+            else:
+                flow.type_text(item)
 
     def take_any_key(self) -> bool:
         any_key, self.any_key = self.any_key, False
