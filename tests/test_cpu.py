@@ -149,11 +149,11 @@ def test_different_seeds_give_different_matches(roster: Roster) -> None:
 
 
 def test_levels_are_ordered() -> None:
-    """Levels 1 to 8: each reacts sooner (about 30 ticks at 1, 10 at 8, never faster),
+    """Levels 1 to 8: each reacts sooner (40 ticks at 1, 10 at 8, never faster),
     guards, punishes and keeps its distance more than the one below it."""
     levels = [LEVELS[str(n)] for n in range(1, 9)]
     assert list(LEVELS) == [str(n) for n in range(1, 9)]
-    assert levels[0].reaction_frames == 30 and levels[-1].reaction_frames == 10
+    assert levels[0].reaction_frames == 40 and levels[-1].reaction_frames == 10
     for lower, upper in itertools.pairwise(levels):
         assert lower.reaction_frames > upper.reaction_frames >= 10
         # A jump is seen sooner than a blow, never sooner than 10 ticks (rollback-safe).
@@ -478,17 +478,38 @@ def _string_goes_on(roster: Roster, level: str, p1: int, seed: int) -> tuple[boo
 def test_the_cpu_goes_on_with_a_string_it_sees_hit(roster: Roster) -> None:
     """Level 8 waits to see how its jab landed: struck, it goes on to the second punch
     (which combos) nearly every time; blocked, far less often (the string's enders are
-    punished when blocked). Level 1 cannot see it in time and goes on blind, now and then,
-    hit or blocked alike."""
+    punished when blocked). Level 3 cannot see it in time and goes on blind, now and then,
+    hit or blocked alike. Level 1, a newcomer's, strikes one blow at a time: never."""
     shares = {}
-    for level, p1 in itertools.product(("8", "1"), (0, GUARD)):
+    for level, p1 in itertools.product(("8", "3", "1"), (0, GUARD)):
         played = [_string_goes_on(roster, level, p1, seed) for seed in range(40)]
         assert all(touched for went_on, touched in played if went_on)
         shares[(level, p1)] = sum(went_on for went_on, _ in played) / 40
     assert shares[("8", 0)] >= 0.9, shares
     assert shares[("8", GUARD)] <= 0.6, shares
-    assert abs(shares[("1", 0)] - shares[("1", GUARD)]) <= 0.25, shares
-    assert 0.2 <= shares[("1", 0)] <= 0.8, shares
+    assert abs(shares[("3", 0)] - shares[("3", GUARD)]) <= 0.25, shares
+    assert 0.2 <= shares[("3", 0)] <= 0.8, shares
+    assert shares[("1", 0)] == shares[("1", GUARD)] == 0.0, shares
+
+
+def test_the_newcomer_levels_are_gentler_than_the_line_above(roster: Roster) -> None:
+    """Levels 1 and 2 (a child's first matches) react later than level 3, 1 later than
+    2; level 1 never punishes, and never throws a fighter who only guards within a
+    throw's range, where level 3 does (20 RNG states, 300 ticks each)."""
+    one, two, three = (LEVELS[n] for n in ("1", "2", "3"))
+    assert one.reaction_frames > two.reaction_frames > three.reaction_frames
+    assert one.punish_chance == 0.0 < two.punish_chance < three.punish_chance
+    assert not one.throws and not one.strings
+    throws = {}
+    for level in ("1", "3"):
+        throws[level] = 0
+        for seed in range(20):
+            state = fight_state(roster, distance=0.55)
+            state.rng = seed_state(seed)
+            for _ in range(300):
+                events = step(state, (GUARD, cpu_input(state, 1, LEVELS[level])))
+                throws[level] += sum(isinstance(e, ev.Throw) and e.attacker == 1 for e in events)
+    assert throws["1"] == 0 and throws["3"] > 0, throws
 
 
 def test_a_punish_is_chosen_by_what_follows_it(roster: Roster) -> None:

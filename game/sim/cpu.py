@@ -10,7 +10,7 @@ What it sees. A move the opponent started (an attack, a walk, a jump) it knows o
 that move is `reaction_frames` old: until then it sees the fighter as it stood when the
 move began (the lunge, the steps, the take-off taken back), so a quick jab is never
 blocked on sight, only guarded against by anticipation, or kept out of by spacing. A
-jump, the biggest motion there is, it sees sooner (`jump_sight_frames` old: 16 ticks
+jump, the biggest motion there is, it sees sooner (`jump_sight_frames` old: 20 ticks
 at level 1 down to 10 at 8); its age is read from its arc, so an attack thrown in a
 jump too young to be seen is not seen either. Stance (standing or crouching) it sees
 at once, as the posture the move left; a landing too, the end of a jump begun long
@@ -56,10 +56,12 @@ volumes):
   level with a fighter walking away), press in and strike (`presses_late`);
 - never press P a tick after G or G a tick after P unless it means a throw.
 
-The levels 1 to 8 differ by reaction delay (30 ticks at 1 down to 10 at 8), how often
+The levels 1 to 8 differ by reaction delay (40 ticks at 1 down to 10 at 8), how often
 they guard, anticipate and punish, how well they keep their distance and how willing
 they are to attack (the low levels wait more: a beginner's CPU that kept pressing in
-beat the level two above it in a third of matches); never by damage or speed. Each
+beat the level two above it in a third of matches); never by damage or speed. Levels 1
+and 2 are a newcomer's (`NEWCOMER_LEVELS`): level 1 never punishes, throws or goes on
+with a string, so a child pressing buttons at random or mashing one beats it. Each
 player's plan windows start half a window apart, so two CPUs never decide on the
 same tick.
 """
@@ -216,7 +218,9 @@ class CpuLevel:
     aggression: float  # share of plan windows spent attacking when in range
     spacing: float  # share of windows it steps back to just outside the opponent's reach
     pressure: float  # share of windows it attacks a fighter who only guards
-    caution: float  # how much it avoids pokes unsafe on block (0: not at all, 1: never)
+    # How much it avoids pokes unsafe on block and slow ones (0: not at all, 1: never);
+    # below 0 it favours them, as a beginner reaches for the big blows.
+    caution: float
     reach_error_m: float  # up to how far beyond a blow's reach it may think it lands
     jump_chance: float  # share of approach windows that become a jump-in
     escape_chance: float  # breaks free of a throw (a guess: escapes are faster than sight)
@@ -235,10 +239,79 @@ class CpuLevel:
     # health; level on health against a fighter backing away, this squared (a beginner
     # waits for the clock more often).
     late_press: float
+    # Whether it throws at all (a throw on a guarding fighter, a lander, one recovering).
+    throws: bool = True
+    # Whether it goes on with its strings (a newcomer's CPU strikes one blow at a time).
+    strings: bool = True
+    # Share of its idle windows out of poking range it walks in (else it waits there).
+    approach: float = 0.6
+
+
+# Levels 1 and 2: a child's first matches, set by hand, not on the line from level 1 to
+# 8 that levels 3 to 8 keep. On that line level 1 beat random presses in 9 of 10
+# matches and the jab and kick mashes in all 10 (scripts/balance.py's fixed rows): it
+# punished, threw and went on with strings, and a child mashing never won. Here level 1
+# reacts late, seldom guards, never punishes, throws or chains, and strikes seldom,
+# single blows (with caution below 0 it reaches for the slow, big ones a beginner likes,
+# the ones a masher's jab stuffs), misjudging its reach, walking in at a gentle pace.
+# Level 2 does a little of each.
+NEWCOMER_LEVELS: dict[int, CpuLevel] = {
+    1: CpuLevel(
+        name="1",
+        reaction_frames=40,
+        jump_sight_frames=20,
+        guard_chance=0.12,
+        anticipate_chance=0.06,
+        punish_chance=0.0,
+        aggression=0.12,
+        spacing=0.02,
+        pressure=0.1,
+        caution=-0.5,
+        reach_error_m=0.3,
+        jump_chance=0.05,
+        escape_chance=0.02,
+        read_chance=0.0,
+        confirm_frames=24,
+        blind_chance=0.0,
+        command_chance=0.0,
+        sidestep_chance=0.0,
+        late_press=0.2,
+        throws=False,
+        strings=False,
+        approach=0.3,
+    ),
+    2: CpuLevel(
+        name="2",
+        reaction_frames=36,
+        jump_sight_frames=18,
+        guard_chance=0.2,
+        anticipate_chance=0.08,
+        punish_chance=0.04,
+        aggression=0.15,
+        spacing=0.04,
+        pressure=0.15,
+        caution=-0.35,
+        reach_error_m=0.3,
+        jump_chance=0.06,
+        escape_chance=0.03,
+        read_chance=0.03,
+        confirm_frames=24,
+        blind_chance=0.08,
+        command_chance=0.05,
+        sidestep_chance=0.0,
+        late_press=0.25,
+        throws=True,
+        strings=True,
+        approach=0.4,
+    ),
+}
 
 
 def _level(number: int) -> CpuLevel:
-    """Level 1 to 8, each parameter moving evenly from level 1's value to level 8's."""
+    """Level 1 to 8: 1 and 2 by hand (NEWCOMER_LEVELS); from 3 on, each parameter
+    moving evenly from the line's level-1 value to level 8's."""
+    if number in NEWCOMER_LEVELS:
+        return NEWCOMER_LEVELS[number]
     t = (number - 1) / (LEVEL_COUNT - 1)
 
     def between(low: float, high: float) -> float:
@@ -511,7 +584,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         keep = my_move_chance(_HOLD_ON) < level.command_chance * HOLD_SHARE
         if command is not None and my_action.frame < frame and keep:
             return command.direction_bit | command.buttons
-    if my_action.kind is ATTACK and my_action.name in fighter.next_moves:
+    if my_action.kind is ATTACK and my_action.name in fighter.next_moves and level.strings:
         go_on = _go_on(state, player, level, my_move_chance, held_before)
         if go_on is not None:
             return go_on
@@ -625,7 +698,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 # grabbing them as they recover (it wins the ground back).
                 reply = left - busy + fastest_startup(opponent)
                 back = _near_edge_behind(tm, state.config.ring_half_size_m)
-                grab = _turn_throw(fighter, distance, left - busy, held_before) if back else None
+                grab = (
+                    _turn_throw(fighter, distance, left - busy, held_before)
+                    if back and level.throws
+                    else None
+                )
                 answer = _best_punish(
                     fighter, my_frames, stopped, their_stance, reply, 0.0, held_before, level
                 )
@@ -647,7 +724,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             # A lander is on its feet and not attacking: a throw grabs it, and slams it
             # away from the edge behind (over the shoulder when that is the edge's side).
             edge_behind = _near_edge_behind(tm, half)
-            grab = _landing_throw(fighter, at, lands_in - busy, open_for, edge_behind, held_before)
+            grab = (
+                _landing_throw(fighter, at, lands_in - busy, open_for, edge_behind, held_before)
+                if level.throws
+                else None
+            )
             if grab is not None and (
                 on_landing is None or grab.throw.damage > on_landing.attack.damage
             ):
@@ -778,7 +859,11 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         TURTLE_TICKS, level.reaction_frames
     )
     if turtling and plan < level.pressure:
-        throw = _throw_option(fighter, distance, window_chance(_THROW, 3), held_before)
+        throw = (
+            _throw_option(fighter, distance, window_chance(_THROW, 3), held_before)
+            if level.throws
+            else None
+        )
         if throw is not None:
             return throw
         if pokes:
@@ -822,7 +907,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         return _guard_against(their_stance)
     # The rest: walk in to poking range, or wait and watch.
     if distance > poke_range - POKE_MARGIN_M:
-        return inputs.FORWARD if plan < 0.6 or back_to_edge else 0
+        return inputs.FORWARD if plan < level.approach or back_to_edge else 0
     if back_to_edge:
         return inputs.FORWARD
     return 0
@@ -1161,7 +1246,7 @@ def punish_value(fighter: FighterDef, move: Move, level: CpuLevel) -> float:
     value = float(attack.damage)
     if attack.launch_per_tick > 0.0:
         value += level.punish_chance**2 * JUGGLE_VALUE
-    nexts = fighter.next_moves.get(move.name, ())
+    nexts = fighter.next_moves.get(move.name, ()) if level.strings else ()
     if nexts:
         # Its window closes this many ticks after the blow lands (hitstop included).
         seen_in_time = (
