@@ -210,6 +210,24 @@ class Juggle:
     hits: int = 0
 
 
+@dataclass(slots=True)
+class Reads:
+    """What the fighter has watched its opponent choose, over the whole match: the
+    opponent's last moves as each began (a blow, a throw, a sidestep, a walk), oldest
+    first, as (tick begun, move name). A choice the opponent turned into another within
+    a chord's ticks (a jab that became P+K, a step that became a blow) is the one it
+    became. What a player learns of a loop ("after two jabs he always sweeps"), and what
+    the CPU predicts by (`game.sim.sequences`)."""
+
+    moves: tuple[tuple[int, str], ...] = ()
+
+    def remember(self, tick: int, name: str, keep: int, merge_ticks: int) -> None:
+        moves = self.moves
+        if moves and tick - moves[-1][0] <= merge_ticks:
+            moves = moves[:-1]
+        self.moves = (*moves, (tick, name))[-keep:]
+
+
 # The defence that stops a blow of each level (`Struck`'s streaks), where it is not the
 # level itself: a standing guard stops both highs and mids.
 _DEFENCE = {"high": "stand", "mid": "stand"}
@@ -230,4 +248,5 @@ STATE_NAMES: dict[type, str] = {
     Shield: "shield",
     Struck: "struck",
     Juggle: "juggle",
+    Reads: "reads",
 }

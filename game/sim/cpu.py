@@ -71,9 +71,18 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from game.sim import inputs, rng
+from game.sim import inputs, rng, sequences
 from game.sim.actions import move_age, stance
-from game.sim.components import Action, Controls, Health, Motion, Shield, Struck, Transform
+from game.sim.components import (
+    Action,
+    Controls,
+    Health,
+    Motion,
+    Reads,
+    Shield,
+    Struck,
+    Transform,
+)
 from game.sim.constants import GROUND_FRICTION_PER_TICK, INPUT_BUFFER_TICKS, TICK_HZ
 from game.sim.fighters import (
     DIRECTION_KEYS,
@@ -164,7 +173,9 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _STEP_SIDE,
     _HOLD_ON,
     _LATE,
-) = range(26)
+    _EXPECT,
+    _MASHING,
+) = range(28)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -203,6 +214,17 @@ GETUP_IN_PLACE = 0.5
 JUGGLE_VALUE = 12.0
 # A juggled fighter is struck once it comes down below this height (feet, metres).
 JUGGLE_STRIKE_HEIGHT_M = 0.7
+# A blow it expects (`sequences.expect`) and cannot beat to the punch it guards from
+# this many ticks before the blow is due live: a blow of its own started then would be
+# struck in its startup.
+EXPECT_GUARD_TICKS = PLAN_WINDOW_TICKS
+# Guarding blind, it goes by the mix of the opponent's blows once it has seen this many.
+MIX_BLOWS = 3
+# An opponent whose blows and throws come this often (a second, over the moves it keeps
+# in mind) is pressing buttons as fast as they come out: within their reach it guards
+# (by their mix) rather than start a blow of its own into theirs, and strikes when they
+# recover (the punishes and answers above), at its `read_chance`.
+MASHING_PER_SECOND = 2.5
 # Stepping in to throw: a throw's range less this margin counts as in range.
 THROW_MARGIN_M = 0.03
 
@@ -245,6 +267,12 @@ class CpuLevel:
     strings: bool = True
     # Share of its idle windows out of poking range it walks in (else it waits there).
     approach: float = 0.6
+    # The opponent's moves it keeps in mind to predict the next by (`sequences.expect`:
+    # 0, it predicts nothing), and how many times it must have seen two moves followed
+    # by the same third before it expects it: a lower level learns slower and forgets
+    # sooner. Each expected move it answers at `read_chance`.
+    memory: int = 0
+    repeats: int = 3
 
 
 # Levels 1 and 2: a child's first matches, set by hand, not on the line from level 1 to
@@ -337,6 +365,9 @@ def _level(number: int) -> CpuLevel:
         command_chance=between(0.15, 1.0),
         sidestep_chance=between(0.0, 0.7),
         late_press=between(0.4, 1.0),
+        # From level 4 up: 8 moves at 4 to 24 at 8; seen three times, from 6 on twice.
+        memory=0 if number < 4 else 8 + 4 * (number - 4),
+        repeats=3 if number < 6 else 2,
     )
 
 
@@ -742,6 +773,24 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     pressing_late = presses_late(
         state, player, level, their_action, seen, window_chance(_LATE, PLAN_WINDOW_TICKS)
     )
+    # What they did after what, as it learnt it: the moves it expects next, and when.
+    expected = sequences.expect(
+        world.component(me, Reads), opponent, state.tick, FELT_FRAMES, level.memory, level.repeats
+    )
+    blows = sequences.mix(
+        world.component(me, Reads), opponent, state.tick, FELT_FRAMES, level.memory
+    )
+    for coming in expected if not pressing_late else ():
+        foreseen = _answer_expected(
+            state, player, coming, distance, free, can_guard, my_action, held_before
+        )
+        if foreseen is None:
+            continue
+        # One answer per expected move, drawn for the tick it is due.
+        due = (state.rng + (coming.tick - state.tick) * rng.GOLDEN) & rng.MASK64
+        if rng.draw(due, player, _EXPECT, coming.tick) < level.read_chance:
+            return foreseen
+        break
     # Their string may go on from a blow it just blocked: guard its next blow (one answer
     # per move of theirs), standing or crouching as its next moves need; between a mid
     # and a low, a guess, or what they keep ending with (the habit read, below).
@@ -804,7 +853,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         # since, and through the rest of a blow it felt: dropped blind, a jump-in or a
         # quick poke lands. Low or high by the posture it sees, as the opponent drops
         # into a crouch or rises from one.
-        return _guard_against(their_stance)
+        return _guard_against(their_stance, blows)
 
     if airborne and distance < ANTI_AIR_M:
         # In the air close by, and neither knocked out of it nor guarded above: a blow
@@ -853,6 +902,12 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             # comes, at its level (blocked, it is punished; a guard can be thrown).
             return _guard(move.attack)
 
+    # Someone pressing buttons as fast as they come out: guard what they throw, strike
+    # as they recover (the punishes above), never into their next blow.
+    mashing = blows.per_second >= MASHING_PER_SECOND
+    if mashing and distance <= danger and window_chance(_MASHING) < level.read_chance:
+        return _guard_against(their_stance, blows)
+
     # Someone who only guards: press in, mix lows (overheads against a crouching guard),
     # and throw once throws exist.
     turtling = their_action.kind in (GUARD, BLOCKSTUN) and their_action.frame >= max(
@@ -900,17 +955,108 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
                 return _press(
                     _pick(pokes, window_chance(_MOVE, 3), opponent, level.caution), held_before
                 )
-            return _guard_against(their_stance)
+            return _guard_against(their_stance, blows)
         return inputs.FORWARD if distance > hover + 0.15 else 0
     plan -= level.spacing
     if plan < level.anticipate_chance and distance <= danger:
-        return _guard_against(their_stance)
+        return _guard_against(their_stance, blows)
     # The rest: walk in to poking range, or wait and watch.
     if distance > poke_range - POKE_MARGIN_M:
         return inputs.FORWARD if plan < level.approach or back_to_edge else 0
     if back_to_edge:
         return inputs.FORWARD
     return 0
+
+
+def _answer_expected(
+    state: GameState,
+    player: int,
+    expected: sequences.Expected,
+    distance: float,
+    free: bool,
+    can_guard: bool,
+    my_action: Action,
+    held_before: int,
+) -> int | None:
+    """The answer to a move it expects (`sequences.expect`) while that move is due, or
+    None. A blow: strike first with one of its own live before the blow is (a counter-hit
+    in its startup, it lands no sooner than the blow begins), else guard it at its level
+    as it comes (crouching under a high: it passes over, and is left to punish); a
+    throw: strike first, else step back out of its range; a walk back after a blow (hit
+    and run): walk in after it."""
+    world = state.world
+    me, them = state.fighters[player], state.fighters[1 - player]
+    fighter, opponent = state.fighter_def(me), state.fighter_def(them)
+    move = opponent.moves[expected.move]
+    now = state.tick
+    if move.kind is ATTACK and move.command is not None and not move.command.air:
+        attack = move.attack
+        # Frame f of a move begun on tick T is tick T + f - 1.
+        live = expected.tick + attack.first_active - 1
+        over = expected.tick + attack.last_active - 1
+        recovered = expected.tick + attack.duration - 1
+        reach = hit_distances(opponent, fighter)[(move.name, "stand")]
+        if now >= recovered or distance > reach + HOVER_MARGIN_M:
+            return None
+        where = stance(world.component(them, Action), opponent, False)
+        where = where if where in STANCES else "stand"
+        mine = hit_distances(fighter, opponent)
+        if free and now > over:
+            # Its live frames are past (it whiffed over a crouch, or out of reach): a
+            # blow that lands while it still recovers.
+            first = _quickest(
+                [
+                    m
+                    for m in _ground_attacks(fighter)
+                    if distance <= mine[(m.name, where)] - POKE_MARGIN_M
+                    and now + m.attack.first_active - 1 + PUNISH_SLACK_TICKS <= recovered
+                ]
+            )
+            return _press(first, held_before) if first is not None else None
+        if now > over:
+            return None
+        if free:
+            first = _quickest(
+                [
+                    m
+                    for m in _ground_attacks(fighter)
+                    if distance <= mine[(m.name, where)] - POKE_MARGIN_M
+                    and expected.tick <= now + m.attack.first_active - 1
+                    and now + m.attack.first_active - 1 + PUNISH_SLACK_TICKS <= live
+                ]
+            )
+            if first is not None:
+                return _press(first, held_before)
+        if can_guard and now >= live - EXPECT_GUARD_TICKS:
+            # Nothing of its own lands first: a blow started now would be stuffed.
+            crouch = attack.level is not Level.MID
+            return inputs.GUARD | (inputs.DOWN if crouch else 0)
+        return None
+    if move.kind is THROW and free:
+        if now > expected.tick + move.throw.first_active or now < expected.tick - PLAN_WINDOW_TICKS:
+            return None
+        if distance > move.throw.range_m + HOVER_MARGIN_M:
+            return None
+        where = stance(world.component(them, Action), opponent, False)
+        mine = hit_distances(fighter, opponent)
+        first = _quickest(
+            [
+                m
+                for m in _ground_attacks(fighter)
+                if distance
+                <= mine[(m.name, where if where in STANCES else "stand")] - POKE_MARGIN_M
+            ]
+        )
+        if first is not None:
+            return _press(first, held_before)
+        half = state.config.ring_half_size_m
+        if not _near_edge_behind(world.component(me, Transform), half):
+            return inputs.BACK
+        return None
+    backing = move.kind is WALK and move.walk.speed_per_tick < 0.0
+    if backing and free and abs(now - expected.tick) <= PLAN_WINDOW_TICKS:
+        return inputs.FORWARD  # they will back away: follow them in
+    return None
 
 
 def _go_on(
@@ -1191,11 +1337,17 @@ def _guard(attack: AttackData) -> int:
     return inputs.GUARD | (inputs.DOWN if is_low(attack) else 0)
 
 
-def _guard_against(their_stance: str) -> int:
-    """Guard without having seen what comes, by the posture it sees: low against a
-    crouching fighter (its blows from a crouch are lows), else standing (it stops highs
-    and mids, the overhead among them)."""
-    return inputs.GUARD | (inputs.DOWN if their_stance == "crouch" else 0)
+def _guard_against(their_stance: str, blows: sequences.Mix | None = None) -> int:
+    """Guard without having seen what comes: by what they have been throwing where it
+    has seen MIX_BLOWS of their blows (crouching where that stops more: their lows, and
+    their highs pass over), else by the posture it sees: low against a crouching fighter
+    (its blows from a crouch are lows), else standing (it stops highs and mids, the
+    overhead among them)."""
+    if blows is not None and blows.blows >= MIX_BLOWS:
+        crouch = blows.crouch_stops_more()
+    else:
+        crouch = their_stance == "crouch"
+    return inputs.GUARD | (inputs.DOWN if crouch else 0)
 
 
 def _ticks_until_free(action: Action) -> int:

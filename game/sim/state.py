@@ -23,6 +23,7 @@ from game.sim.components import (
     Health,
     Juggle,
     Motion,
+    Reads,
     Shield,
     Shock,
     Struck,
@@ -157,6 +158,7 @@ def new_game(
                 Shield(),
                 Struck(),
                 Juggle(),
+                Reads(),
             )
         )
     state = GameState(world, roster, cfg, (entities[0], entities[1]), rng=seed_state(seed))

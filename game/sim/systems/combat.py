@@ -67,6 +67,11 @@ JUGGLE_POP_PER_TICK = 2.5 / TICK_HZ
 JUGGLE_CARRY_PER_TICK = 0.25 / TICK_HZ
 # A blow from the side or from behind (a fighter who stepped round one that could not
 # turn): this much more hitstun. Within 60 degrees of the facing is the front.
+# A low knockdown (a sweep) carries the fighter it fells this share of the fighter's own
+# knockdown travel (`knockdown_travel_mps`): it falls about where it stood, so a sweep
+# repeated from the middle of the ring rings nobody out in three knockdowns (carried the
+# whole way, one from the starting mark fell 1.4 m and two were out).
+SWEEP_CARRY_SHARE = 0.25
 FLANK_HITSTUN_FRAMES = {"front": 0, "side": 3, "back": 6}
 FLANK_COS = 0.5
 
@@ -197,8 +202,12 @@ def _apply_hit(
         m.grounded = False
     elif knockdown:
         actions.enter(action, LAUNCHED, 0, move.name)
-        m.vx = ta.facing_x * d_fighter.launch_travel_per_tick
-        m.vz = ta.facing_z * d_fighter.launch_travel_per_tick
+        # A sweep takes the legs away: the fighter falls about where it stood.
+        travel = d_fighter.launch_travel_per_tick
+        if attack.level is Level.LOW:
+            travel *= SWEEP_CARRY_SHARE
+        m.vx = ta.facing_x * travel
+        m.vz = ta.facing_z * travel
         m.vy = d_fighter.launch_rise_per_tick
         m.grounded = False
     else:

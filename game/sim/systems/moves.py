@@ -7,8 +7,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TypeVar
 
-from game.sim import actions, inputs
-from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion
+from game.sim import actions, inputs, sequences
+from game.sim.components import Action, Controls, Fighter, Freeze, Health, Motion, Reads
 from game.sim.constants import INPUT_BUFFER_TICKS
 from game.sim.events import Event, Swing
 from game.sim.fighters import DIRECTION_KEYS, FighterDef
@@ -41,6 +41,11 @@ def select_moves(state: GameState, tick_input: TickInput, events: list[Event]) -
             # A new attack or throw, not one move turning into another (P then P+K).
             if action.frame == 1 and RULES[action.kind].offence and not RULES[before].offence:
                 _count_attack(state, who.player)
+            # The opponent watches it begin (what it learns of this fighter's habits).
+            watcher = state.fighters[1 - who.player]
+            sequences.remember(
+                state.world.component(watcher, Reads), state.tick, action, CHORD_TICKS
+            )
             # A blow begins (a string's next one too); a held move turning into its
             # variant goes on with the same swing.
             if (
