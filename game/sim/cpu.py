@@ -218,12 +218,15 @@ JUGGLE_STRIKE_HEIGHT_M = 0.7
 # this many ticks before the blow is due live: a blow of its own started then would be
 # struck in its startup.
 EXPECT_GUARD_TICKS = PLAN_WINDOW_TICKS
+# A blow meant to land in an expected move's startup it presses only with this many
+# ticks to spare: the move comes when it came the last time, give or take a few ticks.
+EXPECT_SLACK_TICKS = 5
 # Guarding blind, it goes by the mix of the opponent's blows once it has seen this many.
 MIX_BLOWS = 3
 # An opponent whose blows and throws come this often (a second, over the moves it keeps
 # in mind) is pressing buttons as fast as they come out: within their reach it guards
 # (by their mix) rather than start a blow of its own into theirs, and strikes when they
-# recover (the punishes and answers above), at its `read_chance`.
+# recover (the punishes and answers above), at its `foresight`.
 MASHING_PER_SECOND = 2.5
 # Stepping in to throw: a throw's range less this margin counts as in range.
 THROW_MARGIN_M = 0.03
@@ -270,9 +273,11 @@ class CpuLevel:
     # The opponent's moves it keeps in mind to predict the next by (`sequences.expect`:
     # 0, it predicts nothing), and how many times it must have seen two moves followed
     # by the same third before it expects it: a lower level learns slower and forgets
-    # sooner. Each expected move it answers at `read_chance`.
+    # sooner. `foresight`: the share of expected moves it answers (and of its windows
+    # it guards a masher, MASHING_PER_SECOND).
     memory: int = 0
     repeats: int = 3
+    foresight: float = 0.0
 
 
 # Levels 1 and 2: a child's first matches, set by hand, not on the line from level 1 to
@@ -368,6 +373,7 @@ def _level(number: int) -> CpuLevel:
         # From level 4 up: 8 moves at 4 to 24 at 8; seen three times, from 6 on twice.
         memory=0 if number < 4 else 8 + 4 * (number - 4),
         repeats=3 if number < 6 else 2,
+        foresight=between(0.67, 0.97),
     )
 
 
@@ -774,13 +780,16 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         state, player, level, their_action, seen, window_chance(_LATE, PLAN_WINDOW_TICKS)
     )
     # What they did after what, as it learnt it: the moves it expects next, and when.
-    expected = sequences.expect(
-        world.component(me, Reads), opponent, state.tick, FELT_FRAMES, level.memory, level.repeats
-    )
-    blows = sequences.mix(
-        world.component(me, Reads), opponent, state.tick, FELT_FRAMES, level.memory
-    )
+    # It learns a move once it has seen it (never sooner than FELT_FRAMES).
+    reads = world.component(me, Reads)
+    sight = max(FELT_FRAMES, level.reaction_frames)
+    expected = sequences.expect(reads, opponent, state.tick, sight, level.memory, level.repeats)
+    blows = sequences.mix(reads, opponent, state.tick, sight, level.memory)
+    # Soonest first; a walk back only while no blow is expected before it (following
+    # one who backs away must not walk into a blow begun unseen).
     for coming in expected if not pressing_late else ():
+        if opponent.moves[coming.move].kind is WALK and coming is not expected[0]:
+            break
         foreseen = _answer_expected(
             state, player, coming, distance, free, can_guard, my_action, held_before
         )
@@ -788,7 +797,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
             continue
         # One answer per expected move, drawn for the tick it is due.
         due = (state.rng + (coming.tick - state.tick) * rng.GOLDEN) & rng.MASK64
-        if rng.draw(due, player, _EXPECT, coming.tick) < level.read_chance:
+        if rng.draw(due, player, _EXPECT, coming.tick) < level.foresight:
             return foreseen
         break
     # Their string may go on from a blow it just blocked: guard its next blow (one answer
@@ -905,7 +914,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
     # Someone pressing buttons as fast as they come out: guard what they throw, strike
     # as they recover (the punishes above), never into their next blow.
     mashing = blows.per_second >= MASHING_PER_SECOND
-    if mashing and distance <= danger and window_chance(_MASHING) < level.read_chance:
+    if mashing and distance <= danger and window_chance(_MASHING) < level.foresight:
         return _guard_against(their_stance, blows)
 
     # Someone who only guards: press in, mix lows (overheads against a crouching guard),
@@ -991,17 +1000,19 @@ def _answer_expected(
     now = state.tick
     if move.kind is ATTACK and move.command is not None and not move.command.air:
         attack = move.attack
-        # Frame f of a move begun on tick T is tick T + f - 1.
+        # Frame f of a move begun on tick T is tick T + f - 1: live from the soonest it
+        # may begin, over by the latest.
         live = expected.tick + attack.first_active - 1
-        over = expected.tick + attack.last_active - 1
+        over = expected.latest + attack.last_active - 1
         recovered = expected.tick + attack.duration - 1
         reach = hit_distances(opponent, fighter)[(move.name, "stand")]
-        if now >= recovered or distance > reach + HOVER_MARGIN_M:
+        if now >= max(recovered, over) or distance > reach + HOVER_MARGIN_M:
             return None
         where = stance(world.component(them, Action), opponent, False)
         where = where if where in STANCES else "stand"
         mine = hit_distances(fighter, opponent)
-        if free and now > over:
+        sure = expected.latest - expected.tick <= EXPECT_SLACK_TICKS
+        if free and now > over and sure:
             # Its live frames are past (it whiffed over a crouch, or out of reach): a
             # blow that lands while it still recovers.
             first = _quickest(
@@ -1009,31 +1020,41 @@ def _answer_expected(
                     m
                     for m in _ground_attacks(fighter)
                     if distance <= mine[(m.name, where)] - POKE_MARGIN_M
-                    and now + m.attack.first_active - 1 + PUNISH_SLACK_TICKS <= recovered
+                    and now + m.attack.first_active - 1 + EXPECT_SLACK_TICKS <= recovered
                 ]
             )
             return _press(first, held_before) if first is not None else None
         if now > over:
-            return None
+            # Over, if it came when expected: held guarded a little longer if not.
+            late = can_guard and now <= over + EXPECT_SLACK_TICKS
+            return _guard(attack) if late and my_action.kind is GUARD else None
         if free:
-            first = _quickest(
-                [
-                    m
-                    for m in _ground_attacks(fighter)
-                    if distance <= mine[(m.name, where)] - POKE_MARGIN_M
-                    and expected.tick <= now + m.attack.first_active - 1
-                    and now + m.attack.first_active - 1 + PUNISH_SLACK_TICKS <= live
-                ]
-            )
-            if first is not None:
-                return _press(first, held_before)
+            # Its quickest blow that lands (walking in first if it must) after theirs
+            # begins and before it is live: struck in its startup.
+            step = fighter.moves["walk_forward"].walk.speed_per_tick
+            frames = frame_reaches(fighter, opponent)
+            best: tuple[int, int, Move] | None = None
+            for mine_move in _ground_attacks(fighter):
+                soonest = lands_after(frames[(mine_move.name, where)], distance, step)
+                if soonest is None:
+                    continue
+                walk, frame = soonest
+                lands = now + walk + _release_ticks(mine_move, held_before) + frame - 1
+                in_time = expected.tick <= lands and lands + EXPECT_SLACK_TICKS <= live
+                if in_time and (best is None or lands < best[0]):
+                    best = (lands, walk, mine_move)
+            if best is not None:
+                return inputs.FORWARD if best[1] else _press(best[2], held_before)
         if can_guard and now >= live - EXPECT_GUARD_TICKS:
             # Nothing of its own lands first: a blow started now would be stuffed.
             crouch = attack.level is not Level.MID
             return inputs.GUARD | (inputs.DOWN if crouch else 0)
         return None
     if move.kind is THROW and free:
-        if now > expected.tick + move.throw.first_active or now < expected.tick - PLAN_WINDOW_TICKS:
+        if (
+            now > expected.latest + move.throw.first_active
+            or now < expected.tick - PLAN_WINDOW_TICKS
+        ):
             return None
         if distance > move.throw.range_m + HOVER_MARGIN_M:
             return None
@@ -1054,7 +1075,7 @@ def _answer_expected(
             return inputs.BACK
         return None
     backing = move.kind is WALK and move.walk.speed_per_tick < 0.0
-    if backing and free and abs(now - expected.tick) <= PLAN_WINDOW_TICKS:
+    if backing and free and expected.tick - PLAN_WINDOW_TICKS <= now <= expected.latest:
         return inputs.FORWARD  # they will back away: follow them in
     return None
 

@@ -43,11 +43,13 @@ CHAIN = 3
 
 @dataclass(frozen=True, slots=True)
 class Expected:
-    """The move a reader expects next: its name, the tick it should begin on, and how
-    many times the reader has seen the same two moves followed by it."""
+    """The move a reader expects next: its name, the soonest and the latest tick it
+    should begin on, and how many times the reader has seen the same two moves followed
+    by it."""
 
     move: str
     tick: int
+    latest: int
     seen: int
 
 
@@ -78,8 +80,10 @@ class Mix:
 
     def crouch_stops_more(self) -> bool:
         """A crouching guard stops lows and lets highs pass over; a standing one stops
-        highs, mids and blows from a jump: whether crouching stops more of these."""
-        return self.low > self.mid + self.air
+        highs, mids and blows from a jump: whether crouching stops as many of these.
+        Between equals, crouching: a high that passes over is left recovering, and a
+        string cannot go on from a blow that touched nothing."""
+        return self.low >= self.mid + self.air
 
 
 def mix(reads: Reads, fighter: FighterDef, now: int, settled: int, memory: int) -> Mix:
@@ -119,11 +123,11 @@ def expect(
     data) from the moves begun at least `settled` ticks before `now`, the last `memory`
     of them: the kind of move (`kind_of`) that most often followed the last CONTEXT
     kinds (at least `repeats` times, MOST_SHARE of the time; the last kind alone where
-    the last two never came together before), due as long after the last
-    as it came the last time, as the move of that kind that came then. A move due
-    before `now` may have begun unseen (younger than `settled`): it is taken as begun,
-    and the one after it predicted too, up to the first due after `now`. Soonest first;
-    empty if nothing is expected."""
+    the last two never came together before), as the move of that kind that came the
+    last time, due between as soon and as long after the move before it as it ever came.
+    A move that may be due by `now` may have begun unseen (younger than `settled`): it
+    is taken as begun, and the one after it predicted too, up to the first not yet due.
+    Soonest first; empty if nothing is expected."""
     if memory <= CONTEXT:
         return ()
     moves = [m for m in reads.moves if now - m[0] >= settled][-memory:]
@@ -131,17 +135,18 @@ def expect(
     if len(moves) <= CONTEXT:
         return ()
     context = tuple(kinds[-CONTEXT:])
-    tick = moves[-1][0]
+    soonest = latest = moves[-1][0]
     found: list[Expected] = []
     while len(found) < CHAIN:
         # The last two moves; if they never came together before, the last one alone.
         guess = _next(moves, kinds, context, repeats) or _next(moves, kinds, context[-1:], repeats)
         if guess is None:
             break
-        name, delay, seen = guess
-        tick += delay
-        found.append(Expected(name, tick, seen))
-        if tick > now:
+        name, shortest, longest, seen = guess
+        soonest += shortest
+        latest += longest
+        found.append(Expected(name, soonest, latest, seen))
+        if soonest > now:
             break
         context = (*context[1:], kind_of(fighter, name))
     return tuple(found)
@@ -149,19 +154,24 @@ def expect(
 
 def _next(
     moves: list[tuple[int, str]], kinds: list[str], context: tuple[str, ...], repeats: int
-) -> tuple[str, int, int] | None:
-    """What followed `context` in the record: (the move that came the last time of the
-    most common kind, its delay after the move before it that time, times seen)."""
+) -> tuple[str, int, int, int] | None:
+    """What followed `context` in the record: (the move of the most common kind that
+    came the last time, its shortest and longest delay after the move before it, times
+    seen)."""
     counts: dict[str, int] = {}
-    last: dict[str, tuple[str, int]] = {}
+    last: dict[str, str] = {}
+    delays: dict[str, tuple[int, int]] = {}
     size = len(context)
     for i in range(len(moves) - size):
         if tuple(kinds[i : i + size]) != context:
             continue
         kind = kinds[i + size]
         tick, name = moves[i + size]
+        delay = max(1, tick - moves[i + size - 1][0])
         counts[kind] = counts.get(kind, 0) + 1
-        last[kind] = (name, tick - moves[i + size - 1][0])  # the latest time wins
+        last[kind] = name  # the latest time wins
+        shortest, longest = delays.get(kind, (delay, delay))
+        delays[kind] = (min(shortest, delay), max(longest, delay))
     if not counts:
         return None
     # The most common; between equals, the one that first followed the context latest
@@ -170,5 +180,4 @@ def _next(
     seen = counts[kind]
     if seen < repeats or seen < MOST_SHARE * sum(counts.values()):
         return None
-    name, delay = last[kind]
-    return name, max(1, delay), seen
+    return last[kind], *delays[kind], seen
