@@ -215,9 +215,9 @@ class Reads:
     """What the fighter has watched its opponent choose, over the whole match: the
     opponent's last moves as each began (a blow, a throw, a sidestep, a walk), oldest
     first, as (tick begun, move name). A choice the opponent turned into another within
-    a chord's ticks (a jab that became P+K, a step that became a blow) is the one it
-    became. What a player learns of a loop ("after two jabs he always sweeps"), and what
-    the CPU predicts by (`game.sim.sequences`)."""
+    a chord's ticks (a jab that became P+K, a step that became a blow), or held on into
+    its held variant, is the one it became. What a player learns of a loop ("after two
+    jabs he always sweeps"), and what the CPU predicts by (`game.sim.sequences`)."""
 
     moves: tuple[tuple[int, str], ...] = ()
 
@@ -226,6 +226,12 @@ class Reads:
         if moves and tick - moves[-1][0] <= merge_ticks:
             moves = moves[:-1]
         self.moves = (*moves, (tick, name))[-keep:]
+
+    def turned(self, begun: int, name: str) -> None:
+        """The move begun on tick `begun` turned into `name` (a charge held on): the
+        same choice, the one it became."""
+        if self.moves and self.moves[-1][0] == begun:
+            self.moves = (*self.moves[:-1], (begun, name))
 
 
 # The defence that stops a blow of each level (`Struck`'s streaks), where it is not the

@@ -228,6 +228,12 @@ MIX_BLOWS = 3
 # (by their mix) rather than start a blow of its own into theirs, and strikes when they
 # recover (the punishes and answers above), at its `foresight`.
 MASHING_PER_SECOND = 2.5
+# A sidestep is a double tap: pressed, let go, pressed, the step beginning on the
+# second press this many ticks after the first.
+SIDESTEP_TAP_TICKS = 2
+# It steps aside from an expected blow only if the blow has come within this many ticks
+# of the same time after the move before it every time.
+STEP_ASIDE_SPREAD_TICKS = 2
 # Stepping in to throw: a throw's range less this margin counts as in range.
 THROW_MARGIN_M = 0.03
 
@@ -357,7 +363,7 @@ def _level(number: int) -> CpuLevel:
         guard_chance=between(0.25, 0.97),
         anticipate_chance=between(0.10, 0.45),
         punish_chance=between(0.15, 0.97),
-        aggression=between(0.25, 0.30),
+        aggression=between(0.35, 0.45),
         spacing=between(0.10, 0.25),
         pressure=between(0.30, 0.90),
         caution=between(0.0, 0.8),
@@ -791,7 +797,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if opponent.moves[coming.move].kind is WALK and coming is not expected[0]:
             break
         foreseen = _answer_expected(
-            state, player, coming, distance, free, can_guard, my_action, held_before
+            state, player, level, coming, distance, free, can_guard, my_action, held_before
         )
         if foreseen is None:
             continue
@@ -980,6 +986,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
 def _answer_expected(
     state: GameState,
     player: int,
+    level: CpuLevel,
     expected: sequences.Expected,
     distance: float,
     free: bool,
@@ -988,7 +995,9 @@ def _answer_expected(
     held_before: int,
 ) -> int | None:
     """The answer to a move it expects (`sequences.expect`) while that move is due, or
-    None. A blow: strike first with one of its own live before the blow is (a counter-hit
+    None. A blow: a straight one it steps aside from (at `sidestep_chance`) where the
+    step's evasive frames cover all its live frames; else strike first with one of its
+    own live before the blow is (a counter-hit
     in its startup, it lands no sooner than the blow begins), else guard it at its level
     as it comes (crouching under a high: it passes over, and is left to punish); a
     throw: strike first, else step back out of its range; a walk back after a blow (hit
@@ -1002,9 +1011,10 @@ def _answer_expected(
         attack = move.attack
         # Frame f of a move begun on tick T is tick T + f - 1: live from the soonest it
         # may begin, over by the latest.
-        live = expected.tick + attack.first_active - 1
-        over = expected.latest + attack.last_active - 1
-        recovered = expected.tick + attack.duration - 1
+        held = sequences.held_offset(move)
+        live = expected.tick + held + attack.first_active - 1
+        over = expected.latest + held + attack.last_active - 1
+        recovered = expected.tick + held + attack.duration - 1
         reach = hit_distances(opponent, fighter)[(move.name, "stand")]
         if now >= max(recovered, over) or distance > reach + HOVER_MARGIN_M:
             return None
@@ -1028,6 +1038,9 @@ def _answer_expected(
             # Over, if it came when expected: held guarded a little longer if not.
             late = can_guard and now <= over + EXPECT_SLACK_TICKS
             return _guard(attack) if late and my_action.kind is GUARD else None
+        step_aside = _step_aside(state, player, level, expected, attack, live, over, held_before)
+        if free and step_aside is not None:
+            return step_aside
         if free:
             # Its quickest blow that lands (walking in first if it must) after theirs
             # begins and before it is live: struck in its startup.
@@ -1078,6 +1091,46 @@ def _answer_expected(
     if backing and free and expected.tick - PLAN_WINDOW_TICKS <= now <= expected.latest:
         return inputs.FORWARD  # they will back away: follow them in
     return None
+
+
+def _step_aside(
+    state: GameState,
+    player: int,
+    level: CpuLevel,
+    expected: sequences.Expected,
+    attack: AttackData,
+    live: int,
+    over: int,
+    held_before: int,
+) -> int | None:
+    """The double tap of a sidestep whose evasive frames cover an expected straight blow
+    from its soonest live frame to its latest (one answer per expected blow, at
+    `sidestep_chance`), the guard held through it. None: no step (or not in time)."""
+    # Only a blow that comes when it always came: a step begun too early or too late is
+    # struck in its first frames, or its double tap's (a jump's start).
+    if attack.circular or expected.latest - expected.tick > STEP_ASIDE_SPREAD_TICKS:
+        return None
+    me = state.fighters[player]
+    fighter = state.fighter_def(me)
+    due = (state.rng + (expected.tick - state.tick) * rng.GOLDEN) & rng.MASK64
+    side = inputs.UP if rng.draw(due, player, _STEP_SIDE, expected.tick) < 0.5 else inputs.DOWN
+    key = "U" if side == inputs.UP else "D"
+    name = fighter.motions.get((key, key, 0))
+    if name is None or rng.draw(due, player, _SIDESTEP, expected.tick) >= level.sidestep_chance:
+        return None
+    controls = state.world.component(me, Controls)
+    tapped = controls.tap_ticks[0 if side == inputs.UP else 1]
+    now = state.tick
+    # Tapped, let go, tapped again (the guard held through it): the step begins on the
+    # second tap, SIDESTEP_TAP_TICKS after the first.
+    first = tapped if now - tapped <= SIDESTEP_TAP_TICKS else now
+    if first == now and held_before & (inputs.UP | inputs.DOWN):
+        return None  # a direction held (a crouch): no clean first tap
+    step = fighter.moves[name].sidestep
+    begins = first + SIDESTEP_TAP_TICKS
+    if not (begins + step.evade_first - 1 <= live and over <= begins + step.evade_last - 1):
+        return None
+    return inputs.GUARD | (0 if held_before & side else side)
 
 
 def _go_on(

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from game.sim.components import Action, Reads
 from game.sim.constants import TICK_HZ
-from game.sim.fighters import FighterDef
+from game.sim.fighters import FighterDef, Move
 from game.sim.kinds import ATTACK, SIDESTEP, THROW, WALK
 
 # Moves kept in the record: enough for the CPU level with the longest memory.
@@ -55,11 +55,21 @@ class Expected:
 
 def remember(reads: Reads, tick: int, action: Action, merge_ticks: int) -> None:
     """The opponent began `action` this tick: in the record, if a watched kind. A held
-    variant's turn is not a new move; a move replacing one begun no more than
-    `merge_ticks` ago (a chord) takes its place."""
-    if action.kind not in WATCHED or action.frame != 1 or action.held_frames:
+    variant's turn is not a new move: the move it was held on from becomes it (begun at
+    its press); a move replacing one begun no more than `merge_ticks` ago (a chord)
+    takes its place."""
+    if action.kind not in WATCHED or action.frame != 1:
+        return
+    if action.held_frames:
+        reads.turned(tick - action.held_frames, action.name)
         return
     reads.remember(tick, action.name, KEPT_MOVES, merge_ticks)
+
+
+def held_offset(move: Move) -> int:
+    """Ticks from the press of a move to its own frame 1: a held variant's frames count
+    from the turn (`Hold.frame` - 1 after the press), any other move's from the press."""
+    return move.hold.frame - 1 if move.hold is not None else 0
 
 
 @dataclass(frozen=True, slots=True)
