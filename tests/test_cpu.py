@@ -422,7 +422,7 @@ def test_a_throw_gone_for_again_and_again_is_struck_first_or_escaped(roster: Ros
     escapes = {}
     for streak in (0, 3):
         grabs = escaped = 0
-        for seed in range(60):
+        for seed in range(100):
             state, _ = _struck_lately(roster, "throw", streak, 0.55, seed)
             events = step(state, (PUNCH | GUARD, 0))
             for _ in range(40):
