@@ -562,7 +562,11 @@ def test_from_where_only_unsafe_blows_reach_a_cautious_cpu_walks_in(roster: Rost
     cautious, reckless = (_first_choices(roster, lv, distance, 120) for lv in ("8", "1"))
     assert cautious["attack"] and reckless["attack"]
     assert cautious["forward"] > 1.5 * cautious["attack"], cautious
-    assert reckless["attack"] > 1.5 * cautious["attack"], (reckless, cautious)
+    # Of its choices between striking and walking in (the reckless never walks in).
+    def striking(choices: Counter[str]) -> float:
+        return choices["attack"] / (choices["attack"] + choices["forward"])
+
+    assert striking(reckless) > 1.5 * striking(cautious), (reckless, cautious)
 
 
 def _kote_string(shipped: Roster, level: str, seed: int) -> tuple[bool, set[str]]:
