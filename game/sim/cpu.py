@@ -111,7 +111,7 @@ from game.sim.kinds import (
     WALK,
 )
 from game.sim.state import DRAW, PLAYER_NAMES, GameState
-from game.sim.systems.input import CHORD_BUTTONS, CHORD_TICKS
+from game.sim.systems.input import CHORD_BUTTONS, CHORD_TICKS, DOUBLE_TAP_TICKS
 from game.sim.systems.match_rules import time_over_winner
 from game.sim.systems.moves import MOTION_TICKS
 
@@ -376,8 +376,8 @@ def _level(number: int) -> CpuLevel:
         command_chance=between(0.15, 1.0),
         sidestep_chance=between(0.0, 0.7),
         late_press=between(0.4, 1.0),
-        # From level 4 up: 8 moves at 4 to 24 at 8; seen three times, from 6 on twice.
-        memory=0 if number < 4 else 8 + 4 * (number - 4),
+        # From level 4 up: 12 moves at 4 to 24 at 8; seen three times, from 6 on twice.
+        memory=0 if number < 4 else 12 + 3 * (number - 4),
         repeats=3 if number < 6 else 2,
         foresight=between(0.67, 0.97),
     )
@@ -499,7 +499,23 @@ def cpu_input(state: GameState, player: int, level: CpuLevel) -> int:
     controls = state.world.component(state.fighters[player], Controls)
     fighter = state.fighter_def(state.fighters[player])
     buttons = _apart_from_chord(buttons, controls, state.tick)
+    buttons = _apart_from_tap(buttons, controls, state.tick)
     return _apart_from_motion(buttons, controls, fighter, state.tick)
+
+
+def _apart_from_tap(buttons: int, controls: Controls, tick: int) -> int:
+    """Up or down pressed again within a double tap's ticks of its last press is a
+    sidestep by the rules: a crouching guard dropped for a tick and raised again, or a
+    jump given up and tried again, would step. A press that would finish a double tap
+    waits until the tap's time is past, unless the guard was held through it (how it
+    taps a sidestep it means: `_step_aside`, and from blockstun)."""
+    fresh = buttons & ~controls.held & (inputs.UP | inputs.DOWN)
+    if not fresh or controls.held & inputs.GUARD:
+        return buttons
+    for bit, last in zip((inputs.UP, inputs.DOWN), controls.tap_ticks, strict=True):
+        if fresh & bit and tick - last <= DOUBLE_TAP_TICKS:
+            buttons &= ~bit
+    return buttons
 
 
 def _apart_from_motion(buttons: int, controls: Controls, fighter: FighterDef, tick: int) -> int:
