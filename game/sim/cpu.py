@@ -1,7 +1,8 @@
 """The CPU fighter: a deterministic policy (state, player) -> input bitmask.
 
 It reads only the game state and draws randomness only from the state's RNG, and it
-keeps no memory of its own, so the same seed always gives the same match and a replay
+keeps no memory of its own (what it has learnt of the opponent's sequences is the
+state's, `components.Reads`), so the same seed always gives the same match and a replay
 of its recorded inputs needs no CPU at all. Plans that must last a while ("walk in for
 a moment", "guard this attack or not") are drawn from the RNG state at the start of a
 time window or of the opponent's move, which the state lets us recover exactly.
@@ -54,6 +55,11 @@ volumes):
 - lying down, choose how to get up: in place, a roll, or a rising attack in reach;
 - late in the round, when time-over would not give it the round (behind on health, or
   level with a fighter walking away), press in and strike (`presses_late`);
+- from level 4 up, predict the opponent's next move from what followed what before
+  (`sequences.expect`, from moves it has seen) and answer it: step aside from a straight
+  blow that always comes on time, strike first in its startup, else guard it at its
+  level; strike first against or step out of an expected throw; follow in a walk back;
+  guard a masher by the mix of its blows (`sequences.mix`) rather than strike into it;
 - never press P a tick after G or G a tick after P unless it means a throw.
 
 The levels 1 to 8 differ by reaction delay (40 ticks at 1 down to 10 at 8), how often
