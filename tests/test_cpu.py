@@ -562,6 +562,7 @@ def test_from_where_only_unsafe_blows_reach_a_cautious_cpu_walks_in(roster: Rost
     cautious, reckless = (_first_choices(roster, lv, distance, 120) for lv in ("8", "1"))
     assert cautious["attack"] and reckless["attack"]
     assert cautious["forward"] > 1.5 * cautious["attack"], cautious
+
     # Of its choices between striking and walking in (the reckless never walks in).
     def striking(choices: Counter[str]) -> float:
         return choices["attack"] / (choices["attack"] + choices["forward"])

@@ -31,7 +31,8 @@ print(run.state.tick, checksum(run.state))
 
 def test_every_tick_resimulates_identically(roster: Roster) -> None:
     # Three wins needed, so the 3000 ticks are (nearly) all live fighting.
-    state = new_game(roster, ("kiko", "tetsu"), seed=1, config=MatchConfig(rounds_to_win=3))
+    # Seed 2: a run whose 3000 ticks hold every kind of event below (seed 1 no knockdown).
+    state = new_game(roster, ("kiko", "tetsu"), seed=2, config=MatchConfig(rounds_to_win=3))
     level = level_named("normal")
     seen: dict[type, int] = {}
     for _ in range(SYNC_TICKS):
