@@ -382,8 +382,8 @@ def _level(number: int) -> CpuLevel:
         command_chance=between(0.15, 1.0),
         sidestep_chance=between(0.0, 0.7),
         late_press=between(0.4, 1.0),
-        # From level 4 up: 12 moves at 4 to 24 at 8; seen three times, from 6 on twice.
-        memory=0 if number < 4 else 12 + 3 * (number - 4),
+        # From level 4 up: 20 moves at 4 to 32 at 8; seen three times, from 6 on twice.
+        memory=0 if number < 4 else 20 + 3 * (number - 4),
         repeats=3 if number < 6 else 2,
         foresight=between(0.67, 0.97),
     )
@@ -1040,8 +1040,9 @@ def _answer_expected(
         reach = hit_distances(opponent, fighter)[(move.name, "stand")]
         if now >= max(recovered, over) or distance > reach + HOVER_MARGIN_M:
             return None
-        where = stance(world.component(them, Action), opponent, False)
-        where = where if where in STANCES else "stand"
+        # A blow of its own that lands once theirs has begun meets them in that move's
+        # stance (a high passes over a crouching punch).
+        where = move.stance if move.stance in STANCES else "stand"
         mine = hit_distances(fighter, opponent)
         sure = expected.latest - expected.tick <= EXPECT_SLACK_TICKS
         if free and now > over and sure:
