@@ -1018,10 +1018,10 @@ def _answer_expected(
 ) -> int | None:
     """The answer to a move it expects (`sequences.expect`) while that move is due, or
     None. A blow: a straight one it steps aside from (at `sidestep_chance`) where the
-    step's evasive frames cover all its live frames; else strike first with one of its
-    own live before the blow is (a counter-hit
-    in its startup, it lands no sooner than the blow begins), else guard it at its level
-    as it comes (crouching under a high: it passes over, and is left to punish); a
+    step's evasive frames cover all its live frames; else strike first with a blow of
+    its own that lands after theirs begins and before it is live (a counter-hit in its
+    startup), else guard it at its level as it comes (crouching under a high: it passes
+    over, and is left to punish), and punish its recovery where its timing is sure; a
     throw: strike first, else step back out of its range; a walk back after a blow (hit
     and run): walk in after it."""
     world = state.world
