@@ -9,7 +9,8 @@ after the other, and when (after as many ticks as the last time). A looped patte
 the easiest thing there is to predict: after two or three turns of the loop, every move
 of it is expected, and when.
 
-What `expect` reads is never fresher than `settled` ticks (the CPU passes FELT_FRAMES):
+What `expect` reads is never fresher than `settled` ticks (the CPU passes its reaction
+delay, never under FELT_FRAMES):
 online play may correct a remote player's input up to 8 ticks late, and a prediction
 made from older moves stays the same whatever the correction. How much of the record a
 reader keeps in mind (`memory`, in moves) and how many times it must have seen a
