@@ -20,8 +20,9 @@ import pytest
 
 from game.controllers import CpuController
 from game.runner import MatchRun
+from game.sim import cpu
 from game.sim import events as ev
-from game.sim.components import Action, Motion, Struck, Transform
+from game.sim.components import NEVER, Action, Controls, Motion, Struck, Transform
 from game.sim.cpu import (
     LEVEL_ALIASES,
     LEVELS,
@@ -39,6 +40,7 @@ from game.sim.kinds import ActionKind
 from game.sim.rng import seed_state
 from game.sim.state import GameState, checksum, new_game, save
 from game.sim.step import step
+from game.sim.systems.input import DOUBLE_TAP_TICKS
 from tests.scenario import fight_state, hold, play_cpu
 
 Roster = Mapping[str, FighterDef]
@@ -597,3 +599,19 @@ def test_the_cpu_steps_aside_from_a_straight_string_it_blocked(shipped_roster: R
     assert not any(
         stepped for stepped, _ in (_kote_string(shipped_roster, "1", s) for s in range(30))
     )
+
+
+def test_a_crouching_guard_stood_for_a_tick_does_not_step_but_a_tapped_one_does() -> None:
+    """A guard crouching for eight ticks, standing for one (a jab seen high), then
+    crouching again is not a double tap of down: the crouch waits until the tap's time
+    is past (found by the balance search: Gan's jab loop struck a level-6 CPU stepping
+    aside 13 times in 10 matches). Down tapped for a tick under the guard, let go and
+    pressed again is the step the CPU means (`_step_aside`): it goes through."""
+    held_long = Controls(held=GUARD, tap_ticks=(NEVER, 100), stick_ticks=(NEVER, 107, NEVER, NEVER))
+    assert cpu._apart_from_tap(GUARD | DOWN, held_long, 109) == GUARD
+    assert cpu._apart_from_tap(GUARD | DOWN, held_long, 100 + DOUBLE_TAP_TICKS + 1) == GUARD | DOWN
+    tapped = Controls(held=GUARD, tap_ticks=(NEVER, 100), stick_ticks=(NEVER, 100, NEVER, NEVER))
+    assert cpu._apart_from_tap(GUARD | DOWN, tapped, 102) == GUARD | DOWN
+    # Without the guard held, no press finishes a double tap.
+    open_tap = Controls(held=0, tap_ticks=(NEVER, 100), stick_ticks=(NEVER, 100, NEVER, NEVER))
+    assert cpu._apart_from_tap(DOWN, open_tap, 102) == 0

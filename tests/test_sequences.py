@@ -14,7 +14,7 @@ from collections.abc import Mapping
 import pytest
 
 from game.sim import sequences
-from game.sim.components import Reads
+from game.sim.components import Action, Reads
 from game.sim.constants import RING_HALF_SIZE_M, START_DISTANCE_M
 from game.sim.cpu import FELT_FRAMES, LEVELS, cpu_input
 from game.sim.fighters import FighterDef, Level
@@ -239,3 +239,30 @@ def test_the_cpu_answer_is_unchanged_by_a_fresh_move(shipped_roster: Roster) -> 
     before = cpu_input(state, 1, LEVELS["8"])
     reads.moves = (*reads.moves, (state.tick - 3, "double_palm_punch"))
     assert cpu_input(state, 1, LEVELS["8"]) == before
+
+
+def test_a_cpu_that_has_seen_jump_kicks_guards_one_from_a_jump_not_yet_seen(
+    shipped_roster: Roster,
+) -> None:
+    """Tetsu's jump, kick on the way down, again and again in Kiko's record (found by the
+    balance search: level 6, struck as it came out of a blow, never saw the next jump in
+    time). A jump only a few ticks old, too young for level 6 to see, with the next kick
+    due: it guards standing, where with an empty record it seldom does (a blind guard of
+    its own); ten seeds."""
+    guarded = without = 0
+    level = LEVELS["6"]
+    for seed in range(10):
+        state = fight_state(shipped_roster, ("tetsu", "kiko"), distance=0.6)
+        state.rng = seed_state(seed)
+        hold(state, UP, 0, 6)  # the jump: crouched, just off the ground
+        jump = state.world.component(state.fighters[0], Action)
+        assert jump.kind is ActionKind.JUMP and jump.frame < level.jump_sight_frames
+        now = state.tick
+        # A kick every 39 ticks, the next due 8 ticks from now (live 5 ticks after that).
+        moves = [(now + 8 - 39 * k, "jump_kick") for k in range(6, 0, -1)]
+        blind = cpu_input(state, 1, level)
+        state.world.component(state.fighters[1], Reads).moves = tuple(moves)
+        answer = cpu_input(state, 1, level)
+        guarded += answer == GUARD
+        without += blind == GUARD
+    assert guarded >= 8 and without <= 4, (guarded, without)

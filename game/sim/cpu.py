@@ -513,12 +513,18 @@ def _apart_from_tap(buttons: int, controls: Controls, tick: int) -> int:
     """Up or down pressed again within a double tap's ticks of its last press is a
     sidestep by the rules: a crouching guard dropped for a tick and raised again, or a
     jump given up and tried again, would step. A press that would finish a double tap
-    waits until the tap's time is past, unless the guard was held through it (how it
-    taps a sidestep it means: `_step_aside`, and from blockstun)."""
+    waits until the tap's time is past, unless it is the second tap of a step it means:
+    the guard held through it and the first press a tap (`_step_aside`, and from
+    blockstun, tap for a tick), not a crouch held (a guard that stood for a tick between
+    two crouching ones, against a masher's jabs, stepped into the next jab)."""
     fresh = buttons & ~controls.held & (inputs.UP | inputs.DOWN)
-    if not fresh or controls.held & inputs.GUARD:
+    if not fresh:
         return buttons
-    for bit, last in zip((inputs.UP, inputs.DOWN), controls.tap_ticks, strict=True):
+    stick = controls.stick_ticks[:2]  # the last ticks up and down were held
+    for bit, last, held_to in zip((inputs.UP, inputs.DOWN), controls.tap_ticks, stick, strict=True):
+        tapped = held_to - last < SIDESTEP_TAP_TICKS
+        if controls.held & inputs.GUARD and tapped:
+            continue
         if fresh & bit and tick - last <= DOUBLE_TAP_TICKS:
             buttons &= ~bit
     return buttons
@@ -1023,12 +1029,20 @@ def _answer_expected(
     startup), else guard it at its level as it comes (crouching under a high: it passes
     over, and is left to punish), and punish its recovery where its timing is sure; a
     throw: strike first, else step back out of its range; a walk back after a blow (hit
-    and run): walk in after it."""
+    and run): walk in after it; a blow from a jump: guard it as it comes down."""
     world = state.world
     me, them = state.fighters[player], state.fighters[1 - player]
     fighter, opponent = state.fighter_def(me), state.fighter_def(them)
     move = opponent.moves[expected.move]
     now = state.tick
+    if move.kind is ATTACK and move.command is not None and move.command.air:
+        # Thrown as the jump comes down: a standing guard stops it, held from before it
+        # is live to after its latest (the jump itself is the anti-air's to meet).
+        attack = move.attack
+        live = expected.tick + attack.first_active - 1
+        over = expected.latest + attack.last_active - 1 + EXPECT_SLACK_TICKS
+        coming = live - EXPECT_GUARD_TICKS <= now <= over
+        return inputs.GUARD if can_guard and coming and distance <= ANTI_AIR_M else None
     if move.kind is ATTACK and move.command is not None and not move.command.air:
         attack = move.attack
         # Frame f of a move begun on tick T is tick T + f - 1: live from the soonest it
