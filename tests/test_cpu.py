@@ -20,7 +20,7 @@ import pytest
 
 from game.controllers import CpuController
 from game.runner import MatchRun
-from game.sim import cpu
+from game.sim import actions, cpu
 from game.sim import events as ev
 from game.sim.components import NEVER, Action, Controls, Motion, Struck, Transform
 from game.sim.cpu import (
@@ -35,7 +35,7 @@ from game.sim.cpu import (
     stopped_distance,
 )
 from game.sim.fighters import FighterDef
-from game.sim.inputs import ALL_BUTTONS, BACK, DOWN, FORWARD, GUARD, KICK, PUNCH
+from game.sim.inputs import ALL_BUTTONS, BACK, DOWN, FORWARD, GUARD, KICK, PUNCH, UP
 from game.sim.kinds import ActionKind
 from game.sim.rng import seed_state
 from game.sim.state import GameState, checksum, new_game, save
@@ -615,3 +615,58 @@ def test_a_crouching_guard_stood_for_a_tick_does_not_step_but_a_tapped_one_does(
     # Without the guard held, no press finishes a double tap.
     open_tap = Controls(held=0, tap_ticks=(NEVER, 100), stick_ticks=(NEVER, 100, NEVER, NEVER))
     assert cpu._apart_from_tap(DOWN, open_tap, 102) == 0
+
+
+def _at_the_edge(roster: Roster, seed: int, z: float) -> GameState:
+    """Player 2 (the CPU) with the ring's +x edge 0.2 m behind it, `z` off the middle
+    of that edge, player 1 close in front; the RNG state drawn from `seed`."""
+    state = fight_state(roster, ("kiko", "tetsu"), distance=0.7)
+    state.rng = seed_state(seed)
+    edge = state.config.ring_half_size_m
+    for player, x in ((0, edge - 0.9), (1, edge - 0.2)):
+        t = state.world.component(state.fighters[player], Transform)
+        t.x, t.z = x, z
+    return state
+
+
+def test_with_the_edge_behind_the_cpu_steps_along_it_towards_the_centre(roster: Roster) -> None:
+    """Pinned at the edge (a knockdown or a throw would ring it out), levels 4 to 8 step
+    aside towards the ring's centre within a second in most of ten seeds, never away
+    from it, on either side of the edge's middle; level 1 (no sidesteps) never does."""
+    for level in ("1", "4", "6", "8"):
+        stepped = 0
+        for seed in range(10):
+            for z in (0.8, -0.8):
+                state = _at_the_edge(roster, seed, z)
+                t = state.world.component(state.fighters[1], Transform)
+                names = set()
+                for _ in range(60):
+                    step(state, (0, cpu_input(state, 1, LEVELS[level])))
+                    names.add(state.world.component(state.fighters[1], Action).name)
+                if names & {"sidestep_in", "sidestep_out"}:
+                    stepped += 1
+                    assert abs(t.z) < abs(z) - 0.3, (level, seed, z, t.z)
+        if level == "1":
+            assert stepped == 0
+        else:
+            assert stepped >= 7, (level, stepped)
+
+
+def test_knocked_down_with_the_edge_behind_the_cpu_rolls_towards_the_centre(
+    roster: Roster,
+) -> None:
+    """Lying with the edge behind, level 8 gets up rolling along the edge towards the
+    centre (into the screen or out of it, whichever is nearer the middle) in most falls."""
+    rolls = {0.8: 0, -0.8: 0}
+    for seed in range(10):
+        for z in rolls:
+            state = _at_the_edge(roster, seed, z)
+            down = state.world.component(state.fighters[1], Action)
+            actions.enter(down, ActionKind.DOWN, 40)
+            down.frame = 40 - 2
+            rolled = cpu_input(state, 1, LEVELS["8"])
+            # Player 2 faces -x: up (into the screen) rolls it to -z.
+            towards = UP if z > 0 else DOWN
+            rolls[z] += rolled == towards
+            assert rolled not in (UP if z < 0 else DOWN, BACK)
+    assert min(rolls.values()) >= 5, rolls

@@ -181,7 +181,8 @@ _ORIGIN = Transform(0.0, 0.0, 0.0, 1.0, 0.0)
     _LATE,
     _EXPECT,
     _MASHING,
-) = range(28)
+    _EDGE,
+) = range(29)
 # A blow that touched it (blocked, or struck) it knows from this frame of the blow on,
 # however slow its reaction: never sooner, as online play may correct a remote player's
 # input up to 8 ticks late, and a move settles what it is by its second frame.
@@ -645,7 +646,7 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         return _escape(state, player, my_action, opponent, held_before, level)
 
     if my_action.kind is DOWN:
-        return _get_up(state, player, my_action, distance, mine, held_before, my_move_chance)
+        return _get_up(state, player, level, my_action, distance, mine, held_before, my_move_chance)
 
     if my_action.kind is ATTACK and my_action.name in fighter.holds:
         # A move with a held variant: held on through its frame (a harder, slower blow),
@@ -905,6 +906,16 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         return 0
     plan = window_chance(_PLAN)
     back_to_edge = _near_edge_behind(tm, half)
+    if back_to_edge and distance <= danger and their_action.kind not in (ATTACK, THROW):
+        # The edge behind and the opponent close: a knockdown or a throw rings it out.
+        # Step along the edge towards the centre (at its sidestep rate, a plan each
+        # window): the fight turns with it, and the edge is no longer behind.
+        side = _centre_side(tm, player)
+        key = "U" if side == inputs.UP else "D"
+        if fighter.motions.get((key, key, 0)) and window_chance(_EDGE) < level.sidestep_chance:
+            step_out = _tap_step(state, player, side, held_before)
+            if step_out is not None:
+                return step_out
     where = their_stance if their_stance in STANCES else "stand"
     # Lower levels misjudge their reach a little, and whiff.
     misjudged = level.reach_error_m * window_chance(_MISJUDGE)
@@ -1222,6 +1233,7 @@ def _go_on(
 def _get_up(
     state: GameState,
     player: int,
+    level: CpuLevel,
     action: Action,
     distance: float,
     mine: Mapping[tuple[str, str], float],
@@ -1229,22 +1241,29 @@ def _get_up(
     my_move_chance: Callable[[int], float],
 ) -> int:
     """Lying down, how it gets up (one answer per fall, held or pressed in its last
-    ticks down): in place half the time, else a roll (back only with room behind it),
+    ticks down): with the edge close behind, a roll along it towards the ring's centre
+    at its `sidestep_chance` (got up in place there, the next knockdown or throw rings
+    it out); else in place half the time, else a roll (back only with room behind it),
     or a rising attack when the opponent stands within its reach."""
     if _ticks_until_free(action) > GETUP_DECIDE_TICKS:
         return 0
     me = state.fighters[player]
     fighter = state.fighter_def(me)
+    t = state.world.component(me, Transform)
+    back = _near_edge_behind(t, state.config.ring_half_size_m, ROOM_BEHIND_M)
+    # Along the edge, the way to the centre ("U" or "D"): the other way is no way out.
+    centre = "U" if _centre_side(t, player) == inputs.UP else "D"
+    rolls_out = back and (centre, 0) in fighter.getups
+    if rolls_out and my_move_chance(_EDGE) < level.sidestep_chance:
+        return inputs.UP if centre == "U" else inputs.DOWN
     if my_move_chance(_GETUP) < GETUP_IN_PLACE:
         return 0
-    back = _near_edge_behind(
-        state.world.component(me, Transform), state.config.ring_half_size_m, ROOM_BEHIND_M
-    )
     options = [
         move
         for move in (fighter.moves[name] for name in fighter.getups.values())
         if (move.kind is not ATTACK or distance <= mine[(move.name, "stand")])
         and not (move.kind is GETUP and move.getup.travel_m[1] < 0.0 and back)
+        and not (back and move.kind is GETUP and move.getup.travel_m[0] and _away(move, centre))
     ]
     if not options:
         return 0
@@ -1253,6 +1272,33 @@ def _get_up(
         return _press(pick, held_before)
     assert pick.command is not None  # an option has one
     return pick.command.direction_bit
+
+
+def _away(roll: Move, centre: str) -> bool:
+    """Whether a get-up roll goes sideways away from `centre` ("U" or "D")."""
+    assert roll.command is not None  # a get-up option has one
+    return roll.command.direction in ("U", "D") and roll.command.direction != centre
+
+
+def _centre_side(t: Transform, player: int) -> int:
+    """UP or DOWN: the side (into the screen, or out of it) a sidestep or a roll takes
+    the fighter towards the ring's centre (`motion._roll`: up is player 1's left, player
+    2's right)."""
+    left_x, left_z = t.facing_z, -t.facing_x
+    sign = 1.0 if player == 0 else -1.0
+    towards = -(t.x * left_x + t.z * left_z) * sign
+    return inputs.UP if towards >= 0.0 else inputs.DOWN
+
+
+def _tap_step(state: GameState, player: int, side: int, held_before: int) -> int | None:
+    """The double tap of a sidestep to `side` (UP or DOWN), the guard held through it:
+    the first tap now, let go, the second SIDESTEP_TAP_TICKS after the first. None: a
+    direction held (a crouch), no clean first tap."""
+    controls = state.world.component(state.fighters[player], Controls)
+    tapped = controls.tap_ticks[0 if side == inputs.UP else 1]
+    if state.tick - tapped > SIDESTEP_TAP_TICKS and held_before & (inputs.UP | inputs.DOWN):
+        return None
+    return inputs.GUARD | (0 if held_before & side else side)
 
 
 def _link(move: Move) -> Follow:
