@@ -9,6 +9,7 @@ fresh move changes nothing, and that a CPU reading a loop stops being struck by 
 
 from __future__ import annotations
 
+import random
 from collections.abc import Mapping
 
 import pytest
@@ -109,17 +110,22 @@ def test_a_move_younger_than_the_settled_ticks_changes_no_prediction(
 
 
 def test_the_mix_guards_what_they_throw(shipped_roster: Roster) -> None:
-    """Highs and lows: crouching stops both (the highs pass over); a mid among them
-    more than the lows: standing."""
+    """Highs and lows: crouching stops both (the highs pass over); mids three to one
+    over the lows: standing; as many mids as lows: no lean (the posture it sees
+    decides)."""
     bonbon = shipped_roster["bonbon"]
     highs_lows = _loop(["jab_punch", "low_kick"], [10, 10], 3)
     mix = sequences.mix(_record(highs_lows), bonbon, 1_000, FELT_FRAMES, 24)
-    assert (mix.high, mix.low, mix.mid) == (3, 3, 0) and mix.crouch_stops_more()
-    mids = _loop(["jab_punch", "front_kick", "front_kick", "low_kick"], [10, 10, 10, 10], 2)
+    assert (mix.high, mix.low, mix.mid) == (3, 3, 0) and mix.lean() is True
+    mids = _loop(["jab_punch", "front_kick", "front_kick", "front_kick", "low_kick"], [10] * 5, 2)
     mix = sequences.mix(_record(mids), bonbon, 1_000, FELT_FRAMES, 24)
-    assert mix.mid == 4 and not mix.crouch_stops_more()
-    # 8 blows between tick 110 and 180, read at 1000: their pace over the whole span.
-    assert mix.per_second == pytest.approx(8 * 60 / (1_000 - 110))
+    assert (mix.mid, mix.low) == (6, 2) and mix.lean() is False
+    even = _loop(["front_kick", "low_kick"], [10, 10], 3)
+    assert sequences.mix(_record(even), bonbon, 1_000, FELT_FRAMES, 24).lean() is None
+    highs = _loop(["jab_punch"], [10], 4)
+    assert sequences.mix(_record(highs), bonbon, 1_000, FELT_FRAMES, 24).lean() is True
+    # 10 blows between tick 110 and 200, read at 1000: their pace over the whole span.
+    assert mix.per_second == pytest.approx(10 * 60 / (1_000 - 110))
 
 
 def test_the_record_keeps_moves_as_they_begin(roster: Roster) -> None:
@@ -266,3 +272,25 @@ def test_a_cpu_that_has_seen_jump_kicks_guards_one_from_a_jump_not_yet_seen(
         guarded += answer == GUARD
         without += blind == GUARD
     assert guarded >= 8 and without <= 4, (guarded, without)
+
+
+def test_a_model_that_keeps_guessing_wrong_expects_nothing(shipped_roster: Roster) -> None:
+    """A fighter mixing it up (moves drawn at random: another CPU, a person who varies)
+    leaves n-grams seen twice by chance: the model would guess, and has been wrong on
+    this record in most of its guesses, so nothing is expected. A loop it predicts
+    right every time, and expects."""
+    bonbon = shipped_roster["bonbon"]
+    draw = random.Random(14)
+    names = ["jab_punch", "front_kick", "low_kick", "walk_forward"]
+    varied = [(100 + 12 * i, draw.choice(names)) for i in range(20)]
+    kinds = tuple(sequences.kind_of(bonbon, name) for _, name in varied)
+    right, made = sequences.trust(kinds, 2)
+    assert made >= sequences.TRUST_AFTER and right < sequences.TRUST_SHARE * made
+    guess = sequences._likeliest(kinds, kinds[-2:], 2) or sequences._likeliest(kinds, kinds[-1:], 2)
+    assert guess is not None  # without the trust, a guess
+    assert sequences.expect(_record(varied), bonbon, 1_000, FELT_FRAMES, 24, 2) == ()
+    loop = _loop(["jab_punch", "front_kick", "low_kick"], [12, 12, 12], 6)
+    loop_kinds = tuple(sequences.kind_of(bonbon, name) for _, name in loop)
+    right, made = sequences.trust(loop_kinds, 2)
+    assert made > 0 and right == made
+    assert sequences.expect(_record(loop), bonbon, loop[-1][0] + 11, FELT_FRAMES, 24, 2)

@@ -383,10 +383,12 @@ def _level(number: int) -> CpuLevel:
         command_chance=between(0.15, 1.0),
         sidestep_chance=between(0.0, 0.7),
         late_press=between(0.4, 1.0),
-        # From level 4 up: 20 moves at 4 to 32 at 8; seen three times, from 6 on twice.
+        # From level 4 up: 20 moves at 4 to 32 at 8, a sequence expected once seen
+        # twice (three times at 4 and 5 let the search's loops win 39 of 100 matches
+        # against level 4 where twice let 20 win, with foresight 0.80 there; see README).
         memory=0 if number < 4 else 20 + 3 * (number - 4),
-        repeats=3 if number < 6 else 2,
-        foresight=between(0.67, 0.97),
+        repeats=2,
+        foresight=between(0.88, 0.97),
     )
 
 
@@ -856,7 +858,9 @@ def _decide(state: GameState, player: int, level: CpuLevel) -> int:
         if aside is not None:
             return inputs.GUARD | (side if not held_before & side else 0)
     if string_move is not None and string_guard and their_move_chance(_STRING) < level.guard_chance:
-        crouch = _string_guard(opponent, string_move, their_move_chance(_ENDER))
+        # How the string has been going on from this move, as it learnt it.
+        enders = sequences.followed(reads, state.tick, sight, level.memory, string_move)
+        crouch = _string_guard(opponent, string_move, their_move_chance(_ENDER), enders)
         habit = _habit(state, me, opponent)
         read = habit is not None and their_move_chance(_HABIT) < _expectation(level, habit[1])
         if habit is not None and read and habit[0].kind is ATTACK:
@@ -1368,15 +1372,24 @@ def _sidestep_against(
     return fighter.moves[step_name]
 
 
-def _string_guard(fighter: FighterDef, name: str, roll: float) -> bool:
+def _string_guard(
+    fighter: FighterDef, name: str, roll: float, enders: Mapping[str, int] | None = None
+) -> bool:
     """Whether to guard crouching against what may follow this move: a crouching guard
     stops lows and ducks highs, a standing one stops highs and mids; when no one guard
-    does for all that may come, a guess (crouching if `roll` < 0.5)."""
-    levels = {fighter.moves[n].attack.level for n in fighter.next_moves[name]}
+    does for all that may come, the one that stops more of what came after this move
+    before (`enders`: move -> times), else a guess (crouching if `roll` < 0.5)."""
+    nexts = fighter.next_moves[name]
+    levels = {fighter.moves[n].attack.level for n in nexts}
     if Level.MID not in levels:
         return True  # highs and lows: a crouching guard takes both
     if Level.LOW not in levels:
         return False
+    seen = {n: times for n, times in (enders or {}).items() if n in nexts}
+    lows = sum(t for n, t in seen.items() if fighter.moves[n].attack.level is Level.LOW)
+    mids = sum(t for n, t in seen.items() if fighter.moves[n].attack.level is Level.MID)
+    if lows != mids:
+        return lows > mids
     return roll < 0.5
 
 
@@ -1496,14 +1509,12 @@ def _guard(attack: AttackData) -> int:
 
 def _guard_against(their_stance: str, blows: sequences.Mix | None = None) -> int:
     """Guard without having seen what comes: by what they have been throwing where it
-    has seen MIX_BLOWS of their blows (crouching where that stops more: their lows, and
-    their highs pass over), else by the posture it sees: low against a crouching fighter
+    has seen MIX_BLOWS of their blows and they lean clearly one way (`Mix.lean`: their
+    lows, or their mids), else by the posture it sees: low against a crouching fighter
     (its blows from a crouch are lows), else standing (it stops highs and mids, the
     overhead among them)."""
-    if blows is not None and blows.blows >= MIX_BLOWS:
-        crouch = blows.crouch_stops_more()
-    else:
-        crouch = their_stance == "crouch"
+    lean = blows.lean() if blows is not None and blows.blows >= MIX_BLOWS else None
+    crouch = their_stance == "crouch" if lean is None else lean
     return inputs.GUARD | (inputs.DOWN if crouch else 0)
 
 

@@ -20,6 +20,8 @@ lower levels learn slower and forget sooner.
 
 from __future__ import annotations
 
+import functools
+import itertools
 from dataclasses import dataclass
 
 from game.sim.components import Action, Reads
@@ -40,6 +42,13 @@ MOST_SHARE = 0.6
 # A move due before now may have begun unseen: the one after it is predicted too, up to
 # this many in a row.
 CHAIN = 3
+# The guard the mix leans to (`Mix.lean`): the lows' share of what a crouch or a standing
+# guard stops differently, at least this (crouching) or at most 1 - this (standing).
+LEAN_SHARE = 0.75
+# Nothing is expected once the model has made this many predictions on the record
+# (`trust`) and been right in less than this share of them.
+TRUST_AFTER = 3
+TRUST_SHARE = 0.6
 
 
 @dataclass(frozen=True, slots=True)
@@ -89,12 +98,19 @@ class Mix:
     def blows(self) -> int:
         return self.high + self.mid + self.low + self.air
 
-    def crouch_stops_more(self) -> bool:
-        """A crouching guard stops lows and lets highs pass over; a standing one stops
-        highs, mids and blows from a jump: whether crouching stops as many of these.
-        Between equals, crouching: a high that passes over is left recovering, and a
-        string cannot go on from a blow that touched nothing."""
-        return self.low >= self.mid + self.air
+    def lean(self) -> bool | None:
+        """The guard that clearly stops more of their blows: crouching (True) where their
+        lows are at least LEAN_SHARE of their lows, mids and blows from a jump, or they
+        threw none of those (highs pass over a crouch, and a string cannot go on from a
+        blow that touched nothing); standing (False) where the lows are at most
+        1 - LEAN_SHARE of them; None between (a mix of both: no guard reads it)."""
+        against = self.low + self.mid + self.air
+        if not against:
+            return True
+        share = self.low / against
+        if share >= LEAN_SHARE:
+            return True
+        return False if share <= 1.0 - LEAN_SHARE else None
 
 
 def mix(reads: Reads, fighter: FighterDef, now: int, settled: int, memory: int) -> Mix:
@@ -110,6 +126,18 @@ def mix(reads: Reads, fighter: FighterDef, now: int, settled: int, memory: int) 
     span = now - moves[0][0] if moves else 0
     pace = sum(counts.values()) * TICK_HZ / span if span > 0 else 0.0
     return Mix(**counts, per_second=pace)
+
+
+def followed(reads: Reads, now: int, settled: int, memory: int, name: str) -> dict[str, int]:
+    """What the opponent began right after `name` each time, in its last `memory` moves
+    begun at least `settled` ticks before `now`: move -> times (how a string of theirs
+    has been ending, say)."""
+    moves = [m for m in reads.moves if now - m[0] >= settled][-memory:] if memory else []
+    after: dict[str, int] = {}
+    for (_, first), (_, then) in itertools.pairwise(moves):
+        if first == name:
+            after[then] = after.get(then, 0) + 1
+    return after
 
 
 def kind_of(fighter: FighterDef, name: str) -> str:
@@ -145,6 +173,10 @@ def expect(
     kinds = [kind_of(fighter, name) for _, name in moves]
     if len(moves) <= CONTEXT:
         return ()
+    # A model that has been guessing wrong on this opponent is not acted on.
+    right, made = trust(tuple(kinds), repeats)
+    if made >= TRUST_AFTER and right < TRUST_SHARE * made:
+        return ()
     context = tuple(kinds[-CONTEXT:])
     soonest = latest = moves[-1][0]
     found: list[Expected] = []
@@ -169,26 +201,55 @@ def _next(
     """What followed `context` in the record: (the move of the most common kind that
     came the last time, its shortest and longest delay after the move before it, times
     seen)."""
-    counts: dict[str, int] = {}
-    last: dict[str, str] = {}
-    delays: dict[str, tuple[int, int]] = {}
+    kind = _likeliest(tuple(kinds), context, repeats)
+    if kind is None:
+        return None
+    name, seen = "", 0
+    delays = (0, 0)
     size = len(context)
     for i in range(len(moves) - size):
-        if tuple(kinds[i : i + size]) != context:
+        if kinds[i + size] != kind or tuple(kinds[i : i + size]) != context:
             continue
-        kind = kinds[i + size]
-        tick, name = moves[i + size]
+        tick, name = moves[i + size]  # the latest time wins
         delay = max(1, tick - moves[i + size - 1][0])
-        counts[kind] = counts.get(kind, 0) + 1
-        last[kind] = name  # the latest time wins
-        shortest, longest = delays.get(kind, (delay, delay))
-        delays[kind] = (min(shortest, delay), max(longest, delay))
+        delays = (min(delays[0], delay), max(delays[1], delay)) if seen else (delay, delay)
+        seen += 1
+    return name, *delays, seen
+
+
+def _likeliest(kinds: tuple[str, ...], context: tuple[str, ...], repeats: int) -> str | None:
+    """The kind that most often followed `context` in `kinds` (between equals, the one
+    that first followed it latest), if seen at least `repeats` times and MOST_SHARE of
+    the times; else None."""
+    counts: dict[str, int] = {}
+    size = len(context)
+    for i in range(len(kinds) - size):
+        if kinds[i : i + size] == context:
+            counts[kinds[i + size]] = counts.get(kinds[i + size], 0) + 1
     if not counts:
         return None
-    # The most common; between equals, the one that first followed the context latest
-    # (a dict keeps its keys in the order they first came).
+    # (A dict keeps its keys in the order they first came.)
     kind = max(reversed(counts), key=counts.__getitem__)
     seen = counts[kind]
     if seen < repeats or seen < MOST_SHARE * sum(counts.values()):
         return None
-    return last[kind], *delays[kind], seen
+    return kind
+
+
+@functools.lru_cache(maxsize=1024)
+def trust(kinds: tuple[str, ...], repeats: int) -> tuple[int, int]:
+    """How the model would have done on this record: (right, made), predicting each move
+    from the moves before it as `expect` does (the last CONTEXT kinds, else the last
+    one). A loop is predicted right nearly every time; a fighter who varies what it does
+    (another CPU, a person mixing it up) makes the model guess, and wrong. (A pure
+    function of the record, cached: it changes only as a move settles.)"""
+    right = made = 0
+    for i in range(CONTEXT + 1, len(kinds)):
+        before = kinds[:i]
+        guess = _likeliest(before, before[-CONTEXT:], repeats) or _likeliest(
+            before, before[-1:], repeats
+        )
+        if guess is not None:
+            made += 1
+            right += guess == kinds[i]
+    return right, made
