@@ -670,3 +670,25 @@ def test_knocked_down_with_the_edge_behind_the_cpu_rolls_towards_the_centre(
             rolls[z] += rolled == towards
             assert rolled not in (UP if z < 0 else DOWN, BACK)
     assert min(rolls.values()) >= 5, rolls
+
+
+def test_a_crouching_guard_then_a_straight_is_the_straight_not_the_rising_uppercut(
+    roster: Roster,
+) -> None:
+    """Down held for a crouching guard, then F+P: by the rules the motion D, F+P (the
+    rising uppercut, 14 ticks of startup: the balance search's jab loop struck it in its
+    startup at level 4). The CPU meaning the straight holds the press until the motion's
+    ticks are past; meaning the uppercut, it keeps down held with the press."""
+    tetsu = roster["tetsu"]
+    held_down = (NEVER, 199, NEVER, NEVER)  # down last held on tick 199
+    crouched = Controls(held=GUARD | DOWN, previous=GUARD | DOWN, stick_ticks=held_down)
+    straight = cpu._press(tetsu.moves["straight_punch"], crouched.held)
+    assert cpu._apart_from_motion(straight, crouched, tetsu, 200) == FORWARD
+    uppercut = cpu._press(tetsu.moves["rising_uppercut"], crouched.held)
+    assert uppercut & DOWN
+    assert cpu._apart_from_motion(uppercut, crouched, tetsu, 200) == uppercut
+    # From standing: down for a tick, then the press (and down held with it).
+    assert cpu._press(tetsu.moves["rising_uppercut"], 0) == DOWN
+    pressed = Controls(held=DOWN, previous=0, stick_ticks=held_down)
+    then = cpu._press(tetsu.moves["rising_uppercut"], DOWN)
+    assert cpu._apart_from_motion(then, pressed, tetsu, 200) == then

@@ -537,15 +537,16 @@ def _apart_from_motion(buttons: int, controls: Controls, fighter: FighterDef, ti
     """A press with a direction that a motion would take (B, F+P is Kiko's thrust, not
     her straight) only because that motion's first direction was held a few ticks ago
     for something else (a step back, say): held back, the direction alone, until the
-    motion's time is past. A motion it means has its first direction held the tick
-    before (`_press`), or now."""
+    motion's time is past. A motion it means has its first direction pressed for the
+    tick before (`_press`), or held now; one held longer was held for something else (a
+    crouching guard, then F+P, came out as the rising uppercut: D, F+P)."""
     if not buttons & ~controls.held & inputs.ATTACKS:
         return buttons
     for first, then, needs in fighter.motions:
         first_bit = DIRECTION_KEYS[first]
         if needs != buttons & inputs.ATTACKS or not buttons & DIRECTION_KEYS[then]:
             continue
-        if (controls.held | buttons) & first_bit:
+        if buttons & first_bit or controls.held & first_bit & ~controls.previous:
             continue  # meant: it is the motion
         last = controls.stick_ticks[inputs.STICK_BITS.index(first_bit)]
         if tick - MOTION_TICKS <= last:
@@ -1890,14 +1891,18 @@ def _release_ticks(move: Move, held: int) -> int:
 
 def _press(move: Move, held_before: int) -> int:
     """The move's command, released for one tick if its buttons are still held; for a
-    motion (D, then F+P), its first direction for a tick first."""
+    motion (D, then F+P), its first direction for a tick first, or, where that is still
+    held (a crouch), kept held with the press (D+F+P is the motion too): what
+    `_apart_from_motion` reads as a motion meant."""
     assert move.command is not None
     command = move.command
     direction = command.direction_bit
+    kept = 0
     if command.motion:
         first = DIRECTION_KEYS[command.motion]
         if not held_before & first:
             return first
+        kept = first
     if held_before & command.buttons:
-        return direction
-    return direction | command.buttons
+        return direction | kept
+    return direction | command.buttons | kept
