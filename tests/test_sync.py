@@ -31,8 +31,9 @@ print(run.state.tick, checksum(run.state))
 
 def test_every_tick_resimulates_identically(roster: Roster) -> None:
     # Three wins needed, so the 3000 ticks are (nearly) all live fighting.
-    # Seed 2: a run whose 3000 ticks hold every kind of event below (seed 1 no knockdown).
-    state = new_game(roster, ("kiko", "tetsu"), seed=2, config=MatchConfig(rounds_to_win=3))
+    # Seed 4: a run whose 3000 ticks hold every kind of event below (seeds 1-3 and 5,
+    # with the CPU that reads sequences' trust and steps out of the edge, no knockdown).
+    state = new_game(roster, ("kiko", "tetsu"), seed=4, config=MatchConfig(rounds_to_win=3))
     level = level_named("normal")
     seen: dict[type, int] = {}
     for _ in range(SYNC_TICKS):
