@@ -1171,19 +1171,16 @@ def _step_aside(
     name = fighter.motions.get((key, key, 0))
     if name is None or rng.draw(due, player, _SIDESTEP, expected.tick) >= level.sidestep_chance:
         return None
-    controls = state.world.component(me, Controls)
-    tapped = controls.tap_ticks[0 if side == inputs.UP else 1]
+    tapped = state.world.component(me, Controls).tap_ticks[0 if side == inputs.UP else 1]
     now = state.tick
     # Tapped, let go, tapped again (the guard held through it): the step begins on the
     # second tap, SIDESTEP_TAP_TICKS after the first.
     first = tapped if now - tapped <= SIDESTEP_TAP_TICKS else now
-    if first == now and held_before & (inputs.UP | inputs.DOWN):
-        return None  # a direction held (a crouch): no clean first tap
     step = fighter.moves[name].sidestep
     begins = first + SIDESTEP_TAP_TICKS
     if not (begins + step.evade_first - 1 <= live and over <= begins + step.evade_last - 1):
         return None
-    return inputs.GUARD | (0 if held_before & side else side)
+    return _tap_step(state, player, side, held_before)
 
 
 def _go_on(

@@ -117,7 +117,7 @@ def mix(reads: Reads, fighter: FighterDef, now: int, settled: int, memory: int) 
     """The kinds of the opponent's last `memory` moves begun at least `settled` ticks
     before `now` (`fighter`: the opponent's data), and how many blows and throws a second
     they came at, from the first of them to `now`."""
-    moves = [m for m in reads.moves if now - m[0] >= settled][-memory:] if memory else []
+    moves = _kept(reads, now, settled, memory)
     counts = {"high": 0, "mid": 0, "low": 0, "air": 0, "throw": 0}
     for _, name in moves:
         kind = kind_of(fighter, name)
@@ -128,11 +128,17 @@ def mix(reads: Reads, fighter: FighterDef, now: int, settled: int, memory: int) 
     return Mix(**counts, per_second=pace)
 
 
+def _kept(reads: Reads, now: int, settled: int, memory: int) -> list[tuple[int, str]]:
+    """The last `memory` moves of the record begun at least `settled` ticks before `now`:
+    what a reader keeps in mind and may read (none with no memory)."""
+    return [m for m in reads.moves if now - m[0] >= settled][-memory:] if memory else []
+
+
 def followed(reads: Reads, now: int, settled: int, memory: int, name: str) -> dict[str, int]:
     """What the opponent began right after `name` each time, in its last `memory` moves
     begun at least `settled` ticks before `now`: move -> times (how a string of theirs
     has been ending, say)."""
-    moves = [m for m in reads.moves if now - m[0] >= settled][-memory:] if memory else []
+    moves = _kept(reads, now, settled, memory)
     after: dict[str, int] = {}
     for (_, first), (_, then) in itertools.pairwise(moves):
         if first == name:
@@ -169,7 +175,7 @@ def expect(
     Soonest first; empty if nothing is expected."""
     if memory <= CONTEXT:
         return ()
-    moves = [m for m in reads.moves if now - m[0] >= settled][-memory:]
+    moves = _kept(reads, now, settled, memory)
     kinds = [kind_of(fighter, name) for _, name in moves]
     if len(moves) <= CONTEXT:
         return ()
